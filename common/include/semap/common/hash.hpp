@@ -1,0 +1,14 @@
+#pragma once
+// Content hashes (SHA-256, lower-case hex) for provenance and the runner's cache.
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace semap {
+
+std::string sha256_hex(std::string_view bytes);
+// Throws InputError naming the file when it cannot be read.
+std::string sha256_file(const std::filesystem::path& path);
+
+}  // namespace semap

@@ -1,0 +1,39 @@
+#pragma once
+// The in-memory point cloud every stage shares: structure of arrays, optional attributes
+// empty when absent. Kept free of PCL so that widely included code compiles fast.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+namespace semap {
+
+struct PointCloud {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<std::uint32_t> rgb;         // 0x00RRGGBB per point, or empty
+  std::vector<Eigen::Vector3f> normals;   // unit normals per point, or empty
+  std::vector<float> curvature;           // lambda0 / (lambda0 + lambda1 + lambda2), or empty
+  std::vector<std::uint32_t> labels;      // per-point label, or empty
+  std::uint32_t width = 0;                // organized clouds: width x height; else size x 1
+  std::uint32_t height = 1;
+  Eigen::Vector3f sensor_origin = Eigen::Vector3f::Zero();
+  Eigen::Quaternionf sensor_orientation = Eigen::Quaternionf::Identity();
+
+  std::size_t size() const { return points.size(); }
+  bool empty() const { return points.empty(); }
+  bool has_rgb() const { return !rgb.empty(); }
+  bool has_normals() const { return !normals.empty(); }
+  bool has_labels() const { return !labels.empty(); }
+
+  // Keeps the points whose index is in `keep` (ascending), with all their attributes; the
+  // result is unorganized.
+  PointCloud subset(const std::vector<std::size_t>& keep) const;
+  // Throws InternalError if an attribute array's length differs from the point count.
+  void check_consistent() const;
+};
+
+inline std::uint32_t pack_rgb(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  return (std::uint32_t(r) << 16) | (std::uint32_t(g) << 8) | std::uint32_t(b);
+}
+
+}  // namespace semap

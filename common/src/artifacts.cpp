@@ -1,0 +1,51 @@
+#include "semap/common/artifacts.hpp"
+
+#include <map>
+
+#include "semap/common/error.hpp"
+#include "semap/common/hdf5.hpp"
+#include "semap/common/provenance.hpp"
+
+namespace semap {
+
+const std::vector<ArtifactSchema>& artifact_schemas() {
+  static const std::vector<ArtifactSchema> schemas = {
+      {"cloud_truth", 1, "truth of a generated cloud: per-point surface label (0 = outlier) and true normal",
+       {{"/labels", "uint32", {-2}}, {"/normals", "float32", {-2, 3}}}},
+  };
+  return schemas;
+}
+
+const ArtifactSchema* find_artifact_schema(const std::string& type) {
+  for (const auto& s : artifact_schemas())
+    if (s.type == type) return &s;
+  return nullptr;
+}
+
+void check_schema(const H5File& file, const std::string& artifact_type) {
+  const ArtifactSchema* schema = find_artifact_schema(artifact_type);
+  if (!schema) throw InternalError("no schema for artifact type " + artifact_type);
+  check_artifact_type(file.path(), file, artifact_type, schema->version);
+  std::map<std::int64_t, std::uint64_t> named_lengths;
+  for (const auto& d : schema->datasets) {
+    const DatasetInfo info = file.info(d.path);
+    if (info.type != d.type) throw InputError(file.path().string(), "dataset " + d.path + " is " + info.type + ", expected " + d.type);
+    if (info.dims.size() != d.shape.size())
+      throw InputError(file.path().string(), "dataset " + d.path + " has rank " + std::to_string(info.dims.size()) +
+                                                 ", expected " + std::to_string(d.shape.size()));
+    for (std::size_t k = 0; k < d.shape.size(); ++k) {
+      const std::int64_t want = d.shape[k];
+      if (want >= 0 && info.dims[k] != std::uint64_t(want))
+        throw InputError(file.path().string(), "dataset " + d.path + " dimension " + std::to_string(k) + " is " +
+                                                   std::to_string(info.dims[k]) + ", expected " + std::to_string(want));
+      if (want < -1) {
+        const auto [it, inserted] = named_lengths.emplace(want, info.dims[k]);
+        if (!inserted && it->second != info.dims[k])
+          throw InputError(file.path().string(), "dataset " + d.path + " has " + std::to_string(info.dims[k]) +
+                                                     " entries where the other datasets have " + std::to_string(it->second));
+      }
+    }
+  }
+}
+
+}  // namespace semap

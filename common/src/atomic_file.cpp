@@ -1,0 +1,80 @@
+#include "semap/common/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "semap/common/error.hpp"
+
+namespace semap {
+namespace fs = std::filesystem;
+
+namespace {
+std::atomic<unsigned> temp_counter{0};
+
+void fsync_path(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+}  // namespace
+
+AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
+  const fs::path folder = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw InputError(folder.string(), "cannot create output folder: " + ec.message());
+  // Hidden, and unique per process and file, so concurrent stages never share a temp name.
+  temp_ = folder / ("." + target_.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
+                    std::to_string(temp_counter++));
+}
+
+AtomicFile::AtomicFile(AtomicFile&& other) noexcept
+    : target_(std::move(other.target_)), temp_(std::move(other.temp_)), committed_(other.committed_) {
+  other.committed_ = true;  // the moved-from object must not delete the file
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove(temp_, ec);
+  }
+}
+
+void AtomicFile::commit() {
+  if (committed_) return;
+  fsync_path(temp_);
+  if (std::rename(temp_.c_str(), target_.c_str()) != 0) {
+    throw InternalError("cannot rename " + temp_.string() + " to " + target_.string() + ": " +
+                        std::strerror(errno));
+  }
+  committed_ = true;
+}
+
+void write_file_atomically(const fs::path& target, const std::string& bytes) {
+  AtomicFile file(target);
+  {
+    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+    out.close();
+    if (!out) throw InternalError("cannot write " + file.temp_path().string());
+  }
+  file.commit();
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "cannot open for reading");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw InputError(path.string(), "read error");
+  return buffer.str();
+}
+
+}  // namespace semap

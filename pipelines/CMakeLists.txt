@@ -1,0 +1,5 @@
+add_library(semap_runner STATIC runner/pipeline.cpp)
+target_include_directories(semap_runner PUBLIC runner)
+target_link_libraries(semap_runner PUBLIC semap_common PRIVATE tomlplusplus::tomlplusplus)
+add_executable(semap-run runner/main.cpp)
+target_link_libraries(semap-run PRIVATE semap_runner CLI11::CLI11 nlohmann_json::nlohmann_json)

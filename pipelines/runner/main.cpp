@@ -1,0 +1,220 @@
+// semap-run: runs a pipeline file's stages as subprocesses, skipping those whose outputs are
+// up to date (their recorded config and input hashes still match), and writes a manifest.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <set>
+
+#include "pipeline.hpp"
+#include "semap/common/atomic_file.hpp"
+#include "semap/common/error.hpp"
+#include "semap/common/hash.hpp"
+#include "semap/common/subprocess.hpp"
+#include "semap/common/threads.hpp"
+
+namespace fs = std::filesystem;
+using semap::runner::Pipeline;
+using semap::runner::Step;
+
+namespace {
+
+struct Options {
+  fs::path pipeline_file;
+  fs::path dataset;
+  fs::path out;
+  bool dry_run = false;
+  std::vector<std::string> force;
+  std::string until;
+  int threads = 0;
+  std::uint64_t seed = 0;
+};
+
+fs::path find_stage(const std::string& stage) {
+  const std::string program = "semap-" + stage;
+  const fs::path beside = semap::executable_directory() / program;
+  if (fs::exists(beside)) return beside;
+  if (const char* path = std::getenv("PATH")) {
+    std::string dirs = path;
+    for (std::size_t start = 0; start <= dirs.size();) {
+      const auto end = std::min(dirs.find(':', start), dirs.size());
+      const fs::path candidate = fs::path(dirs.substr(start, end - start)) / program;
+      if (!dirs.substr(start, end - start).empty() && fs::exists(candidate)) return candidate;
+      start = end + 1;
+    }
+  }
+  return {};
+}
+
+std::vector<std::string> command_for(const Step& step, const fs::path& exe, const Pipeline& pipeline, const Options& options) {
+  std::vector<std::string> argv = {exe.string()};
+  if (pipeline.config) argv.insert(argv.end(), {"--config", pipeline.config->string()});
+  for (const auto& s : step.sets) argv.insert(argv.end(), {"--set", s});
+  for (const auto& [name, paths] : step.inputs)
+    for (const auto& p : paths) argv.insert(argv.end(), {"--in", name + "=" + p});
+  for (const auto& [name, p] : step.outputs) argv.insert(argv.end(), {"--out", name + "=" + p});
+  argv.insert(argv.end(), {"--threads", std::to_string(options.threads), "--seed", std::to_string(step.seed.value_or(options.seed))});
+  return argv;
+}
+
+std::string shell_join(const std::vector<std::string>& argv) {
+  std::string out;
+  for (const auto& a : argv) {
+    const bool plain = a.find_first_of(" \t\"'$\\") == std::string::npos && !a.empty();
+    out += (out.empty() ? "" : " ") + (plain ? a : "'" + a + "'");
+  }
+  return out;
+}
+
+// Asks the stage itself whether its outputs still match this invocation.
+std::pair<bool, std::string> stage_status(const std::vector<std::string>& argv, const fs::path& out_dir) {
+  std::vector<std::string> status = argv;
+  status.push_back("--status");
+  semap::ProcessOptions options;
+  options.working_directory = out_dir;
+  options.capture_output = true;
+  const auto result = semap::run_process(status, options);
+  if (result.exit_code != 0) {
+    const std::string message = semap::one_line(result.stderr_text);
+    if (result.exit_code == semap::kExitBadInput) throw semap::InputError("", message);
+    throw semap::InternalError(message.empty() ? "status check failed" : message);
+  }
+  const auto answer = nlohmann::json::parse(result.stdout_text);
+  return {answer.at("up_to_date").get<bool>(), answer.at("reason").get<std::string>()};
+}
+
+int run(const Options& options) {
+  const Pipeline pipeline = semap::runner::load_pipeline(options.pipeline_file, {options.dataset.empty() ? fs::path() : fs::absolute(options.dataset)});
+  const fs::path out_dir = options.out.empty() ? fs::path("runs") / pipeline.name : options.out;
+  std::vector<bool> selected(pipeline.steps.size(), true);
+  if (!options.until.empty()) selected = semap::runner::upstream_of(pipeline, options.until);
+  std::set<std::string> forced(options.force.begin(), options.force.end());
+  for (const auto& f : forced) {
+    if (std::none_of(pipeline.steps.begin(), pipeline.steps.end(), [&](const Step& s) { return s.name == f; }))
+      throw semap::InputError("--force", "no step named " + f);
+  }
+  std::vector<fs::path> executables;
+  for (const auto& step : pipeline.steps) {
+    executables.push_back(find_stage(step.stage));
+    if (executables.back().empty())
+      throw semap::InputError(pipeline.file.string(), "step " + step.name + ": no executable semap-" + step.stage + " beside semap-run or on PATH");
+  }
+  // Inputs no step makes must exist before anything runs.
+  std::set<std::string> produced;
+  for (const auto& step : pipeline.steps)
+    for (const auto& [n, p] : step.outputs) produced.insert(p);
+  for (std::size_t i = 0; i < pipeline.steps.size(); ++i) {
+    if (!selected[i]) continue;
+    for (const auto& [name, paths] : pipeline.steps[i].inputs)
+      for (const auto& p : paths)
+        if (!produced.count(p) && !fs::is_regular_file(fs::path(p).is_absolute() ? fs::path(p) : out_dir / p))
+          throw semap::InputError(p, "input " + name + " of step " + pipeline.steps[i].name + " not found (relative paths are taken from " + out_dir.string() + ")");
+  }
+  fs::create_directories(out_dir);
+
+  nlohmann::json manifest = {{"pipeline", pipeline.name}, {"pipeline_file", pipeline.file.string()},
+                             {"out", fs::absolute(out_dir).string()}, {"threads", options.threads}, {"seed", options.seed},
+                             {"dry_run", options.dry_run}, {"steps", nlohmann::json::array()}};
+  const fs::path manifest_path = out_dir / "manifest.json";
+  auto save_manifest = [&] {
+    if (!options.dry_run) semap::write_file_atomically(manifest_path, manifest.dump(2) + "\n");
+  };
+
+  const auto deps = semap::runner::dependencies(pipeline);
+  std::vector<bool> will_run(pipeline.steps.size(), false);
+  int exit_code = semap::kExitOk;
+  for (std::size_t i = 0; i < pipeline.steps.size(); ++i) {
+    const Step& step = pipeline.steps[i];
+    if (!selected[i]) continue;
+    const auto argv = command_for(step, executables[i], pipeline, options);
+    nlohmann::json entry = {{"name", step.name}, {"stage", step.stage}, {"command", shell_join(argv)}};
+    std::string reason;
+    for (auto d : deps[i])
+      if (will_run[d] && options.dry_run) reason = "upstream step " + pipeline.steps[d].name + " runs";
+    if (forced.count(step.name)) reason = "forced";
+    if (reason.empty()) {
+      const auto [fresh, why] = stage_status(argv, out_dir);
+      reason = fresh ? "" : why;
+    }
+    will_run[i] = !reason.empty();
+    if (!will_run[i]) {
+      std::fprintf(stderr, "semap-run: %-14s up to date, skipped\n", step.name.c_str());
+      entry["status"] = "skipped";
+    } else if (options.dry_run) {
+      std::fprintf(stderr, "semap-run: %-14s would run (%s)\n  %s\n", step.name.c_str(), reason.c_str(), shell_join(argv).c_str());
+      entry["status"] = "would_run";
+      entry["reason"] = reason;
+    } else {
+      std::fprintf(stderr, "semap-run: %-14s running (%s)\n", step.name.c_str(), reason.c_str());
+      semap::ProcessOptions process;
+      process.working_directory = out_dir;
+      const auto result = semap::run_process(argv, process);
+      entry["reason"] = reason;
+      entry["exit_code"] = result.exit_code;
+      entry["wall_seconds"] = result.wall_seconds;
+      entry["cpu_seconds"] = result.cpu_seconds;
+      entry["peak_rss_mb"] = result.peak_rss_mb;
+      if (result.signal) entry["signal"] = result.signal;
+      entry["status"] = result.exit_code == 0 ? "ran" : "failed";
+      std::fprintf(stderr, "semap-run: %-14s %s in %.2f s (cpu %.2f s, peak %.0f MB)\n", step.name.c_str(),
+                   result.exit_code == 0 ? "done" : "FAILED", result.wall_seconds, result.cpu_seconds, result.peak_rss_mb);
+      if (result.exit_code != 0) {
+        exit_code = result.exit_code == semap::kExitBadInput ? semap::kExitBadInput : semap::kExitInternal;
+        manifest["steps"].push_back(entry);
+        save_manifest();
+        std::fprintf(stderr, "semap-run: stopped: step %s failed (exit code %d)\n", step.name.c_str(), result.exit_code);
+        return exit_code;
+      }
+    }
+    if (!options.dry_run) {
+      nlohmann::json outputs = nlohmann::json::object();
+      for (const auto& [name, p] : step.outputs) {
+        const fs::path full = fs::path(p).is_absolute() ? fs::path(p) : out_dir / p;
+        outputs[name] = {{"path", p}, {"sha256", fs::exists(full) ? semap::sha256_file(full) : ""}};
+      }
+      entry["outputs"] = outputs;
+    }
+    manifest["steps"].push_back(entry);
+    save_manifest();
+  }
+  if (!options.dry_run) std::fprintf(stderr, "semap-run: done; outputs and manifest.json in %s\n", out_dir.string().c_str());
+  return exit_code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("semap-run: run a semap pipeline file (see pipelines/)", "semap-run");
+  Options options;
+  std::string pipeline_file, dataset, out;
+  app.add_option("pipeline", pipeline_file, "pipeline file (TOML)")->required();
+  app.add_option("--dataset", dataset, "dataset folder, substituted for {dataset} in the pipeline's paths");
+  app.add_option("--out", out, "output folder (default runs/<pipeline name>); relative paths in the pipeline are taken from it");
+  app.add_flag("--dry-run", options.dry_run, "say which steps would run and why, run none");
+  app.add_option("--force", options.force, "run this step even if up to date (repeatable)")->take_all();
+  app.add_option("--until", options.until, "run only this step and the steps it depends on");
+  app.add_option("--threads", options.threads, "threads per stage (default: all cores)")->check(CLI::Range(0, 1024));
+  app.add_option("--seed", options.seed, "seed for steps that do not set their own (default 0)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "semap-run: command line: %s (see --help)\n", e.what());
+    return semap::kExitBadInput;
+  }
+  options.pipeline_file = pipeline_file;
+  options.dataset = dataset;
+  options.out = out;
+  if (options.threads <= 0) options.threads = semap::hardware_threads();
+  try {
+    return run(options);
+  } catch (const semap::InputError& e) {
+    std::fprintf(stderr, "semap-run: error: %s\n", semap::one_line(e.what()).c_str());
+    return semap::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "semap-run: internal error: %s\n", semap::one_line(e.what()).c_str());
+    return semap::kExitInternal;
+  }
+}

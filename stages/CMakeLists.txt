@@ -1,0 +1,2 @@
+add_subdirectory(generate_cloud)
+add_subdirectory(preprocess)

@@ -1,0 +1,1 @@
+semap_add_stage(generate-cloud generate_cloud.cpp)

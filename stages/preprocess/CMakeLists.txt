@@ -1,0 +1,1 @@
+semap_add_stage(preprocess preprocess.cpp)

@@ -1,0 +1,52 @@
+// semap-preprocess: filtered scan with normals and curvature (Blodow et al. IV-A).
+#include "preprocess.hpp"
+#include "semap/common/log.hpp"
+#include "semap/common/pcd_io.hpp"
+#include "semap/common/stage.hpp"
+
+namespace {
+
+const semap::StageSpec& spec() {
+  using namespace semap;
+  static const StageSpec s{
+      "preprocess",
+      "statistical outlier removal, optional voxel grid, normals and curvature by local PCA",
+      {{"cloud", "scan_cloud", "point cloud (PCD, any PCL field layout with x y z)"}},
+      {{"cloud", "preprocessed_scan", "PointXYZRGBNormal PCD with curvature"}},
+      {real_param("voxel_size", 0.0, "m", "voxel grid leaf size applied first; 0 keeps every point", 0.0, 10.0),
+       bool_param("remove_outliers", true, "statistical outlier removal on or off"),
+       integer_param("outlier_mean_k", 20, "points", "neighbours whose mean distance is compared", 1, 1000),
+       real_param("outlier_stddev_mul", 1.0, "sigma", "keep points whose mean distance <= mean + this x stddev", 0.0, 100.0),
+       choice_param("normal_search", "knn", {"knn", "radius"}, "neighbourhood for the local PCA"),
+       integer_param("normal_k", 20, "points", "neighbours for the PCA in knn mode (query point included)", 3, 1000),
+       real_param("normal_radius", 0.05, "m", "neighbourhood radius in radius mode", 0.001, 10.0),
+       bool_param("drop_without_normal", true, "drop points with fewer than 3 neighbours (radius mode)")}};
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return semap::run_stage(argc, argv, spec(), [](semap::StageContext& ctx) {
+    namespace pp = semap::preprocess;
+    const auto& c = ctx.config();
+    pp::Params params;
+    params.voxel_size = c.real("voxel_size");
+    params.remove_outliers = c.boolean("remove_outliers");
+    params.outlier_mean_k = int(c.integer("outlier_mean_k"));
+    params.outlier_stddev_mul = c.real("outlier_stddev_mul");
+    params.normal_search = pp::parse_normal_search(c.string("normal_search"));
+    params.normal_k = int(c.integer("normal_k"));
+    params.normal_radius = c.real("normal_radius");
+    params.drop_without_normal = c.boolean("drop_without_normal");
+
+    const semap::PointCloud input = semap::read_pcd(ctx.input("cloud"));
+    pp::Report report;
+    const semap::PointCloud output = pp::run(input, params, report);
+    semap::log().info("{} points in, {} non-finite, {} after voxel grid, {} outliers (mean distance > {:.4f} m), "
+                      "{} without normal, {} out",
+                      report.input_points, report.non_finite, report.after_voxel, report.outliers,
+                      report.outlier_threshold, report.without_normal, report.output_points);
+    ctx.write_cloud("cloud", output, "preprocessed_scan", 1);
+  });
+}
