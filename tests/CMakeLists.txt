@@ -1,1 +1,38 @@
+include(GoogleTest)
+find_package(GTest REQUIRED)
 
+add_library(semap_test_support STATIC support/test_support.cpp)
+target_include_directories(semap_test_support PUBLIC support)
+target_link_libraries(semap_test_support PUBLIC semap_common GTest::gtest)
+target_compile_definitions(semap_test_support PUBLIC
+  SEMAP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  SEMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  SEMAP_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+
+# semap_add_test(NAME SOURCES... [LIBS libs...])
+function(semap_add_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE semap_test_support GTest::gtest_main ${T_LIBS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+semap_add_test(unit_tests
+  unit/config_test.cpp
+  unit/pcd_io_test.cpp
+  unit/hdf5_test.cpp
+  unit/preprocess_test.cpp
+  unit/pipeline_test.cpp
+  LIBS semap_preprocess semap_generate_cloud semap_runner)
+
+# PCL reads what semap writes and semap reads what PCL writes (PCL only in this file).
+semap_find_pcl()
+semap_add_test(pcl_compat_tests unit/pcl_compat_test.cpp LIBS ${PCL_LIBRARIES})
+target_include_directories(pcl_compat_tests PRIVATE ${PCL_INCLUDE_DIRS})
+
+# End-to-end: the executables as a user runs them.
+semap_add_test(e2e_tests
+  e2e/stage_contract_test.cpp
+  e2e/kill_test.cpp
+  e2e/runner_test.cpp)
+add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-run semap-inspect)

@@ -1,9 +1,11 @@
 #include "semap/common/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -16,6 +18,19 @@ namespace fs = std::filesystem;
 
 namespace {
 std::atomic<unsigned> temp_counter{0};
+
+// Temporary files of processes that died (SIGKILL, power loss) are removed before a new
+// write to the same target, so killed runs do not litter the output folder.
+void remove_orphaned_temps(const fs::path& folder, const std::string& prefix) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const auto pid_end = name.find('.', prefix.size());
+    const pid_t pid = pid_t(std::atol(name.substr(prefix.size(), pid_end - prefix.size()).c_str()));
+    if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) fs::remove(entry.path(), ec);
+  }
+}
 
 void fsync_path(const fs::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
@@ -31,8 +46,9 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
   fs::create_directories(folder, ec);
   if (ec) throw InputError(folder.string(), "cannot create output folder: " + ec.message());
   // Hidden, and unique per process and file, so concurrent stages never share a temp name.
-  temp_ = folder / ("." + target_.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                    std::to_string(temp_counter++));
+  const std::string prefix = "." + target_.filename().string() + ".tmp.";
+  remove_orphaned_temps(folder, prefix);
+  temp_ = folder / (prefix + std::to_string(::getpid()) + "." + std::to_string(temp_counter++));
 }
 
 AtomicFile::AtomicFile(AtomicFile&& other) noexcept

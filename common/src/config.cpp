@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 
 #include "semap/common/error.hpp"
 #include "semap/common/hash.hpp"
@@ -41,14 +41,16 @@ ParamValue convert(const toml::node& node, const ParamSpec& spec, const std::str
                                                       : spec.type == ParamType::Boolean ? "true or false"
                                                                                       : "a string"));
   };
+  // Numbers in messages are spelt as the parameter's type: "0", not "0.0", for integers.
+  auto number = [&](double v) {
+    return spec.type == ParamType::Integer ? format_value(ParamValue(std::int64_t(v))) : format_value(ParamValue(v));
+  };
   auto check_range = [&](double v) {
     if (!std::isfinite(v)) throw InputError(origin, prefix + " must be finite");
     if (spec.min && v < *spec.min)
-      throw InputError(origin, prefix + " = " + format_value(ParamValue(v)) + " is below the minimum " +
-                                   format_value(ParamValue(*spec.min)));
+      throw InputError(origin, prefix + " = " + number(v) + " is below the minimum " + number(*spec.min));
     if (spec.max && v > *spec.max)
-      throw InputError(origin, prefix + " = " + format_value(ParamValue(v)) + " is above the maximum " +
-                                   format_value(ParamValue(*spec.max)));
+      throw InputError(origin, prefix + " = " + number(v) + " is above the maximum " + number(*spec.max));
   };
   switch (spec.type) {
     case ParamType::Integer: {
@@ -118,9 +120,20 @@ std::string format_value(const ParamValue& value) {
     return text;
   }
   if (const auto* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
-  std::ostringstream out;
-  out << toml::value<std::string>(std::get<std::string>(value));  // quoted and escaped
-  return out.str();
+  std::string out = "\"";
+  for (const char c : std::get<std::string>(value)) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (std::uint8_t(c) < 0x20) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\u%04x", unsigned(c));
+      out += escaped;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
 }
 
 Config::Config(std::string section, std::vector<ParamSpec> specs, std::vector<ParamValue> values)
@@ -188,7 +201,7 @@ Config load_config(const std::optional<std::filesystem::path>& file, const std::
     for (const auto& [key, node] : root) {
       const std::string name(key.str());
       if (!node.is_table()) throw InputError(origin, where(node) + "key " + name + " is outside any [section]");
-      if (std::find(sections.begin(), sections.end(), name) == sections.end())
+      if (name != section && std::find(sections.begin(), sections.end(), name) == sections.end())
         throw InputError(origin, where(node) + "unknown section [" + name + "]");
     }
     if (const toml::table* own = root[section].as_table()) {

@@ -34,6 +34,7 @@ void Progress::report(std::uint64_t done, bool final) {
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   if (terminal_) {
     if (!final && now - last_print_ < std::chrono::milliseconds(100)) return;
+    release_log();  // the start-up lines belong above the bar
     last_print_ = now;
     const int width = 30, filled = int(fraction * width);
     std::fprintf(stderr, "\r%s [%.*s%*s] %3d%% %.1fs", label_.c_str(), filled, "##############################",

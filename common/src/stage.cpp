@@ -266,6 +266,7 @@ int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<
     }
 
     init_logging(program, verbose);
+    hold_log();
     const ThreadLimit limit(threads);
     std::string command;
     for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
@@ -273,16 +274,21 @@ int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<
     std::istringstream lines(config.canonical_toml());
     for (std::string line; std::getline(lines, line);) log().info("config: {}", line);
     log().info("threads: {}, seed: {}", limit.threads(), seed);
+    release_log_on_next_line();
 
     StageContext context(spec, std::move(config), std::move(inputs), std::move(outputs), seed, limit.threads());
     body(context);
     context.commit();
+    release_log();
     return kExitOk;
   } catch (const InputError& e) {
+    discard_held_log();
     return fail(kExitBadInput, std::string("error: ") + e.what());
   } catch (const std::bad_alloc&) {
+    release_log();
     return fail(kExitInternal, "internal error: out of memory");
   } catch (const std::exception& e) {
+    release_log();
     return fail(kExitInternal, std::string("internal error: ") + e.what());
   }
 }
