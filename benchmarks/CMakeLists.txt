@@ -1,1 +1,12 @@
+find_package(benchmark REQUIRED)
+semap_find_pcl()
+# Open3D is a benchmark peer only: without it the peer rows are left out.
+find_package(Open3D QUIET)
 
+add_executable(bench_preprocess bench_preprocess.cpp)
+target_link_libraries(bench_preprocess PRIVATE semap_preprocess semap_generate_cloud benchmark::benchmark ${PCL_LIBRARIES} OpenMP::OpenMP_CXX)
+target_include_directories(bench_preprocess PRIVATE ${PCL_INCLUDE_DIRS})
+if(Open3D_FOUND)
+  target_link_libraries(bench_preprocess PRIVATE Open3D::Open3D)
+  target_compile_definitions(bench_preprocess PRIVATE SEMAP_HAVE_OPEN3D=1)
+endif()

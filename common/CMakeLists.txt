@@ -15,8 +15,10 @@ add_library(semap_common STATIC
   src/threads.cpp
 )
 target_include_directories(semap_common PUBLIC include PRIVATE ${HDF5_INCLUDE_DIRS} ${LZF_INCLUDE_DIR})
-target_compile_definitions(semap_common PRIVATE SEMAP_CODE_VERSION="${SEMAP_CODE_VERSION}")
-target_compile_options(semap_common PRIVATE -Wall -Wextra)
+# Only provenance.cpp sees the version, so a new commit recompiles one file, not the library.
+set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS SEMAP_CODE_VERSION="${SEMAP_CODE_VERSION}")
+# -Wno-restrict: GCC 12 false positive on string concatenation at -O3 (GCC bug 105329).
+target_compile_options(semap_common PRIVATE -Wall -Wextra -Wno-restrict)
 target_link_libraries(semap_common
   PUBLIC Eigen3::Eigen TBB::tbb spdlog::spdlog nanoflann::nanoflann
   PRIVATE ${HDF5_LIBRARIES} ${LZF_LIBRARY} tomlplusplus::tomlplusplus CLI11::CLI11 nlohmann_json::nlohmann_json

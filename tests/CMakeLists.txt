@@ -27,12 +27,13 @@ semap_add_test(unit_tests
 
 # PCL reads what semap writes and semap reads what PCL writes (PCL only in this file).
 semap_find_pcl()
-semap_add_test(pcl_compat_tests unit/pcl_compat_test.cpp LIBS ${PCL_LIBRARIES})
+semap_add_test(pcl_compat_tests unit/pcl_compat_test.cpp LIBS semap_preprocess semap_generate_cloud ${PCL_LIBRARIES})
 target_include_directories(pcl_compat_tests PRIVATE ${PCL_INCLUDE_DIRS})
 
 # End-to-end: the executables as a user runs them.
 semap_add_test(e2e_tests
   e2e/stage_contract_test.cpp
   e2e/kill_test.cpp
-  e2e/runner_test.cpp)
+  e2e/runner_test.cpp
+  e2e/real_data_test.cpp)
 add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-run semap-inspect)

@@ -1,9 +1,13 @@
 // A real client reads what semap writes: PCL's own PCD reader loads semap's files with the
 // same values, and semap loads PCL-written files (PCL's default layouts) exactly.
 #include <gtest/gtest.h>
+#include <pcl/features/normal_3d.h>
+#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include "generate_cloud.hpp"
+#include "preprocess.hpp"
 #include "semap/common/pcd_io.hpp"
 #include "test_support.hpp"
 
@@ -64,6 +68,45 @@ TEST(PclCompatRead, SemapLoadsPclWrittenFiles) {
     }
   }
   std::filesystem::remove_all(dir);
+}
+
+// semap's own kernels against PCL's on the generated scene: the same points survive the
+// statistical filter, and the normals and curvature agree.
+TEST(PclEquivalence, OutlierRemovalKeepsExactlyPclsPointsAndNormalsAgree) {
+  generate_cloud::Params params;
+  params.points = 20000;
+  params.seed = 4;
+  generate_cloud::Truth truth;
+  const PointCloud cloud = generate_cloud::generate(params, truth);
+  auto pcl_cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (const auto& p : cloud.points) pcl_cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> filter;
+  filter.setInputCloud(pcl_cloud);
+  filter.setMeanK(20);
+  filter.setStddevMulThresh(1.0);
+  pcl::Indices pcl_kept;
+  filter.filter(pcl_kept);
+  const auto ours = preprocess::statistical_outliers(cloud, 20, 1.0);
+  ASSERT_EQ(ours.kept.size(), pcl_kept.size());
+  for (std::size_t i = 0; i < pcl_kept.size(); ++i) ASSERT_EQ(ours.kept[i], std::size_t(pcl_kept[i])) << i;
+
+  PointCloud with_normals = cloud;
+  preprocess::estimate_normals(with_normals, preprocess::NormalSearch::Knn, 15, 0);
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
+  estimator.setInputCloud(pcl_cloud);
+  estimator.setKSearch(15);
+  estimator.setViewPoint(cloud.sensor_origin.x(), cloud.sensor_origin.y(), cloud.sensor_origin.z());
+  pcl::PointCloud<pcl::Normal> normals;
+  estimator.compute(normals);
+  std::size_t agree = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f theirs = normals[i].getNormalVector3fMap();
+    agree += with_normals.normals[i].dot(theirs) > std::cos(0.5 * M_PI / 180) &&
+             std::abs(with_normals.curvature[i] - normals[i].curvature) < 1e-3f;
+  }
+  // Equal up to float rounding in PCL's single-precision covariance.
+  EXPECT_GT(double(agree) / double(cloud.size()), 0.999);
 }
 
 }  // namespace
