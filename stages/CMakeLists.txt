@@ -1,2 +1,3 @@
 add_subdirectory(generate_cloud)
 add_subdirectory(preprocess)
+add_subdirectory(simulate)

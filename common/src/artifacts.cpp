@@ -12,6 +12,12 @@ const std::vector<ArtifactSchema>& artifact_schemas() {
   static const std::vector<ArtifactSchema> schemas = {
       {"cloud_truth", 1, "truth of a generated cloud: per-point surface label (0 = outlier) and true normal",
        {{"/labels", "uint32", {-2}}, {"/normals", "float32", {-2, 3}}}},
+      // Sweeps and images are numbered groups; the schema names the first of each.
+      {"raw_scan", 1, "one scan pose: laser sweeps in their base frames, images, odometry estimate",
+       {{"/odometry", "float64", {3}}, {"/sweeps/0/points", "float32", {-1, 3}}, {"/sweeps/0/sensor_origin", "float32", {3}},
+        {"/sweeps/0/base_from_sweep", "float64", {4, 4}}}},
+      {"scan_truth", 1, "truth of one raw scan: true pose, per-point object index, true sweep and camera poses",
+       {{"/true_pose", "float64", {3}}, {"/sweeps/0/object", "int32", {-1}}, {"/sweeps/0/true_base_from_sweep", "float64", {4, 4}}}},
   };
   return schemas;
 }

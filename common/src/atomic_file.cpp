@@ -28,7 +28,7 @@ void remove_orphaned_temps(const fs::path& folder, const std::string& prefix) {
     if (name.rfind(prefix, 0) != 0) continue;
     const auto pid_end = name.find('.', prefix.size());
     const pid_t pid = pid_t(std::atol(name.substr(prefix.size(), pid_end - prefix.size()).c_str()));
-    if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) fs::remove(entry.path(), ec);
+    if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) fs::remove_all(entry.path(), ec);
   }
 }
 
@@ -71,6 +71,41 @@ void AtomicFile::commit() {
                         std::strerror(errno));
   }
   committed_ = true;
+}
+
+AtomicDirectory::AtomicDirectory(fs::path target) : target_(std::move(target)) {
+  if (target_.filename().empty()) target_ = target_.parent_path();  // "dir/" names the folder
+  const fs::path folder = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw InputError(folder.string(), "cannot create output folder: " + ec.message());
+  const std::string prefix = "." + target_.filename().string() + ".tmp.";
+  remove_orphaned_temps(folder, prefix);
+  temp_ = folder / (prefix + std::to_string(::getpid()) + "." + std::to_string(temp_counter++));
+  fs::create_directories(temp_);
+}
+
+AtomicDirectory::~AtomicDirectory() {
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove_all(temp_, ec);
+  }
+}
+
+void AtomicDirectory::commit() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::path old;
+  if (fs::exists(target_)) {
+    old = target_.parent_path() / ("." + target_.filename().string() + ".tmp." + std::to_string(::getpid()) + ".old");
+    fs::remove_all(old, ec);
+    fs::rename(target_, old, ec);
+    if (ec) throw InternalError("cannot move " + target_.string() + " aside: " + ec.message());
+  }
+  fs::rename(temp_, target_, ec);
+  if (ec) throw InternalError("cannot rename " + temp_.string() + " to " + target_.string() + ": " + ec.message());
+  committed_ = true;
+  if (!old.empty()) fs::remove_all(old, ec);
 }
 
 void write_file_atomically(const fs::path& target, const std::string& bytes) {

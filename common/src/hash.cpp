@@ -2,6 +2,7 @@
 
 #include <openssl/evp.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -57,6 +58,21 @@ std::string sha256_file(const std::filesystem::path& path) {
   }
   if (in.bad()) throw InputError(path.string(), "read error");
   return sha.hex();
+}
+
+std::string content_hash(const std::filesystem::path& path) {
+  if (!std::filesystem::is_directory(path)) return sha256_file(path);
+  std::vector<std::string> lines;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(path)) {
+    if (!entry.is_regular_file()) continue;
+    const auto relative = entry.path().lexically_relative(path).generic_string();
+    if (relative == "provenance.toml") continue;
+    lines.push_back(relative + "\t" + sha256_file(entry.path()) + "\n");
+  }
+  std::sort(lines.begin(), lines.end());
+  std::string all;
+  for (const auto& l : lines) all += l;
+  return sha256_hex(all);
 }
 
 }  // namespace semap

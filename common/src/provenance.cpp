@@ -18,7 +18,10 @@ namespace fs = std::filesystem;
 
 std::string code_version() { return SEMAP_CODE_VERSION; }
 
-fs::path sidecar_path(const fs::path& artifact) { return fs::path(artifact.string() + ".provenance.toml"); }
+fs::path sidecar_path(const fs::path& artifact) {
+  if (fs::is_directory(artifact)) return artifact / "provenance.toml";  // a folder artifact describes itself
+  return fs::path(artifact.string() + ".provenance.toml");
+}
 
 bool is_hdf5_path(const fs::path& artifact) {
   const auto ext = artifact.extension();
@@ -78,7 +81,7 @@ void write_provenance(H5File& file, const Provenance& p) {
 
 std::optional<Provenance> read_provenance(const fs::path& artifact) {
   try {
-    if (!fs::is_regular_file(artifact)) return std::nullopt;
+    if (!fs::exists(artifact)) return std::nullopt;
     Provenance p;
     if (is_hdf5_path(artifact)) {
       const H5File file = H5File::open_read(artifact);

@@ -43,7 +43,7 @@ std::pair<std::string, std::string> split_binding(const std::string& flag, const
 std::vector<InputRecord> hash_inputs(const std::map<std::string, std::vector<fs::path>>& inputs) {
   std::vector<InputRecord> records;
   for (const auto& [name, paths] : inputs)
-    for (const auto& path : paths) records.push_back({name, path.string(), sha256_file(path)});
+    for (const auto& path : paths) records.push_back({name, path.string(), content_hash(path)});
   return records;
 }
 
@@ -57,7 +57,7 @@ std::string staleness(const fs::path& output, const StageSpec& spec, const Confi
   if (p->config_hash != config.hash()) return "config of " + output.string() + " differs";
   if (p->seed != seed) return "seed of " + output.string() + " differs";
   if (p->inputs != inputs) return "inputs of " + output.string() + " changed";
-  if (!is_hdf5_path(output) && p->artifact_sha256 != sha256_file(output))
+  if (!is_hdf5_path(output) && p->artifact_sha256 != content_hash(output))
     return output.string() + " does not match its provenance (modified or partly replaced)";
   return "";
 }
@@ -146,9 +146,23 @@ void StageContext::write_hdf5(const std::string& output_name, const std::string&
   pending_.push_back(std::move(data));
 }
 
+void StageContext::write_directory(const std::string& output_name, const std::string& artifact_type,
+                                   std::int64_t schema_version, const std::function<void(const fs::path&)>& fill) {
+  auto folder = std::make_unique<AtomicDirectory>(output(output_name));
+  fill(folder->temp_path());
+  Provenance p = provenance(artifact_type, schema_version);
+  p.artifact_sha256 = content_hash(folder->temp_path());
+  std::ofstream out(folder->temp_path() / "provenance.toml", std::ios::binary);
+  out << encode_sidecar(p);
+  if (!out.flush()) throw InternalError("cannot write " + (folder->temp_path() / "provenance.toml").string());
+  pending_directories_.push_back(std::move(folder));
+}
+
 void StageContext::commit() {
   for (auto& file : pending_) file.commit();
+  for (auto& folder : pending_directories_) folder->commit();
   pending_.clear();
+  pending_directories_.clear();
 }
 
 std::string stage_help(const StageSpec& spec) {
@@ -230,7 +244,7 @@ int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<
       const PortSpec* port = find_port(spec.inputs, name);
       if (!port) throw InputError("--in", "stage " + spec.name + " has no input '" + name + "' (see --help)");
       if (!inputs[name].empty() && !port->multiple) throw InputError("--in", "input '" + name + "' given twice");
-      if (!fs::is_regular_file(path)) throw InputError(path, "input file not found");
+      if (!fs::is_regular_file(path) && !fs::is_directory(path)) throw InputError(path, "input file not found");
       inputs[name].push_back(path);
     }
     for (const auto& port : spec.inputs)

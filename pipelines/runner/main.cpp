@@ -108,7 +108,7 @@ int run(const Options& options) {
     if (!selected[i]) continue;
     for (const auto& [name, paths] : pipeline.steps[i].inputs)
       for (const auto& p : paths)
-        if (!produced.count(p) && !fs::is_regular_file(fs::path(p).is_absolute() ? fs::path(p) : out_dir / p))
+        if (!produced.count(p) && !fs::exists(fs::path(p).is_absolute() ? fs::path(p) : out_dir / p))
           throw semap::InputError(p, "input " + name + " of step " + pipeline.steps[i].name + " not found (relative paths are taken from " + out_dir.string() + ")");
   }
   fs::create_directories(out_dir);
@@ -171,7 +171,7 @@ int run(const Options& options) {
       nlohmann::json outputs = nlohmann::json::object();
       for (const auto& [name, p] : step.outputs) {
         const fs::path full = fs::path(p).is_absolute() ? fs::path(p) : out_dir / p;
-        outputs[name] = {{"path", p}, {"sha256", fs::exists(full) ? semap::sha256_file(full) : ""}};
+        outputs[name] = {{"path", p}, {"sha256", fs::exists(full) ? semap::content_hash(full) : ""}};
       }
       entry["outputs"] = outputs;
     }

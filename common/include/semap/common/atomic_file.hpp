@@ -27,6 +27,23 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// The same for a folder of files (a dataset): filled under a temporary name, then swapped in.
+class AtomicDirectory {
+ public:
+  explicit AtomicDirectory(std::filesystem::path target);
+  ~AtomicDirectory();  // removes the temporary folder if commit() was not reached
+  AtomicDirectory(const AtomicDirectory&) = delete;
+  AtomicDirectory& operator=(const AtomicDirectory&) = delete;
+  const std::filesystem::path& temp_path() const { return temp_; }
+  // Moves an existing target aside, renames the new folder into place, removes the old one.
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
 // Whole-file helpers built on AtomicFile.
 void write_file_atomically(const std::filesystem::path& target, const std::string& bytes);
 // Throws InputError naming the file when it cannot be read.

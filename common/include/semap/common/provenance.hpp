@@ -2,7 +2,8 @@
 // Provenance carried by every artifact: what it is, which stage and code made it, from which
 // config and inputs (with content hashes), with which seed and thread count. No wall-clock
 // times, so equal runs give equal files. Stored as root attributes in HDF5 artifacts and in a
-// sidecar `<file>.provenance.toml` beside any other artifact (PCD, .ot, PNG).
+// sidecar `<file>.provenance.toml` beside any other artifact (PCD, .ot, PNG), and in
+// `<folder>/provenance.toml` for a folder artifact (a dataset).
 #include <cstdint>
 #include <filesystem>
 #include <optional>

@@ -65,6 +65,10 @@ class StageContext {
   // `fill` writes the artifact's datasets; provenance is added as root attributes.
   void write_hdf5(const std::string& output_name, const std::string& artifact_type, std::int64_t schema_version,
                   const std::function<void(H5File&)>& fill);
+  // A folder artifact (a dataset): `fill` writes files into the folder it is given; the
+  // folder's provenance.toml is added, and the whole folder replaces the target on commit.
+  void write_directory(const std::string& output_name, const std::string& artifact_type, std::int64_t schema_version,
+                       const std::function<void(const std::filesystem::path&)>& fill);
   void commit();
 
  private:
@@ -76,6 +80,7 @@ class StageContext {
   std::uint64_t seed_;
   int threads_;
   std::vector<AtomicFile> pending_;
+  std::vector<std::unique_ptr<AtomicDirectory>> pending_directories_;
 };
 
 // Entry point for a stage's main(): returns the process exit code.

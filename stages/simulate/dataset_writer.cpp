@@ -1,0 +1,168 @@
+#include "dataset_writer.hpp"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <tbb/parallel_for.h>
+
+#include <fstream>
+
+#include "semap/common/error.hpp"
+#include "semap/common/hdf5.hpp"
+
+namespace semap::simulate {
+namespace {
+
+std::vector<double> matrix4(const Eigen::Isometry3d& t) {
+  std::vector<double> out;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) out.push_back(t.matrix()(r, c));
+  return out;
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+void write_raw_scan(const std::filesystem::path& path, const SimulatedScan& scan, const ScanParams& params, int index,
+                    const Provenance& provenance) {
+  H5File file = H5File::create(path);
+  file.write<double>("/odometry", {scan.odometry.x, scan.odometry.y, scan.odometry.yaw}, {3});
+  file.set_attribute("/", "scan_index", std::int64_t(index));
+  for (std::size_t k = 0; k < scan.sweeps.size(); ++k) {
+    const Sweep& sweep = scan.sweeps[k];
+    const std::string g = "/sweeps/" + std::to_string(k);
+    std::vector<float> points;
+    points.reserve(sweep.points.size() * 3);
+    for (const auto& p : sweep.points) points.insert(points.end(), {p.x(), p.y(), p.z()});
+    file.write<float>(g + "/points", points, {sweep.points.size(), 3});
+    file.write<float>(g + "/sensor_origin", {sweep.sensor_origin.x(), sweep.sensor_origin.y(), sweep.sensor_origin.z()}, {3});
+    file.write<double>(g + "/base_from_sweep", matrix4(scan.base_from_sweep[k]), {4, 4});
+  }
+  const auto& cam = params.camera;
+  // PNG encoding is the slow part and independent per image; HDF5 writes stay sequential.
+  std::vector<std::vector<std::uint8_t>> pngs(scan.images.size());
+  tbb::parallel_for(std::size_t(0), scan.images.size(), [&](std::size_t j) {
+    const cv::Mat rgb(cam.height, cam.width, CV_8UC3, const_cast<std::uint8_t*>(scan.images[j].rgb.data()));
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    cv::imencode(".png", bgr, pngs[j]);
+  });
+  for (std::size_t j = 0; j < scan.images.size(); ++j) {
+    const SimulatedImage& image = scan.images[j];
+    const std::string g = "/images/" + std::to_string(j);
+    if (pngs[j].empty()) throw InternalError("PNG encoding failed");
+    file.write<std::uint8_t>(g + "/png", pngs[j], {pngs[j].size()});
+    file.write<double>(g + "/intrinsics", {cam.fx, cam.fy, cam.cx, cam.cy}, {4});
+    file.write<double>(g + "/base_from_camera", matrix4(image.base_from_camera), {4, 4});
+    file.set_attribute(g, "sweep", std::int64_t(image.sweep));
+    file.set_attribute(g, "width", std::int64_t(cam.width));
+    file.set_attribute(g, "height", std::int64_t(cam.height));
+  }
+  write_provenance(file, provenance);
+  file.close();
+}
+
+void write_scan_truth(const std::filesystem::path& path, const SimulatedScan& scan, const std::vector<int>& object_of_link,
+                      int index, const Provenance& provenance) {
+  H5File file = H5File::create(path);
+  file.write<double>("/true_pose", {scan.true_pose.x, scan.true_pose.y, scan.true_pose.yaw}, {3});
+  file.set_attribute("/", "scan_index", std::int64_t(index));
+  for (std::size_t k = 0; k < scan.sweeps.size(); ++k) {
+    const std::string g = "/sweeps/" + std::to_string(k);
+    std::vector<std::int32_t> objects;
+    objects.reserve(scan.sweeps[k].link.size());
+    for (auto link : scan.sweeps[k].link) objects.push_back(object_of_link[link]);
+    file.write<std::int32_t>(g + "/object", objects, {objects.size()});
+    file.write<double>(g + "/true_base_from_sweep", matrix4(scan.true_base_from_sweep[k]), {4, 4});
+  }
+  for (std::size_t j = 0; j < scan.images.size(); ++j)
+    file.write<double>("/images/" + std::to_string(j) + "/true_base_from_camera", matrix4(scan.images[j].true_base_from_camera), {4, 4});
+  write_provenance(file, provenance);
+  file.close();
+}
+
+void write_truth_json(const std::filesystem::path& path, const DatasetInfo& info, const std::vector<SimulatedScan>& scans) {
+  nlohmann::json objects = nlohmann::json::array(), surfaces = nlohmann::json::array();
+  for (const auto& o : info.objects) {
+    nlohmann::json rotation = nlohmann::json::array();
+    for (int r = 0; r < 3; ++r) rotation.push_back({o.pose.linear()(r, 0), o.pose.linear()(r, 1), o.pose.linear()(r, 2)});
+    nlohmann::json j = {{"id", o.id},
+                        {"type", to_string(o.type)},
+                        {"parent", o.parent >= 0 ? nlohmann::json(info.objects[o.parent].id) : nlohmann::json(nullptr)},
+                        {"box", {{"centre", vec(o.pose.translation())}, {"rotation", rotation}, {"extents", vec(o.extents)}}},
+                        {"joint", nullptr}};
+    if (o.joint) {
+      j["joint"] = {{"name", o.joint->name}, {"type", o.joint->type}, {"axis", vec(o.joint->axis)}, {"origin", vec(o.joint->origin)},
+                    {"lower", o.joint->lower}, {"upper", o.joint->upper}, {"value", o.joint->value}};
+    }
+    objects.push_back(j);
+    if (o.type == ObjectType::CounterTop || o.type == ObjectType::Table || o.type == ObjectType::Shelf) {
+      // The top face of the box, for boxes lying flat (as every support surface here does).
+      nlohmann::json polygon = nlohmann::json::array();
+      const double half_z = o.extents.z() / 2;
+      for (const auto& [sx, sy] : std::vector<std::pair<double, double>>{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+        const Eigen::Vector3d corner = o.pose * Eigen::Vector3d(sx * o.extents.x() / 2, sy * o.extents.y() / 2, half_z);
+        polygon.push_back({corner.x(), corner.y()});
+      }
+      surfaces.push_back({{"object", o.id}, {"type", to_string(o.type)}, {"height", (o.pose * Eigen::Vector3d(0, 0, half_z)).z()},
+                          {"area", o.extents.x() * o.extents.y()}, {"polygon", polygon}});
+    }
+  }
+  nlohmann::json poses = nlohmann::json::array();
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    nlohmann::json turns = nlohmann::json::array();
+    for (const auto& t : scans[i].true_base_from_sweep) turns.push_back(std::atan2(t.linear()(1, 0), t.linear()(0, 0)));
+    poses.push_back({{"scan", i}, {"x", scans[i].true_pose.x}, {"y", scans[i].true_pose.y}, {"yaw", scans[i].true_pose.yaw},
+                     {"sweep_turns", turns}, {"raw", "scans/scan_" + std::string(i < 10 ? "00" : i < 100 ? "0" : "") + std::to_string(i) + ".h5"}});
+  }
+  const nlohmann::json truth = {{"schema", "semap.truth"}, {"schema_version", 1}, {"scene", info.scene->name},
+                                {"objects", objects}, {"scan_poses", poses}, {"surfaces", surfaces},
+                                {"labels", "truth/scan_NNN.h5: /sweeps/K/object holds each point's index into objects, -1 for none"}};
+  std::ofstream out(path, std::ios::binary);
+  out << truth.dump(1) << "\n";
+  if (!out.flush()) throw InternalError("cannot write " + path.string());
+}
+
+void write_topdown(const std::filesystem::path& path, const RayCaster& caster, const Scene& scene, const std::vector<SimulatedScan>& scans) {
+  const auto bounds = world_bounds(scene);
+  const double resolution = 0.01;  // m per pixel
+  const int width = std::max(1, int((bounds.sizes().x()) / resolution)), height = std::max(1, int(bounds.sizes().y() / resolution));
+  // Orthographic view from just under the highest ceiling object, looking down.
+  double top = bounds.max().z() + 0.5;
+  for (std::size_t l = 0; l < scene.links.size(); ++l)
+    if (scene.links[l].type == ObjectType::Ceiling) top = std::min(top, bounds.max().z() - 0.06);
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const Eigen::Vector3f origin(float(bounds.min().x() + (u + 0.5) * resolution), float(bounds.max().y() - (v + 0.5) * resolution), float(top));
+      Hit hit;
+      if (!caster.cast(origin, Eigen::Vector3f(0, 0, -1), 0.f, 100.f, hit)) continue;
+      // Darker with depth below the view, so heights read at a glance.
+      const double shade = std::clamp(1.0 - 0.25 * hit.distance / std::max(0.1, top - bounds.min().z()), 0.5, 1.0);
+      image.at<cv::Vec3b>(v, u) = cv::Vec3b(std::uint8_t((hit.rgb & 255) * shade), std::uint8_t(((hit.rgb >> 8) & 255) * shade),
+                                            std::uint8_t(((hit.rgb >> 16) & 255) * shade));
+    }
+  auto pixel = [&](double x, double y) {
+    return cv::Point(int((x - bounds.min().x()) / resolution), int((bounds.max().y() - y) / resolution));
+  };
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    const auto& p = scans[i].true_pose;
+    const cv::Point c = pixel(p.x, p.y);
+    cv::circle(image, c, 18, cv::Scalar(180, 60, 0), 3, cv::LINE_AA);
+    cv::line(image, c, pixel(p.x + 0.3 * std::cos(p.yaw), p.y + 0.3 * std::sin(p.yaw)), cv::Scalar(180, 60, 0), 3, cv::LINE_AA);
+    cv::putText(image, std::to_string(i), c + cv::Point(20, -20), cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  }
+  // Scale bar: one metre.
+  const cv::Point bar(30, height - 30);
+  cv::line(image, bar, bar + cv::Point(int(1.0 / resolution), 0), cv::Scalar(0, 0, 0), 4);
+  cv::putText(image, "1 m", bar + cv::Point(int(0.35 / resolution), -12), cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", image, png)) throw InternalError("PNG encoding failed");
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
+  if (!out.flush()) throw InternalError("cannot write " + path.string());
+}
+
+}  // namespace semap::simulate

@@ -1,0 +1,134 @@
+// semap-simulate: a kitchen and the PR2's recordings of it, with exact truth.
+#include <tbb/parallel_for.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "dataset_writer.hpp"
+#include "kitchen.hpp"
+#include "semap/common/error.hpp"
+#include "semap/common/log.hpp"
+#include "semap/common/progress.hpp"
+#include "semap/common/stage.hpp"
+
+namespace {
+
+const semap::StageSpec& spec() {
+  using namespace semap;
+  static const StageSpec s{
+      "simulate",
+      "generated kitchen (from the seed) scanned by a simulated PR2: tilting laser, colour camera, odometry; exact truth",
+      {},
+      {{"dataset", "dataset", "folder: scans/*.h5 (raw scans), truth.json, truth/*.h5 (labels), topdown.png"}},
+      {real_param("room_x", 6.0, "m", "room length along the counter run", 2.5, 50.0),
+       real_param("room_y", 5.0, "m", "room width", 2.5, 50.0),
+       real_param("room_height", 2.7, "m", "floor to ceiling", 2.0, 10.0),
+       integer_param("base_units", 8, "units", "cupboards, drawer stacks and appliances in the counter run", 1, 60),
+       bool_param("table", true, "a free-standing table"),
+       bool_param("shelves", true, "open shelves against a side wall"),
+       integer_param("scan_poses", 26, "poses", "scan poses spread over the free floor", 1, 1000),
+       real_param("clearance", 0.45, "m", "distance of a scan pose from anything in the way", 0.1, 5.0),
+       integer_param("laser_beams", 1081, "beams", "beams per fan (UTM-30LX: 1081 over 270 degrees)", 2, 100000),
+       real_param("laser_fov_deg", 270.0, "deg", "fan width", 1.0, 360.0),
+       real_param("laser_range_sigma", 0.01, "m", "range noise (standard deviation)", 0.0, 1.0),
+       real_param("laser_tilt_min_deg", -45.0, "deg", "lowest fan (negative looks down)", -89.0, 89.0),
+       real_param("laser_tilt_max_deg", 45.0, "deg", "highest fan", -89.0, 89.0),
+       integer_param("laser_lines", 28, "lines", "fans per sweep", 1, 10000),
+       real_param("laser_height", 1.2, "m", "height of the tilt centre above the floor", 0.1, 3.0),
+       integer_param("sweeps", 4, "sweeps", "sweeps per pose, turning 360/sweeps degrees in place between them", 1, 360),
+       bool_param("images", true, "colour images from the head camera"),
+       integer_param("image_width", 640, "px", "image width", 16, 8192),
+       integer_param("image_height", 480, "px", "image height", 16, 8192),
+       real_param("focal_px", 525.0, "px", "focal length", 10.0, 100000.0),
+       real_param("image_noise_sigma", 1.0, "grey", "pixel noise (standard deviation, per channel)", 0.0, 50.0),
+       real_param("calibration_error_px", 3.0, "px", "re-projection error of the camera extrinsics the pipeline gets", 0.0, 100.0),
+       real_param("odometry_sigma_xy", 0.05, "m", "error of the pose estimate per axis", 0.0, 10.0),
+       real_param("odometry_sigma_yaw_deg", 2.0, "deg", "error of the heading estimate", 0.0, 180.0),
+       real_param("turn_sigma_deg", 0.5, "deg", "error of each turn in place between sweeps", 0.0, 45.0)}};
+  return s;
+}
+
+std::string scan_name(int i) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "scan_%03d.h5", i);
+  return buffer;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return semap::run_stage(argc, argv, spec(), [](semap::StageContext& ctx) {
+    namespace sim = semap::simulate;
+    const auto& c = ctx.config();
+    if (c.real("laser_tilt_min_deg") > c.real("laser_tilt_max_deg"))
+      throw semap::InputError("config", "simulate.laser_tilt_min_deg is above simulate.laser_tilt_max_deg");
+    sim::KitchenParams kitchen;
+    kitchen.room_x = c.real("room_x");
+    kitchen.room_y = c.real("room_y");
+    kitchen.room_height = c.real("room_height");
+    kitchen.base_units = int(c.integer("base_units"));
+    kitchen.table = c.boolean("table");
+    kitchen.shelves = c.boolean("shelves");
+    kitchen.seed = ctx.seed();
+    sim::ScanParams params;
+    params.laser.beams = int(c.integer("laser_beams"));
+    params.laser.fov_deg = c.real("laser_fov_deg");
+    params.laser.range_sigma = c.real("laser_range_sigma");
+    params.laser.tilt_min_deg = c.real("laser_tilt_min_deg");
+    params.laser.tilt_max_deg = c.real("laser_tilt_max_deg");
+    params.laser.tilt_lines = int(c.integer("laser_lines"));
+    params.laser.mount.z() = c.real("laser_height");
+    params.laser.sweeps = int(c.integer("sweeps"));
+    params.images = c.boolean("images");
+    params.camera.width = int(c.integer("image_width"));
+    params.camera.height = int(c.integer("image_height"));
+    params.camera.fx = params.camera.fy = c.real("focal_px");
+    params.camera.cx = (params.camera.width - 1) / 2.0;
+    params.camera.cy = (params.camera.height - 1) / 2.0;
+    params.camera.calibration_error_px = c.real("calibration_error_px");
+    params.camera.noise_sigma = c.real("image_noise_sigma");
+    params.odometry_sigma_xy = c.real("odometry_sigma_xy");
+    params.odometry_sigma_yaw_deg = c.real("odometry_sigma_yaw_deg");
+    params.turn_sigma_deg = c.real("turn_sigma_deg");
+
+    const sim::Scene scene = sim::generate_kitchen(kitchen);
+    const sim::RayCaster caster(scene);
+    const auto poses = sim::choose_scan_poses(scene, int(c.integer("scan_poses")), c.real("clearance"), semap::simulate::stream_seed(ctx.seed(), 0x9053));
+    if (poses.empty()) throw semap::InputError("config", "no free floor for a scan pose (room too small or clearance too large)");
+    semap::log().info("scene {}: {} links, {} joints, {} triangles; {} scan poses", scene.name, scene.links.size(), scene.joints.size(),
+                      caster.triangle_count(), poses.size());
+    const auto calibration = sim::calibration_error(params.camera.calibration_error_px, params.camera.fx, ctx.seed());
+    std::vector<sim::SimulatedScan> scans;
+    {
+      semap::Progress progress("simulate", poses.size());
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        scans.push_back(sim::simulate_scan(caster, poses[i], params, calibration, ctx.seed(), int(i)));
+        progress.advance();
+      }
+    }
+    std::size_t points = 0;
+    for (const auto& s : scans)
+      for (const auto& w : s.sweeps) points += w.points.size();
+    semap::log().info("{} points in {} scans ({:.0f} per pose), {} images", points, scans.size(), double(points) / double(scans.size()),
+                      scans.front().images.size() * scans.size());
+
+    sim::DatasetInfo info;
+    info.scene = &scene;
+    info.objects = sim::truth_objects(scene);
+    info.object_of_link = sim::object_of_link(scene);
+    info.params = params;
+    ctx.write_directory("dataset", "dataset", 1, [&](const std::filesystem::path& dir) {
+      std::filesystem::create_directories(dir / "scans");
+      std::filesystem::create_directories(dir / "truth");
+      const auto raw = ctx.provenance("raw_scan", 1);
+      const auto truth = ctx.provenance("scan_truth", 1);
+      // HDF5 is not thread-safe: files are written one after the other.
+      for (std::size_t i = 0; i < scans.size(); ++i) {
+        sim::write_raw_scan(dir / "scans" / scan_name(int(i)), scans[i], params, int(i), raw);
+        sim::write_scan_truth(dir / "truth" / scan_name(int(i)), scans[i], info.object_of_link, int(i), truth);
+      }
+      sim::write_truth_json(dir / "truth.json", info, scans);
+      sim::write_topdown(dir / "topdown.png", caster, scene, scans);
+    });
+  });
+}

@@ -1,0 +1,35 @@
+#pragma once
+// Ray casting against a scene's triangles with Embree (parallel callers welcome: queries are
+// thread-safe). Each hit says how far, which link and which colour.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+
+#include "scene.hpp"
+
+namespace semap::simulate {
+
+struct Hit {
+  float distance = 0;  // along the unit direction
+  std::uint32_t link = 0;
+  std::uint32_t rgb = 0;
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit, facing the ray's origin
+};
+
+class RayCaster {
+ public:
+  explicit RayCaster(const Scene& scene);
+  ~RayCaster();
+  RayCaster(const RayCaster&) = delete;
+  RayCaster& operator=(const RayCaster&) = delete;
+
+  // Nearest hit along origin + t * direction (direction unit length) for t in [near, far].
+  bool cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float near, float far, Hit& hit) const;
+  std::size_t triangle_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace semap::simulate

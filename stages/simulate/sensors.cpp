@@ -1,0 +1,94 @@
+#include "sensors.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+#include "semap/common/random.hpp"
+
+namespace semap::simulate {
+
+std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  // splitmix64 over the four words: well-mixed and independent of any library.
+  std::uint64_t x = seed;
+  for (std::uint64_t v : {a, b, c}) {
+    x ^= v + 0x9e3779b97f4a7c15ULL + (x << 6) + (x >> 2);
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    x ^= x >> 31;
+  }
+  return x;
+}
+
+Sweep laser_sweep(const RayCaster& caster, const Eigen::Isometry3d& world_from_base, const LaserParams& p, std::uint64_t noise_seed) {
+  const int lines = p.tilt_lines;
+  std::vector<Sweep> per_line(static_cast<std::size_t>(lines));
+  const double step = p.beams > 1 ? p.fov_deg / (p.beams - 1) : 0.0;
+  const Eigen::Vector3f origin_world = (world_from_base * p.mount).cast<float>();
+  const Eigen::Isometry3d base_from_world = world_from_base.inverse();
+  tbb::parallel_for(0, lines, [&](int line) {
+    Rng rng(stream_seed(noise_seed, std::uint64_t(line)));
+    const double tilt = (lines > 1 ? p.tilt_min_deg + (p.tilt_max_deg - p.tilt_min_deg) * line / (lines - 1) : p.tilt_min_deg) * M_PI / 180;
+    Sweep& out = per_line[std::size_t(line)];
+    for (int beam = 0; beam < p.beams; ++beam) {
+      const double azimuth = (-p.fov_deg / 2 + step * beam) * M_PI / 180;
+      // The fan is horizontal at tilt 0; a positive tilt raises it.
+      const Eigen::Vector3d dir_base(std::cos(tilt) * std::cos(azimuth), std::cos(tilt) * std::sin(azimuth), std::sin(tilt));
+      const Eigen::Vector3f dir = (world_from_base.linear() * dir_base).cast<float>();
+      Hit hit;
+      const double noise = rng.normal(0.0, p.range_sigma);  // drawn for every beam: the stream does not depend on hits
+      if (!caster.cast(origin_world, dir, 0.0f, float(p.max_range), hit)) continue;
+      const double range = hit.distance + noise;
+      if (range < p.min_range || range > p.max_range) continue;
+      const Eigen::Vector3d point_world = origin_world.cast<double>() + range * dir.cast<double>();
+      out.points.push_back((base_from_world * point_world).cast<float>());
+      out.link.push_back(hit.link);
+      out.line.push_back(std::uint16_t(line));
+    }
+  });
+  Sweep sweep;
+  sweep.sensor_origin = p.mount.cast<float>();
+  for (auto& l : per_line) {
+    sweep.points.insert(sweep.points.end(), l.points.begin(), l.points.end());
+    sweep.link.insert(sweep.link.end(), l.link.begin(), l.link.end());
+    sweep.line.insert(sweep.line.end(), l.line.begin(), l.line.end());
+  }
+  return sweep;
+}
+
+Eigen::Isometry3d camera_pose(const CameraParams& p, double pan_deg, double tilt_deg) {
+  // Body frame x forward, y left, z up; optical frame z forward, x right, y down.
+  Eigen::Matrix3d optical_in_body;
+  optical_in_body << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = p.head;
+  pose.linear() = (Eigen::AngleAxisd(pan_deg * M_PI / 180, Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(-tilt_deg * M_PI / 180, Eigen::Vector3d::UnitY()))
+                      .toRotationMatrix() *
+                  optical_in_body;
+  return pose;
+}
+
+std::vector<std::uint8_t> render(const RayCaster& caster, const Eigen::Isometry3d& world_from_camera, const CameraParams& p,
+                                 std::uint64_t noise_seed) {
+  std::vector<std::uint8_t> image(std::size_t(p.width) * p.height * 3, 0);
+  const Eigen::Vector3f origin = world_from_camera.translation().cast<float>();
+  const Eigen::Matrix3f rotation = world_from_camera.linear().cast<float>();
+  tbb::parallel_for(0, p.height, [&](int v) {
+    Rng rng(stream_seed(noise_seed, std::uint64_t(v)));
+    for (int u = 0; u < p.width; ++u) {
+      const Eigen::Vector3f ray = rotation * Eigen::Vector3f(float((u - p.cx) / p.fx), float((v - p.cy) / p.fy), 1.f).normalized();
+      Hit hit;
+      std::uint8_t* px = &image[(std::size_t(v) * p.width + u) * 3];
+      const double noise = rng.normal(0.0, p.noise_sigma);
+      if (!caster.cast(origin, ray, 0.05f, 50.f, hit)) continue;
+      const double shade = 0.55 + 0.45 * std::abs(double(hit.normal.dot(ray)));
+      const int channels[3] = {int((hit.rgb >> 16) & 255), int((hit.rgb >> 8) & 255), int(hit.rgb & 255)};
+      for (int k = 0; k < 3; ++k) px[k] = std::uint8_t(std::clamp(std::lround(channels[k] * shade + noise), 0L, 255L));
+    }
+  });
+  return image;
+}
+
+}  // namespace semap::simulate

@@ -1,0 +1,91 @@
+#include "truth.hpp"
+
+#include <map>
+
+namespace semap::simulate {
+namespace {
+
+// The typed link a link belongs to: itself if typed, else the nearest typed ancestor reached
+// through fixed joints only (a moving untyped link starts an object of its own kind).
+int owner_link(const Scene& scene, int link) {
+  while (link >= 0) {
+    if (scene.links[link].type != ObjectType::None) return link;
+    const int j = scene.links[link].parent_joint;
+    if (j < 0 || scene.joints[j].type != JointType::Fixed) return -1;
+    link = scene.joints[j].parent;
+  }
+  return -1;
+}
+
+}  // namespace
+
+std::vector<int> object_of_link(const Scene& scene) {
+  std::map<int, int> index_of_owner;
+  int next = 0;
+  for (std::size_t l = 0; l < scene.links.size(); ++l)
+    if (scene.links[l].type != ObjectType::None) index_of_owner[int(l)] = next++;
+  std::vector<int> out(scene.links.size(), -1);
+  for (std::size_t l = 0; l < scene.links.size(); ++l) {
+    const int owner = owner_link(scene, int(l));
+    if (owner >= 0) out[l] = index_of_owner[owner];
+  }
+  return out;
+}
+
+std::vector<TruthObject> truth_objects(const Scene& scene) {
+  const auto poses = scene.world_from_link();
+  const auto owner = object_of_link(scene);
+  std::vector<TruthObject> objects;
+  std::vector<Eigen::AlignedBox3d> boxes;  // in the owner link's frame
+  for (std::size_t l = 0; l < scene.links.size(); ++l) {
+    if (scene.links[l].type == ObjectType::None) continue;
+    TruthObject o;
+    o.id = scene.links[l].name;
+    o.type = scene.links[l].type;
+    o.link = int(l);
+    objects.push_back(o);
+    boxes.emplace_back();
+  }
+  for (std::size_t l = 0; l < scene.links.size(); ++l) {
+    const int o = owner[l];
+    if (o < 0) continue;
+    const Eigen::Isometry3d owner_from_link = poses[objects[o].link].inverse() * poses[l];
+    for (const auto& v : scene.links[l].visuals) {
+      const auto box = visual_bounds(v);
+      for (int c = 0; c < 8; ++c) boxes[o].extend(owner_from_link * box.corner(Eigen::AlignedBox3d::CornerType(c)));
+    }
+  }
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    auto& obj = objects[o];
+    const Eigen::Isometry3d& world_from_link = poses[obj.link];
+    if (boxes[o].isEmpty()) boxes[o].extend(Eigen::Vector3d::Zero());
+    obj.pose = world_from_link * Eigen::Translation3d(boxes[o].center());
+    obj.extents = boxes[o].sizes();
+    // The enclosing object: the owner of the nearest ancestor link in another object.
+    int j = scene.links[obj.link].parent_joint;
+    while (j >= 0) {
+      const Joint& joint = scene.joints[j];
+      if (!obj.joint && joint.type != JointType::Fixed && (obj.type == ObjectType::Drawer || obj.type == ObjectType::Door)) {
+        TruthJoint t;
+        t.name = joint.name;
+        t.type = joint.type == JointType::Prismatic ? "prismatic" : joint.type == JointType::Revolute ? "revolute" : "continuous";
+        const Eigen::Isometry3d world_from_joint = poses[joint.parent] * joint.parent_from_joint;
+        t.axis = (world_from_joint.linear() * joint.axis).normalized();
+        t.origin = world_from_joint.translation();
+        t.lower = joint.lower;
+        t.upper = joint.upper;
+        t.value = joint.value;
+        obj.joint = t;
+      }
+      const int parent_owner = owner[joint.parent];
+      if (parent_owner >= 0 && parent_owner != int(o)) {
+        obj.parent = parent_owner;
+        break;
+      }
+      j = scene.links[joint.parent].parent_joint;
+    }
+  }
+  return objects;
+}
+
+}  // namespace semap::simulate
