@@ -23,7 +23,8 @@ semap_add_test(unit_tests
   unit/hdf5_test.cpp
   unit/preprocess_test.cpp
   unit/pipeline_test.cpp
-  LIBS semap_preprocess semap_generate_cloud semap_runner)
+  unit/simulate_test.cpp
+  LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate)
 
 # PCL reads what semap writes and semap reads what PCL writes (PCL only in this file).
 semap_find_pcl()
@@ -35,5 +36,6 @@ semap_add_test(e2e_tests
   e2e/stage_contract_test.cpp
   e2e/kill_test.cpp
   e2e/runner_test.cpp
-  e2e/real_data_test.cpp)
-add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-run semap-inspect)
+  e2e/real_data_test.cpp
+  e2e/simulate_e2e_test.cpp)
+add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-simulate semap-run semap-inspect)

@@ -49,7 +49,7 @@ fs::path find_stage(const std::string& stage) {
 
 std::vector<std::string> command_for(const Step& step, const fs::path& exe, const Pipeline& pipeline, const Options& options) {
   std::vector<std::string> argv = {exe.string()};
-  if (pipeline.config) argv.insert(argv.end(), {"--config", pipeline.config->string()});
+  if (const auto& config = step.config ? step.config : pipeline.config) argv.insert(argv.end(), {"--config", config->string()});
   for (const auto& s : step.sets) argv.insert(argv.end(), {"--set", s});
   for (const auto& [name, paths] : step.inputs)
     for (const auto& p : paths) argv.insert(argv.end(), {"--in", name + "=" + p});

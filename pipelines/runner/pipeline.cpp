@@ -42,8 +42,8 @@ std::string string_value(const std::string& file, const toml::node& node, const 
   return *node.value<std::string>();
 }
 
-Step parse_step(const std::string& file, const toml::table& table, const Placeholders& placeholders) {
-  only_keys(file, table, {"name", "stage", "in", "out", "set", "seed"}, "[[steps]]");
+Step parse_step(const std::string& file, const toml::table& table, const Placeholders& placeholders, const fs::path& folder) {
+  only_keys(file, table, {"name", "stage", "config", "in", "out", "set", "seed"}, "[[steps]]");
   Step step;
   if (!table.contains("stage")) throw InputError(file, line_of(table) + "a step has no stage");
   step.stage = string_value(file, *table.get("stage"), "stage");
@@ -68,6 +68,10 @@ Step parse_step(const std::string& file, const toml::table& table, const Placeho
   if (const auto* sets = table.get("set")) {
     if (!sets->is_array()) throw InputError(file, line_of(*sets) + "set of step " + step.name + " must be an array of \"key=value\"");
     for (const auto& item : *sets->as_array()) step.sets.push_back(string_value(file, item, "set entry"));
+  }
+  if (const auto* config = table.get("config")) {
+    step.config = (folder / string_value(file, *config, "config")).lexically_normal();
+    if (!fs::is_regular_file(*step.config)) throw InputError(file, line_of(*config) + "config " + step.config->string() + " not found");
   }
   if (const auto* seed = table.get("seed")) {
     if (!seed->is_integer() || *seed->value<std::int64_t>() < 0) throw InputError(file, line_of(*seed) + "seed must be a non-negative integer");
@@ -120,7 +124,7 @@ Pipeline load_pipeline(const fs::path& path, const Placeholders& placeholders) {
   std::set<std::string> names, outputs;
   for (const auto& node : *steps) {
     if (!node.is_table()) throw InputError(file, line_of(node) + "each entry of steps must be a table");
-    Step step = parse_step(file, *node.as_table(), placeholders);
+    Step step = parse_step(file, *node.as_table(), placeholders, pipeline.file.parent_path());
     if (!names.insert(step.name).second) throw InputError(file, "two steps are named " + step.name);
     for (const auto& [name, out] : step.outputs)
       if (!outputs.insert(out).second) throw InputError(file, "output " + out + " is made by two steps");

@@ -17,6 +17,7 @@ struct Step {
   std::map<std::string, std::string> outputs;              // output name -> path
   std::vector<std::string> sets;                           // --set overrides
   std::optional<std::uint64_t> seed;                       // else the runner's --seed
+  std::optional<std::filesystem::path> config;             // absolute; else the pipeline's
 };
 
 struct Pipeline {

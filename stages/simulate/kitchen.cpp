@@ -226,9 +226,10 @@ Scene generate_kitchen(const KitchenParams& p) {
     const Eigen::Vector3d centre(X * rng.uniform(0.35, 0.6), Y * rng.uniform(0.55, 0.7), 0);
     const int table = b.fixed("table", ObjectType::Table, root, {centre.x(), centre.y(), th - 0.015});
     b.box(table, {0, 0, 0}, {tw, td, 0.03}, c.table);
-    const int legs = b.fixed("table_legs", ObjectType::None, root, {centre.x(), centre.y(), 0});
+    // The legs are part of the table object (its box reaches the floor; its top is the surface).
     for (double sx : {-1.0, 1.0})
-      for (double sy : {-1.0, 1.0}) b.box(legs, {sx * (tw / 2 - 0.05), sy * (td / 2 - 0.05), (th - 0.03) / 2}, {0.04, 0.04, th - 0.03}, c.table);
+      for (double sy : {-1.0, 1.0})
+        b.box(table, {sx * (tw / 2 - 0.05), sy * (td / 2 - 0.05), -0.015 - (th - 0.03) / 2}, {0.04, 0.04, th - 0.03}, c.table);
   }
   if (p.shelves) {
     // Open shelves against the wall x = 0, facing +x.

@@ -1,0 +1,256 @@
+// The simulator against what can be computed by hand: exact ranges to a known box, the
+// scanner's point count and angular layout, noise statistics, truth of a generated kitchen,
+// and reproducibility.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "kitchen.hpp"
+#include "poses.hpp"
+#include "raycaster.hpp"
+#include "semap/common/threads.hpp"
+#include "sensors.hpp"
+#include "simulate.hpp"
+#include "truth.hpp"
+
+namespace semap::simulate {
+namespace {
+
+// A closed box room [-2, 2] x [-3, 3] x [0, 2.5] made of six thin walls: every beam hits.
+Scene box_room() {
+  Scene s;
+  s.name = "box_room";
+  s.links.push_back({"root", {}, -1, ObjectType::None});
+  auto wall = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& size) {
+    Joint j;
+    j.name = "j" + std::to_string(s.joints.size());
+    j.parent = 0;
+    j.child = int(s.links.size());
+    j.parent_from_joint = Eigen::Translation3d(centre);
+    s.joints.push_back(j);
+    Visual v;
+    v.size = size;
+    s.links.push_back({"wall" + std::to_string(s.joints.size()), {v}, int(s.joints.size() - 1), ObjectType::Wall});
+  };
+  wall({0, 0, -0.05}, {4.2, 6.2, 0.1});
+  wall({0, 0, 2.55}, {4.2, 6.2, 0.1});
+  wall({-2.05, 0, 1.25}, {0.1, 6.2, 2.7});
+  wall({2.05, 0, 1.25}, {0.1, 6.2, 2.7});
+  wall({0, -3.05, 1.25}, {4.2, 0.1, 2.7});
+  wall({0, 3.05, 1.25}, {4.2, 0.1, 2.7});
+  return s;
+}
+
+TEST(RayCaster, ExactRangeToAKnownBox) {
+  const RayCaster caster(box_room());
+  Hit hit;
+  ASSERT_TRUE(caster.cast({0, 0, 1}, {1, 0, 0}, 0, 100, hit));
+  EXPECT_NEAR(hit.distance, 2.0f, 1e-5f);
+  EXPECT_NEAR(hit.normal.x(), -1.0f, 1e-5f);  // faces the ray's origin
+  ASSERT_TRUE(caster.cast({0.5, -1, 1}, Eigen::Vector3f(0, 1, 1).normalized(), 0, 100, hit));
+  EXPECT_NEAR(hit.distance, 1.5f * std::sqrt(2.0f), 1e-5f);  // hits the ceiling at z = 2.5
+  EXPECT_FALSE(caster.cast({0, 0, 1}, {1, 0, 0}, 0, 1.5f, hit));  // beyond the far limit
+}
+
+TEST(Laser, PointCountAndAngularLayoutMatchTheParameters) {
+  const RayCaster caster(box_room());
+  LaserParams p;
+  p.range_sigma = 0;
+  p.beams = 1081;
+  p.tilt_lines = 5;
+  p.tilt_min_deg = -20;
+  p.tilt_max_deg = 20;
+  const Sweep sweep = laser_sweep(caster, Eigen::Isometry3d::Identity(), p, 1);
+  ASSERT_EQ(sweep.points.size(), std::size_t(p.beams) * p.tilt_lines);  // closed room: every beam returns
+  for (std::size_t i = 0; i < sweep.points.size(); ++i) {
+    const int line = int(i) / p.beams, beam = int(i) % p.beams;
+    const Eigen::Vector3d d = (sweep.points[i] - sweep.sensor_origin).cast<double>();
+    const double azimuth = std::atan2(d.y(), d.x()) * 180 / M_PI;
+    const double elevation = std::atan2(d.z(), d.head<2>().norm()) * 180 / M_PI;
+    ASSERT_NEAR(azimuth, -135.0 + 0.25 * beam, 1e-3) << i;  // 0.25 degree steps over 270 degrees
+    ASSERT_NEAR(elevation, -20.0 + 10.0 * line, 1e-3) << i;
+    ASSERT_EQ(sweep.line[i], line);
+  }
+}
+
+TEST(Laser, RangeNoiseHasTheConfiguredSigma) {
+  const RayCaster caster(box_room());
+  LaserParams p;
+  p.range_sigma = 0.01;
+  p.tilt_lines = 20;
+  const Eigen::Isometry3d at = Eigen::Isometry3d(Eigen::Translation3d(0.3, -0.4, 0));
+  const Sweep noisy = laser_sweep(caster, at, p, 7);
+  LaserParams exact = p;
+  exact.range_sigma = 0;
+  const Sweep truth = laser_sweep(caster, at, exact, 7);
+  ASSERT_EQ(noisy.points.size(), truth.points.size());
+  double sum = 0, sum_sq = 0;
+  for (std::size_t i = 0; i < noisy.points.size(); ++i) {
+    const double e = (noisy.points[i] - noisy.sensor_origin).norm() - (truth.points[i] - truth.sensor_origin).norm();
+    sum += e;
+    sum_sq += e * e;
+  }
+  const double n = double(noisy.points.size());
+  const double mean = sum / n, sigma = std::sqrt(sum_sq / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 0.0005);
+  EXPECT_NEAR(sigma, 0.01, 0.0003);  // 20 000 samples: about 0.5% standard error
+}
+
+TEST(Laser, SameResultForOneAndTwoThreads) {
+  const Scene scene = generate_kitchen({});
+  const RayCaster caster(scene);
+  const Eigen::Isometry3d at = to_isometry({2.0, 2.0, 0.3});
+  Sweep one, two;
+  {
+    const ThreadLimit limit(1);
+    one = laser_sweep(caster, at, LaserParams{}, 5);
+  }
+  {
+    const ThreadLimit limit(2);
+    two = laser_sweep(caster, at, LaserParams{}, 5);
+  }
+  EXPECT_EQ(one.points, two.points);
+  EXPECT_EQ(one.link, two.link);
+}
+
+TEST(Kitchen, TruthHasFrontsWithJointsAndHandlesOnThem) {
+  KitchenParams params;
+  params.seed = 3;
+  params.base_units = 10;
+  const Scene scene = generate_kitchen(params);
+  const auto objects = truth_objects(scene);
+  std::map<ObjectType, int> count;
+  std::map<int, int> handles_per_front;
+  for (const auto& o : objects) {
+    ++count[o.type];
+    if (o.type == ObjectType::Drawer) {
+      ASSERT_TRUE(o.joint);
+      EXPECT_EQ(o.joint->type, "prismatic");
+      EXPECT_NEAR(o.joint->axis.y(), 1.0, 1e-9);  // drawers pull out of the wall y = 0
+    }
+    if (o.type == ObjectType::Door) {
+      ASSERT_TRUE(o.joint);
+      EXPECT_EQ(o.joint->type, "revolute");
+    }
+    if (o.type == ObjectType::Handle || o.type == ObjectType::Knob) {
+      ASSERT_GE(o.parent, 0) << o.id;
+      const ObjectType parent = objects[o.parent].type;
+      if (o.type == ObjectType::Handle) {
+        EXPECT_TRUE(parent == ObjectType::Drawer || parent == ObjectType::Door) << o.id;
+        ++handles_per_front[o.parent];
+        EXPECT_NEAR(o.extents.minCoeff(), 0.015, 1e-9);  // bar handles 1.5 cm thick
+      }
+    }
+  }
+  EXPECT_GE(count[ObjectType::Drawer] + count[ObjectType::Door], 8);
+  EXPECT_GE(count[ObjectType::Handle], count[ObjectType::Drawer] + count[ObjectType::Door]);
+  EXPECT_EQ(count[ObjectType::Wall], 4);
+  EXPECT_EQ(count[ObjectType::Floor], 1);
+  EXPECT_EQ(count[ObjectType::CounterTop], 1);
+  EXPECT_EQ(count[ObjectType::Table], 1);
+  EXPECT_EQ(count[ObjectType::Shelf], 4);
+  EXPECT_GE(count[ObjectType::Appliance], 1);  // the fridge at least
+  for (const auto& [front, handles] : handles_per_front) EXPECT_LE(handles, 2) << objects[front].id;
+}
+
+TEST(Kitchen, SomeKitchensHaveFrontsWithTwoHandlesAndOvensWithKnobs) {
+  int two_handles = 0, knobs = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    KitchenParams params;
+    params.seed = seed;
+    const auto objects = truth_objects(generate_kitchen(params));
+    std::map<int, int> handles;
+    for (const auto& o : objects) {
+      if (o.type == ObjectType::Handle) ++handles[o.parent];
+      if (o.type == ObjectType::Knob) {
+        ++knobs;
+        EXPECT_EQ(objects[o.parent].type, ObjectType::Appliance);
+      }
+    }
+    for (const auto& [front, n] : handles) two_handles += n == 2;
+  }
+  EXPECT_GT(two_handles, 0);
+  EXPECT_GT(knobs, 0);
+}
+
+TEST(Kitchen, OpeningAJointMovesItsFrontAndHandle) {
+  Scene scene = generate_kitchen({});
+  const auto closed = truth_objects(scene);
+  std::string drawer;
+  for (const auto& o : closed)
+    if (o.type == ObjectType::Drawer) drawer = o.joint->name;
+  ASSERT_FALSE(drawer.empty());
+  scene.set_joint_value(drawer, 0.3);
+  const auto open = truth_objects(scene);
+  int moved = 0;
+  for (std::size_t i = 0; i < open.size(); ++i) {
+    const double shift = (open[i].pose.translation() - closed[i].pose.translation()).norm();
+    if (shift > 1e-9) {
+      ++moved;
+      EXPECT_NEAR(shift, 0.3, 1e-9) << open[i].id;
+    }
+  }
+  EXPECT_GE(moved, 2);  // the drawer and its handle(s)
+  scene.set_joint_value(drawer, 5.0);
+  for (const auto& j : scene.joints)
+    if (j.name == drawer) EXPECT_EQ(j.value, j.upper);  // clamped to the limit
+}
+
+TEST(ScanPoses, KeepTheirClearanceAndSpreadOut) {
+  const Scene scene = generate_kitchen({});
+  const auto poses = choose_scan_poses(scene, 26, 0.45, 9);
+  ASSERT_EQ(poses.size(), 26u);
+  const FloorGrid grid = floor_grid(scene, 0.1);
+  for (const auto& p : poses) {
+    const int ix = int((p.x - grid.origin.x()) / 0.1), iy = int((p.y - grid.origin.y()) / 0.1);
+    for (int dy = -3; dy <= 3; ++dy)
+      for (int dx = -3; dx <= 3; ++dx) EXPECT_FALSE(grid.is_blocked(ix + dx, iy + dy)) << p.x << " " << p.y;
+  }
+  double closest = 1e9;
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    for (std::size_t j = i + 1; j < poses.size(); ++j) closest = std::min(closest, std::hypot(poses[i].x - poses[j].x, poses[i].y - poses[j].y));
+  EXPECT_GT(closest, 0.5);
+}
+
+TEST(Scan, OdometryErrorAndTurnsFollowTheirSigmas) {
+  const Scene scene = generate_kitchen({});
+  const RayCaster caster(scene);
+  ScanParams p;
+  p.images = false;
+  p.laser.tilt_lines = 2;
+  p.odometry_sigma_xy = 0.2;
+  double sum_sq = 0;
+  const int n = 200;
+  for (int i = 0; i < n; ++i) {
+    const auto scan = simulate_scan(caster, {2, 2, 0}, p, Eigen::Isometry3d::Identity(), 11, i);
+    sum_sq += std::pow(scan.odometry.x - 2, 2) + std::pow(scan.odometry.y - 2, 2);
+    ASSERT_EQ(scan.sweeps.size(), 4u);
+    // The commanded turns are 90 degree steps; the true ones differ by a little.
+    const double turn = std::atan2(scan.true_base_from_sweep[1].linear()(1, 0), scan.true_base_from_sweep[1].linear()(0, 0));
+    ASSERT_NEAR(turn, M_PI / 2, 3 * 0.5 * M_PI / 180 * 2);
+  }
+  EXPECT_NEAR(std::sqrt(sum_sq / (2 * n)), 0.2, 0.03);
+}
+
+TEST(Scan, SameSeedSameScan) {
+  const Scene scene = generate_kitchen({});
+  const RayCaster caster(scene);
+  ScanParams p;
+  p.camera.width = 64;
+  p.camera.height = 48;
+  p.camera.fx = p.camera.fy = 52.5;
+  p.camera.cx = 31.5;
+  p.camera.cy = 23.5;
+  const auto a = simulate_scan(caster, {2, 2, 0.5}, p, Eigen::Isometry3d::Identity(), 4, 0);
+  const auto b = simulate_scan(caster, {2, 2, 0.5}, p, Eigen::Isometry3d::Identity(), 4, 0);
+  ASSERT_EQ(a.sweeps.size(), b.sweeps.size());
+  for (std::size_t k = 0; k < a.sweeps.size(); ++k) EXPECT_EQ(a.sweeps[k].points, b.sweeps[k].points);
+  ASSERT_EQ(a.images.size(), 24u);
+  EXPECT_EQ(a.images[5].rgb, b.images[5].rgb);
+  EXPECT_EQ(a.odometry.x, b.odometry.x);
+}
+
+}  // namespace
+}  // namespace semap::simulate
