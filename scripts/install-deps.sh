@@ -8,7 +8,7 @@ build_packages=(
   build-essential cmake ninja-build ccache pkg-config git
   libeigen3-dev libpcl-dev libopencv-dev liboctomap-dev libceres-dev libtbb-dev
   libhdf5-dev hdf5-tools libtomlplusplus-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
-  libnanoflann-dev libssl-dev liblzf-dev libembree-dev liburdfdom-dev liburdfdom-tools libassimp-dev
+  libnanoflann-dev libssl-dev liblzf-dev libembree-dev liburdfdom-dev liburdfdom-tools libtinyxml2-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 peer_packages=(libopen3d-dev python3-open3d pcl-tools)

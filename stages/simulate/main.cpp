@@ -6,6 +6,8 @@
 
 #include "dataset_writer.hpp"
 #include "kitchen.hpp"
+#include "semap/common/atomic_file.hpp"
+#include "urdf_scene.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/log.hpp"
 #include "semap/common/progress.hpp"
@@ -18,14 +20,16 @@ const semap::StageSpec& spec() {
   static const StageSpec s{
       "simulate",
       "generated kitchen (from the seed) scanned by a simulated PR2: tilting laser, colour camera, odometry; exact truth",
-      {},
-      {{"dataset", "dataset", "folder: scans/*.h5 (raw scans), truth.json, truth/*.h5 (labels), topdown.png"}},
+      {{"scene", "urdf", "URDF or xacro scene (the IAS kitchen's ias_kitchen.urdf.xml); absent: a generated kitchen", false}},
+      {{"dataset", "dataset", "folder: scans/*.h5 (raw scans), truth.json, truth/*.h5 (labels), topdown.png[, scene.urdf]"}},
       {real_param("room_x", 6.0, "m", "room length along the counter run", 2.5, 50.0),
        real_param("room_y", 5.0, "m", "room width", 2.5, 50.0),
        real_param("room_height", 2.7, "m", "floor to ceiling", 2.0, 10.0),
        integer_param("base_units", 8, "units", "cupboards, drawer stacks and appliances in the counter run", 1, 60),
        bool_param("table", true, "a free-standing table"),
        bool_param("shelves", true, "open shelves against a side wall"),
+       real_param("room_margin", 1.0, "m", "URDF scenes: floor, ceiling and walls this far around the furniture", 0.3, 20.0),
+       {"open", ParamType::String, std::string(""), "", "joint values that open fronts, \"joint=value,...\" (m or rad)", std::nullopt, std::nullopt, {}},
        integer_param("scan_poses", 26, "poses", "scan poses spread over the free floor", 1, 1000),
        real_param("clearance", 0.45, "m", "distance of a scan pose from anything in the way", 0.1, 5.0),
        integer_param("laser_beams", 1081, "beams", "beams per fan (UTM-30LX: 1081 over 270 degrees)", 2, 100000),
@@ -91,7 +95,18 @@ int main(int argc, char** argv) {
     params.odometry_sigma_yaw_deg = c.real("odometry_sigma_yaw_deg");
     params.turn_sigma_deg = c.real("turn_sigma_deg");
 
-    const sim::Scene scene = sim::generate_kitchen(kitchen);
+    sim::Scene scene;
+    std::string urdf;
+    if (ctx.has_input("scene")) {
+      auto loaded = sim::load_urdf_scene(ctx.input("scene"));
+      for (const auto& w : loaded.warnings) semap::log().warn("{}", w);
+      scene = std::move(loaded.scene);
+      urdf = std::move(loaded.urdf);
+      sim::enclose_in_room(scene, c.real("room_margin"), c.real("room_height"));
+    } else {
+      scene = sim::generate_kitchen(kitchen);
+    }
+    sim::open_joints(scene, c.string("open"));
     const sim::RayCaster caster(scene);
     const auto poses = sim::choose_scan_poses(scene, int(c.integer("scan_poses")), c.real("clearance"), semap::simulate::stream_seed(ctx.seed(), 0x9053));
     if (poses.empty()) throw semap::InputError("config", "no free floor for a scan pose (room too small or clearance too large)");
@@ -129,6 +144,7 @@ int main(int argc, char** argv) {
       }
       sim::write_truth_json(dir / "truth.json", info, scans);
       sim::write_topdown(dir / "topdown.png", caster, scene, scans);
+      if (!urdf.empty()) semap::write_file_atomically(dir / "scene.urdf", urdf);
     });
   });
 }

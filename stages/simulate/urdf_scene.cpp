@@ -1,0 +1,203 @@
+#include "urdf_scene.hpp"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "semap/common/atomic_file.hpp"
+#include "semap/common/error.hpp"
+#include "semap/common/pointcloud.hpp"
+#include "xacro.hpp"
+
+namespace semap::simulate {
+namespace fs = std::filesystem;
+
+namespace {
+
+Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  t.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z).normalized().toRotationMatrix();
+  return t;
+}
+
+std::uint32_t to_rgb(const urdf::Color& c) {
+  auto channel = [](float v) { return std::uint8_t(std::lround(std::clamp(v, 0.f, 1.f) * 255)); };
+  return pack_rgb(channel(c.r), channel(c.g), channel(c.b));
+}
+
+fs::path resolve_mesh(const std::string& name, const fs::path& file) {
+  std::string path = name;
+  if (path.rfind("file://", 0) == 0) path = path.substr(7);
+  if (path.rfind("package://", 0) == 0) {
+    // package://pkg/rest: pkg is a folder above the URDF file.
+    const std::string rest = path.substr(10);
+    const std::string pkg = rest.substr(0, rest.find('/'));
+    for (fs::path dir = fs::absolute(file).parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
+      if (dir.filename() == pkg) return dir / rest.substr(rest.find('/') + 1);
+    throw InputError(file.string(), "mesh " + name + ": package " + pkg + " not found above the file");
+  }
+  return fs::path(path).is_absolute() ? fs::path(path) : file.parent_path() / path;
+}
+
+void load_mesh(Visual& visual, const urdf::Mesh& mesh, const fs::path& file) {
+  const fs::path path = resolve_mesh(mesh.filename, file);
+  if (!fs::is_regular_file(path)) throw InputError(file.string(), "mesh " + mesh.filename + " not found (" + path.string() + ")");
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
+  if (!scene || !scene->mRootNode) throw InputError(path.string(), std::string("cannot read mesh: ") + importer.GetErrorString());
+  const Eigen::Vector3f scale(float(mesh.scale.x), float(mesh.scale.y), float(mesh.scale.z));
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* part = scene->mMeshes[m];
+    const int base = int(visual.vertices.size());
+    for (unsigned v = 0; v < part->mNumVertices; ++v)
+      visual.vertices.emplace_back(part->mVertices[v].x * scale.x(), part->mVertices[v].y * scale.y(), part->mVertices[v].z * scale.z());
+    for (unsigned f = 0; f < part->mNumFaces; ++f) {
+      if (part->mFaces[f].mNumIndices != 3) continue;
+      const unsigned* i = part->mFaces[f].mIndices;
+      visual.triangles.emplace_back(base + int(i[0]), base + int(i[1]), base + int(i[2]));
+    }
+  }
+  if (visual.triangles.empty()) throw InputError(path.string(), "mesh has no triangles");
+}
+
+bool looks_like_xacro(const std::string& text) {
+  return text.find("<macro") != std::string::npos || text.find("<xacro:") != std::string::npos ||
+         text.find("<include") != std::string::npos || text.find("${") != std::string::npos;
+}
+
+}  // namespace
+
+Scene scene_from_urdf(const std::string& text, const fs::path& file) {
+  urdf::ModelInterfaceSharedPtr model;
+  // urdfdom reports its parse errors on stderr through console_bridge; our one line says it.
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  model = urdf::parseURDF(text);
+  if (!model) throw InputError(file.string(), "not a valid URDF (urdfdom could not parse it: a cycle, a missing link or bad XML)");
+  Scene scene;
+  scene.name = model->getName();
+  std::map<std::string, int> index;
+  std::vector<std::string> names;
+  for (const auto& [name, link] : model->links_) names.push_back(name);  // sorted by the map: deterministic
+  for (const auto& name : names) {
+    index[name] = int(scene.links.size());
+    Link link;
+    link.name = name;
+    for (const auto& v : model->links_.at(name)->visual_array) {
+      if (!v || !v->geometry) continue;
+      Visual visual;
+      visual.link_from_visual = to_isometry(v->origin);
+      if (v->material) visual.rgb = to_rgb(v->material->color);
+      else if (const auto m = model->getMaterial(v->material_name)) visual.rgb = to_rgb(m->color);
+      switch (v->geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto& box = dynamic_cast<const urdf::Box&>(*v->geometry);
+          visual.shape = Shape::Box;
+          visual.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& c = dynamic_cast<const urdf::Cylinder&>(*v->geometry);
+          visual.shape = Shape::Cylinder;
+          visual.size = Eigen::Vector3d(c.radius, c.length, 0);
+          break;
+        }
+        case urdf::Geometry::SPHERE:
+          visual.shape = Shape::Sphere;
+          visual.size = Eigen::Vector3d(dynamic_cast<const urdf::Sphere&>(*v->geometry).radius, 0, 0);
+          break;
+        case urdf::Geometry::MESH:
+          visual.shape = Shape::Mesh;
+          load_mesh(visual, dynamic_cast<const urdf::Mesh&>(*v->geometry), file);
+          break;
+      }
+      link.visuals.push_back(std::move(visual));
+    }
+    scene.links.push_back(std::move(link));
+  }
+  std::vector<std::string> joint_names;
+  for (const auto& [name, joint] : model->joints_) joint_names.push_back(name);
+  for (const auto& name : joint_names) {
+    const auto& j = *model->joints_.at(name);
+    Joint joint;
+    joint.name = name;
+    switch (j.type) {
+      case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
+      case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
+      case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
+      case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
+      default: throw InputError(file.string(), "joint " + name + ": type " + std::to_string(int(j.type)) + " (floating or planar) is not supported");
+    }
+    if (!index.count(j.parent_link_name) || !index.count(j.child_link_name))
+      throw InputError(file.string(), "joint " + name + " names a link that does not exist");
+    joint.parent = index[j.parent_link_name];
+    joint.child = index[j.child_link_name];
+    joint.parent_from_joint = to_isometry(j.parent_to_joint_origin_transform);
+    joint.axis = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z);
+    if (joint.type != JointType::Fixed && joint.axis.norm() < 1e-9) throw InputError(file.string(), "joint " + name + " has a zero axis");
+    if (j.limits) {
+      joint.lower = j.limits->lower;
+      joint.upper = j.limits->upper;
+    }
+    if (joint.type == JointType::Continuous) {
+      joint.lower = 0;
+      joint.upper = 2 * M_PI;
+    }
+    if (scene.links[joint.child].parent_joint >= 0) throw InputError(file.string(), "link " + j.child_link_name + " has two parent joints");
+    scene.links[joint.child].parent_joint = int(scene.joints.size());
+    scene.joints.push_back(joint);
+  }
+  try {
+    scene.root();
+    scene.world_from_link();
+  } catch (const InternalError& e) {
+    throw InputError(file.string(), e.what());
+  }
+  return scene;
+}
+
+UrdfScene load_urdf_scene(const fs::path& file) {
+  UrdfScene out;
+  const std::string text = read_file(file);
+  if (looks_like_xacro(text)) {
+    auto expanded = expand_xacro(file);
+    out.urdf = std::move(expanded.urdf);
+    out.warnings = std::move(expanded.warnings);
+  } else {
+    out.urdf = text;
+  }
+  out.scene = scene_from_urdf(out.urdf, file);
+  classify(out.scene);
+  return out;
+}
+
+void open_joints(Scene& scene, const std::string& assignments) {
+  std::stringstream list(assignments);
+  for (std::string item; std::getline(list, item, ',');) {
+    if (item.find_first_not_of(" ") == std::string::npos) continue;
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) throw InputError("simulate.open", "'" + item + "' is not joint=value");
+    std::string name = item.substr(0, eq);
+    name.erase(0, name.find_first_not_of(' '));
+    name.erase(name.find_last_not_of(' ') + 1);
+    double value = 0;
+    try {
+      value = std::stod(item.substr(eq + 1));
+    } catch (const std::exception&) {
+      throw InputError("simulate.open", "'" + item + "' has no number after '='");
+    }
+    try {
+      scene.set_joint_value(name, value);
+    } catch (const InputError& e) {
+      throw InputError("simulate.open", e.problem());
+    }
+  }
+}
+
+}  // namespace semap::simulate

@@ -1,0 +1,163 @@
+// URDF scenes and the old-style xacro of the IAS kitchen: expressions, macros and includes,
+// every geometry and joint type, structure-based object types, and errors naming the file.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "raycaster.hpp"
+#include "semap/common/error.hpp"
+#include "test_support.hpp"
+#include "truth.hpp"
+#include "urdf_scene.hpp"
+#include "xacro.hpp"
+
+namespace semap::simulate {
+namespace {
+
+const char* kIasModel =
+    "christian-rauch/tum-ros-pkg-code/f38da8990102358c709aa39ea735f1e86236d4d4/kitchen_model/ias_kitchen_defs/kitchen/ias_kitchen.urdf.xml";
+
+TEST(Xacro, ExpressionsFollowArithmeticAndTolerateTheStrayParenthesis) {
+  const std::map<std::string, std::string> scope = {{"a", "2"}, {"b", "0.5"}, {"rpy", "0 0 1.57"}};
+  int unbalanced = 0;
+  EXPECT_EQ(evaluate_expression("a+b*4", scope, unbalanced), "4");
+  EXPECT_EQ(evaluate_expression("-(a - 3) / b", scope, unbalanced), "2");
+  EXPECT_EQ(evaluate_expression("a * (b + 1) / 12", scope, unbalanced), "0.25");
+  EXPECT_EQ(evaluate_expression("rpy", scope, unbalanced), "0 0 1.57");  // a lone name is text
+  EXPECT_EQ(unbalanced, 0);
+  EXPECT_EQ(evaluate_expression("a * (b + 1) / 12)", scope, unbalanced), "0.25");  // the IAS model's typo
+  EXPECT_EQ(unbalanced, 1);
+  EXPECT_THROW(evaluate_expression("c + 1", scope, unbalanced), InputError);
+  EXPECT_THROW(evaluate_expression("a / (b - 0.5)", scope, unbalanced), InputError);
+  EXPECT_THROW(evaluate_expression("a +", scope, unbalanced), InputError);
+}
+
+class UrdfTest : public testing::TempDirTest {};
+
+TEST_F(UrdfTest, MacrosIncludesAndPropertiesExpand) {
+  testing::write_text(dir / "pkg/defs/parts.xml",
+                      "<robot><property name=\"w\" value=\"0.4\"/>"
+                      "<macro name=\"board\" params=\"parent name z\"><joint name=\"${name}_j\" type=\"fixed\"><parent link=\"${parent}\"/>"
+                      "<child link=\"${name}\"/><origin xyz=\"0 0 ${z + w/2}\"/></joint><link name=\"${name}\"><visual><geometry>"
+                      "<box size=\"${w} ${w*2} 0.02\"/></geometry></visual></link></macro></robot>");
+  testing::write_text(dir / "pkg/scene.urdf.xml",
+                      "<robot name=\"s\"><include filename=\"$(find pkg)/defs/parts.xml\"/><link name=\"root\"/>"
+                      "<board parent=\"root\" name=\"b1\" z=\"${1 - 0.1}\"/></robot>");
+  const auto result = expand_xacro(dir / "pkg/scene.urdf.xml");
+  const Scene scene = scene_from_urdf(result.urdf, dir / "pkg/scene.urdf.xml");
+  ASSERT_EQ(scene.links.size(), 2u);
+  const int b1 = scene.find_link("b1");
+  ASSERT_GE(b1, 0);
+  EXPECT_NEAR(scene.world_from_link()[b1].translation().z(), 1.1, 1e-12);
+  EXPECT_NEAR(scene.links[b1].visuals[0].size.y(), 0.8, 1e-12);
+}
+
+TEST_F(UrdfTest, EveryGeometryAndJointTypeAndColour) {
+  testing::write_text(dir / "cube.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
+  testing::write_text(dir / "s.urdf",
+                      "<robot name=\"s\"><material name=\"red\"><color rgba=\"1 0 0 1\"/></material>"
+                      "<link name=\"base\"><visual><geometry><box size=\"1 1 1\"/></geometry><material name=\"red\"/></visual></link>"
+                      "<link name=\"slide\"><visual><geometry><cylinder radius=\"0.1\" length=\"0.5\"/></geometry></visual></link>"
+                      "<link name=\"hinge\"><visual><geometry><sphere radius=\"0.2\"/></geometry></visual></link>"
+                      "<link name=\"wheel\"><visual><geometry><mesh filename=\"cube.obj\" scale=\"2 2 2\"/></geometry></visual></link>"
+                      "<joint name=\"p\" type=\"prismatic\"><parent link=\"base\"/><child link=\"slide\"/><axis xyz=\"1 0 0\"/>"
+                      "<limit lower=\"0\" upper=\"0.4\" effort=\"1\" velocity=\"1\"/></joint>"
+                      "<joint name=\"r\" type=\"revolute\"><parent link=\"base\"/><child link=\"hinge\"/><origin xyz=\"0 1 0\"/>"
+                      "<axis xyz=\"0 0 1\"/><limit lower=\"0\" upper=\"1.5\" effort=\"1\" velocity=\"1\"/></joint>"
+                      "<joint name=\"c\" type=\"continuous\"><parent link=\"hinge\"/><child link=\"wheel\"/><axis xyz=\"0 1 0\"/></joint>"
+                      "</robot>");
+  UrdfScene loaded = load_urdf_scene(dir / "s.urdf");
+  Scene& scene = loaded.scene;
+  ASSERT_EQ(scene.links.size(), 4u);
+  EXPECT_EQ(scene.links[scene.find_link("base")].visuals[0].rgb, 0xFF0000u);
+  EXPECT_EQ(scene.links[scene.find_link("wheel")].visuals[0].triangles.size(), 4u);
+  EXPECT_EQ(scene.links[scene.find_link("slide")].type, ObjectType::Drawer);
+  EXPECT_EQ(scene.links[scene.find_link("hinge")].type, ObjectType::Door);
+  open_joints(scene, "p=0.3, r=0.5");
+  const auto poses = scene.world_from_link();
+  EXPECT_NEAR(poses[scene.find_link("slide")].translation().x(), 0.3, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(poses[scene.find_link("hinge")].linear()).angle(), 0.5, 1e-12);
+  EXPECT_THROW(open_joints(scene, "nope=1"), InputError);
+  // The mesh is really there for the ray caster: a ray into the scaled tetrahedron hits it.
+  const RayCaster caster(scene);
+  Hit hit;
+  EXPECT_TRUE(caster.cast({0.2f, 1.2f, 5.f}, {0, 0, -1}, 0, 10, hit));
+}
+
+TEST_F(UrdfTest, BadScenesAreInputErrorsNamingTheFile) {
+  auto message = [&](const std::string& text) {
+    testing::write_text(dir / "bad.urdf", text);
+    try {
+      load_urdf_scene(dir / "bad.urdf");
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), (dir / "bad.urdf").string());
+      return e.problem();
+    }
+    return std::string();
+  };
+  const std::string links = "<link name=\"a\"/><link name=\"b\"/>";
+  EXPECT_NE(message("<robot name=\"x\">" + links + "<joint name=\"f\" type=\"floating\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>")
+                .find("not supported"),
+            std::string::npos);
+  EXPECT_FALSE(message("<robot name=\"x\">" + links +
+                       "<joint name=\"j1\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>"
+                       "<joint name=\"j2\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint></robot>")
+                   .empty());
+  EXPECT_NE(message("<robot name=\"x\"><link name=\"a\"><visual><geometry><mesh filename=\"gone.stl\"/></geometry></visual></link></robot>")
+                .find("not found"),
+            std::string::npos);
+  EXPECT_NE(message("<robot name=\"x\"><link name=\"a\"></robot>").find("not"), std::string::npos);
+  EXPECT_NE(message("<robot name=\"x\"><macro name=\"m\" params=\"p\"><link name=\"${q}\"/></macro><m p=\"1\"/></robot>")
+                .find("unknown property 'q'"),
+            std::string::npos);
+}
+
+TEST(IasKitchen, ExpandsToTheModelsLinksJointsAndHandles) {
+  const auto model = testing::mirror_file(kIasModel);
+  if (model.empty()) GTEST_SKIP() << "real-data mirror not found";
+  const UrdfScene loaded = load_urdf_scene(model);
+  std::map<JointType, int> joints;
+  for (const auto& j : loaded.scene.joints) ++joints[j.type];
+  EXPECT_EQ(loaded.scene.links.size(), 183u);
+  EXPECT_EQ(joints[JointType::Prismatic], 21);
+  EXPECT_EQ(joints[JointType::Continuous], 1);
+  EXPECT_EQ(loaded.warnings.size(), 3u);  // the unbalanced ')' of the three inertia expressions
+  // Types from structure and shape, never from names.
+  const auto objects = truth_objects(loaded.scene);
+  std::map<ObjectType, int> count;
+  for (const auto& o : objects) {
+    ++count[o.type];
+    if (o.type == ObjectType::Handle) {
+      ASSERT_GE(o.parent, 0);
+      EXPECT_TRUE(objects[o.parent].type == ObjectType::Drawer || objects[o.parent].type == ObjectType::Door) << o.id;
+    }
+    if (o.type == ObjectType::Drawer) {
+      EXPECT_NEAR(o.joint->upper, 0.48, 1e-12);  // the model's drawers open 0 to 0.48 m
+    }
+  }
+  EXPECT_EQ(count[ObjectType::Drawer], 21);
+  EXPECT_EQ(count[ObjectType::Door], 1);  // the fridge
+  EXPECT_EQ(count[ObjectType::Handle], 22);
+  EXPECT_EQ(count[ObjectType::CounterTop], 4);
+  EXPECT_EQ(count[ObjectType::Table], 1);
+  EXPECT_EQ(count[ObjectType::Wall], 2);
+}
+
+TEST_F(UrdfTest, IasExpansionPassesCheckUrdf) {
+  const auto model = testing::mirror_file(kIasModel);
+  if (model.empty()) GTEST_SKIP() << "real-data mirror not found";
+  testing::write_text(dir / "ias.urdf", load_urdf_scene(model).urdf);
+  // check_urdf (Debian's liburdfdom-tools) is the reference parser of the format.
+  const auto r = testing::run({"check_urdf", (dir / "ias.urdf").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stdout_text.find("Successfully Parsed XML"), std::string::npos);
+  EXPECT_EQ(r.stderr_text.find("Error"), std::string::npos) << r.stderr_text.substr(0, 500);
+  // The tree lists each link but the root as "child(N):  name".
+  std::size_t children = 0;
+  for (std::size_t at = 0; (at = r.stdout_text.find("child(", at)) != std::string::npos; ++at)
+    children += std::isdigit(static_cast<unsigned char>(r.stdout_text[at + 6])) != 0;
+  EXPECT_EQ(children + 1, 183u);
+}
+
+}  // namespace
+}  // namespace semap::simulate
