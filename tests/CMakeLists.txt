@@ -25,6 +25,7 @@ semap_add_test(unit_tests
   unit/pipeline_test.cpp
   unit/simulate_test.cpp
   unit/urdf_scene_test.cpp
+  unit/episodes_test.cpp
   LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate)
 
 # PCL reads what semap writes and semap reads what PCL writes (PCL only in this file).

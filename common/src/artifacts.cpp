@@ -18,6 +18,11 @@ const std::vector<ArtifactSchema>& artifact_schemas() {
         {"/sweeps/0/base_from_sweep", "float64", {4, 4}}}},
       {"scan_truth", 1, "truth of one raw scan: true pose, per-point object index, true sweep and camera poses",
        {{"/true_pose", "float64", {3}}, {"/sweeps/0/object", "int32", {-1}}, {"/sweeps/0/true_base_from_sweep", "float64", {4, 4}}}},
+      {"gripper_trajectory", 1, "gripper positions recorded while a front was pulled open, in the robot's base frame",
+       {{"/positions", "float64", {-1, 3}}, {"/grasp", "float64", {3}}}},
+      {"laser_path", 1, "base-laser scans and odometry along the drive between scan poses",
+       {{"/odometry", "float64", {-2, 3}}, {"/ranges", "float32", {-2, -1}}, {"/scan_sample", "int64", {-1}}, {"/laser_in_base", "float64", {3}}}},
+      {"path_truth", 1, "true poses of the laser_path samples", {{"/true_poses", "float64", {-1, 3}}}},
   };
   return schemas;
 }

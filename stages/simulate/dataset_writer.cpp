@@ -83,7 +83,46 @@ void write_scan_truth(const std::filesystem::path& path, const SimulatedScan& sc
   file.close();
 }
 
-void write_truth_json(const std::filesystem::path& path, const DatasetInfo& info, const std::vector<SimulatedScan>& scans) {
+void write_path(const std::filesystem::path& path, const std::filesystem::path& truth_path, const DrivenPath& drive, const PathParams& params,
+                const Provenance& provenance, const Provenance& truth_provenance) {
+  const std::uint64_t n = drive.samples.size(), beams = std::uint64_t(params.beams);
+  std::vector<double> odometry, truth;
+  std::vector<float> ranges;
+  ranges.reserve(n * beams);
+  for (const auto& s : drive.samples) {
+    odometry.insert(odometry.end(), {s.odometry.x, s.odometry.y, s.odometry.yaw});
+    truth.insert(truth.end(), {s.truth.x, s.truth.y, s.truth.yaw});
+    ranges.insert(ranges.end(), s.ranges.begin(), s.ranges.end());
+  }
+  H5File file = H5File::create(path);
+  file.write<double>("/odometry", odometry, {n, 3});
+  file.write<float>("/ranges", ranges, {n, beams});
+  file.write<std::int64_t>("/scan_sample", drive.scan_sample, {drive.scan_sample.size()});
+  file.set_attribute("/ranges", "angle_min_rad", -params.fov_deg / 2 * M_PI / 180);
+  file.set_attribute("/ranges", "angle_increment_rad", beams > 1 ? params.fov_deg / double(beams - 1) * M_PI / 180 : 0.0);
+  file.set_attribute("/ranges", "range_max_m", params.max_range);
+  file.write<double>("/laser_in_base", {params.laser.x(), params.laser.y(), params.laser.z()}, {3});
+  write_provenance(file, provenance);
+  file.close();
+  H5File t = H5File::create(truth_path);
+  t.write<double>("/true_poses", truth, {n, 3});
+  write_provenance(t, truth_provenance);
+  t.close();
+}
+
+void write_trajectory(const std::filesystem::path& path, const Episode& episode, const Provenance& provenance) {
+  H5File file = H5File::create(path);
+  std::vector<double> positions;
+  for (const auto& p : episode.trajectory) positions.insert(positions.end(), {p.x(), p.y(), p.z()});
+  file.write<double>("/positions", positions, {episode.trajectory.size(), 3});
+  file.write<double>("/grasp", {episode.trajectory.front().x(), episode.trajectory.front().y(), episode.trajectory.front().z()}, {3});
+  file.set_attribute("/positions", "frame", std::string("base of the standpoint (the robot does not move while it pulls)"));
+  write_provenance(file, provenance);
+  file.close();
+}
+
+void write_truth_json(const std::filesystem::path& path, const DatasetInfo& info, const std::vector<SimulatedScan>& scans,
+                      const std::vector<Episode>& episodes) {
   nlohmann::json objects = nlohmann::json::array(), surfaces = nlohmann::json::array();
   for (const auto& o : info.objects) {
     nlohmann::json rotation = nlohmann::json::array();
@@ -117,15 +156,23 @@ void write_truth_json(const std::filesystem::path& path, const DatasetInfo& info
     poses.push_back({{"scan", i}, {"x", scans[i].true_pose.x}, {"y", scans[i].true_pose.y}, {"yaw", scans[i].true_pose.yaw},
                      {"sweep_turns", turns}, {"raw", "scans/scan_" + std::string(i < 10 ? "00" : i < 100 ? "0" : "") + std::to_string(i) + ".h5"}});
   }
+  nlohmann::json interactions = nlohmann::json::array();
+  for (std::size_t i = 0; i < episodes.size(); ++i) {
+    const auto& e = episodes[i];
+    interactions.push_back({{"interaction", i}, {"front", info.objects[e.front].id}, {"handle", info.objects[e.handle].id},
+                            {"joint", e.joint}, {"opened_to", e.opened_to}, {"slipped", e.slipped}, {"samples", e.trajectory.size()},
+                            {"standpoint", {{"x", e.standpoint.x}, {"y", e.standpoint.y}, {"yaw", e.standpoint.yaw}}}});
+  }
   const nlohmann::json truth = {{"schema", "semap.truth"}, {"schema_version", 1}, {"scene", info.scene->name},
-                                {"objects", objects}, {"scan_poses", poses}, {"surfaces", surfaces},
+                                {"objects", objects}, {"scan_poses", poses}, {"surfaces", surfaces}, {"interactions", interactions},
                                 {"labels", "truth/scan_NNN.h5: /sweeps/K/object holds each point's index into objects, -1 for none"}};
   std::ofstream out(path, std::ios::binary);
   out << truth.dump(1) << "\n";
   if (!out.flush()) throw InternalError("cannot write " + path.string());
 }
 
-void write_topdown(const std::filesystem::path& path, const RayCaster& caster, const Scene& scene, const std::vector<SimulatedScan>& scans) {
+void write_topdown(const std::filesystem::path& path, const RayCaster& caster, const Scene& scene, const std::vector<SimulatedScan>& scans,
+                   const DrivenPath& drive) {
   const auto bounds = world_bounds(scene);
   const double resolution = 0.01;  // m per pixel
   const int width = std::max(1, int((bounds.sizes().x()) / resolution)), height = std::max(1, int(bounds.sizes().y() / resolution));
@@ -147,6 +194,12 @@ void write_topdown(const std::filesystem::path& path, const RayCaster& caster, c
   auto pixel = [&](double x, double y) {
     return cv::Point(int((x - bounds.min().x()) / resolution), int((bounds.max().y() - y) / resolution));
   };
+  // The driven path (truth) in orange, odometry's belief of it dashed in grey.
+  for (std::size_t k = 1; k < drive.samples.size(); ++k) {
+    const auto& a = drive.samples[k - 1], &b = drive.samples[k];
+    cv::line(image, pixel(a.truth.x, a.truth.y), pixel(b.truth.x, b.truth.y), cv::Scalar(0, 140, 255), 2, cv::LINE_AA);
+    if (k % 2) cv::line(image, pixel(a.odometry.x, a.odometry.y), pixel(b.odometry.x, b.odometry.y), cv::Scalar(120, 120, 120), 1, cv::LINE_AA);
+  }
   for (std::size_t i = 0; i < scans.size(); ++i) {
     const auto& p = scans[i].true_pose;
     const cv::Point c = pixel(p.x, p.y);

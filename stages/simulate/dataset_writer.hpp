@@ -11,6 +11,8 @@
 #include "semap/common/provenance.hpp"
 #include "simulate.hpp"
 #include "truth.hpp"
+#include "path.hpp"
+#include "poses.hpp"
 
 namespace semap::simulate {
 
@@ -25,8 +27,23 @@ void write_raw_scan(const std::filesystem::path& path, const SimulatedScan& scan
                     const Provenance& provenance);
 void write_scan_truth(const std::filesystem::path& path, const SimulatedScan& scan, const std::vector<int>& object_of_link,
                       int index, const Provenance& provenance);
-void write_truth_json(const std::filesystem::path& path, const DatasetInfo& info, const std::vector<SimulatedScan>& scans);
+struct Episode {
+  int front = -1, handle = -1;     // indices into the truth objects
+  std::string joint;
+  Pose2 standpoint;                // true
+  SimulatedScan before, after;     // one sweep each, from the standpoint
+  std::vector<Eigen::Vector3d> trajectory;  // gripper positions in the standpoint's base frame
+  double opened_to = 0;
+  bool slipped = false;
+};
+
+// path.h5 (laser_path: base-laser scans and odometry along the drive) and its truth.
+void write_path(const std::filesystem::path& path, const std::filesystem::path& truth, const DrivenPath& drive, const PathParams& params,
+                const Provenance& provenance, const Provenance& truth_provenance);
+void write_trajectory(const std::filesystem::path& path, const Episode& episode, const Provenance& provenance);
+void write_truth_json(const std::filesystem::path& path, const DatasetInfo& info, const std::vector<SimulatedScan>& scans,
+                      const std::vector<Episode>& episodes);
 void write_topdown(const std::filesystem::path& path, const RayCaster& caster, const Scene& scene,
-                   const std::vector<SimulatedScan>& scans);
+                   const std::vector<SimulatedScan>& scans, const DrivenPath& drive);
 
 }  // namespace semap::simulate

@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "dataset_writer.hpp"
+#include "episodes.hpp"
+#include "path.hpp"
 #include "kitchen.hpp"
 #include "semap/common/atomic_file.hpp"
 #include "urdf_scene.hpp"
@@ -46,6 +48,15 @@ const semap::StageSpec& spec() {
        real_param("focal_px", 525.0, "px", "focal length", 10.0, 100000.0),
        real_param("image_noise_sigma", 1.0, "grey", "pixel noise (standard deviation, per channel)", 0.0, 50.0),
        real_param("calibration_error_px", 3.0, "px", "re-projection error of the camera extrinsics the pipeline gets", 0.0, 100.0),
+       integer_param("interactions", -1, "fronts", "interaction episodes: every front with a handle (-1), none (0) or at most this many", -1, 10000),
+       real_param("standoff", 0.75, "m", "distance of the robot from the handle it pulls", 0.3, 3.0),
+       real_param("gripper_sigma", 0.002, "m", "noise of the recorded gripper positions", 0.0, 0.1),
+       real_param("slip_probability", 0.0, "", "chance per pull step that the grasp slips", 0.0, 1.0),
+       real_param("pull_error_threshold", 0.03, "m", "Cartesian error that ends a pull (Algorithm 1)", 0.001, 1.0),
+       bool_param("drive", true, "drive through the scan poses in order, recording base-laser scans and drifting odometry"),
+       real_param("base_laser_sigma", 0.01, "m", "range noise of the base laser", 0.0, 1.0),
+       real_param("odometry_trans_noise", 0.02, "", "odometry error per metre driven (standard deviation, fraction)", 0.0, 1.0),
+       real_param("odometry_rot_noise", 0.02, "", "odometry heading error per radian turned", 0.0, 1.0),
        real_param("odometry_sigma_xy", 0.05, "m", "error of the pose estimate per axis", 0.0, 10.0),
        real_param("odometry_sigma_yaw_deg", 2.0, "deg", "error of the heading estimate", 0.0, 180.0),
        real_param("turn_sigma_deg", 0.5, "deg", "error of each turn in place between sweeps", 0.0, 45.0)}};
@@ -56,6 +67,59 @@ std::string scan_name(int i) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "scan_%03d.h5", i);
   return buffer;
+}
+
+// One episode per front with a handle (its first handle): scan, pull, scan again.
+std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene& scene, const std::vector<semap::simulate::TruthObject>& objects,
+                                                    const semap::simulate::ScanParams& params, const semap::simulate::PullParams& pull,
+                                                    const Eigen::Isometry3d& calibration, std::int64_t limit, double standoff,
+                                                    std::uint64_t seed) {
+  namespace sim = semap::simulate;
+  std::vector<sim::Episode> episodes;
+  if (limit == 0) return episodes;
+  sim::ScanParams one_sweep = params;
+  one_sweep.laser.sweeps = 1;
+  const sim::FloorGrid grid = sim::floor_grid(scene, 0.1);
+  std::vector<bool> done(objects.size(), false);
+  const sim::RayCaster closed(scene);
+  for (std::size_t h = 0; h < objects.size(); ++h) {
+    if (limit > 0 && std::int64_t(episodes.size()) >= limit) break;
+    const auto& handle = objects[h];
+    if (handle.type != sim::ObjectType::Handle || handle.parent < 0 || done[handle.parent]) continue;
+    const auto& front = objects[handle.parent];
+    if (!front.joint) continue;
+    int joint = -1;
+    for (std::size_t j = 0; j < scene.joints.size(); ++j)
+      if (scene.joints[j].name == front.joint->name) joint = int(j);
+    const Eigen::Vector3d grasp = handle.pose.translation();
+    const Eigen::Vector3d direction = sim::opening_direction(scene, joint, scene.joints[joint].child, grasp);
+    const sim::Pose2 stand = sim::standpoint_for(grasp, direction, standoff);
+    const int ix = int((stand.x - grid.origin.x()) / grid.resolution), iy = int((stand.y - grid.origin.y()) / grid.resolution);
+    if (grid.is_blocked(ix, iy)) {
+      semap::log().info("no room to stand in front of {}: no episode", front.id);
+      continue;
+    }
+    done[handle.parent] = true;
+    sim::Episode e;
+    e.front = handle.parent;
+    e.handle = int(h);
+    e.joint = front.joint->name;
+    e.standpoint = stand;
+    const int index = int(episodes.size());
+    e.before = sim::simulate_scan(closed, stand, one_sweep, calibration, sim::stream_seed(seed, 0xe9, std::uint64_t(index), 0), 0);
+    sim::Scene opened = scene;
+    const auto result = sim::pull_with_algorithm1(opened, joint, grasp, direction, pull, sim::stream_seed(seed, 0xe9, std::uint64_t(index), 1));
+    const sim::RayCaster open_caster(opened);
+    e.after = sim::simulate_scan(open_caster, stand, one_sweep, calibration, sim::stream_seed(seed, 0xe9, std::uint64_t(index), 2), 0);
+    e.after.odometry = e.before.odometry;  // the robot has not moved: one pose estimate for both scans
+    const Eigen::Isometry3d base_from_world = sim::to_isometry(stand).inverse();
+    for (const auto& p : result.trajectory) e.trajectory.push_back(base_from_world * p);
+    e.opened_to = result.final_value;
+    e.slipped = result.slipped;
+    episodes.push_back(std::move(e));
+  }
+  semap::log().info("{} interaction episodes", episodes.size());
+  return episodes;
 }
 
 }  // namespace
@@ -132,6 +196,21 @@ int main(int argc, char** argv) {
     info.objects = sim::truth_objects(scene);
     info.object_of_link = sim::object_of_link(scene);
     info.params = params;
+
+    sim::PullParams pull;
+    pull.position_sigma = c.real("gripper_sigma");
+    pull.slip_probability = c.real("slip_probability");
+    pull.error_threshold = c.real("pull_error_threshold");
+    sim::DrivenPath drive;
+    sim::PathParams path_params;
+    path_params.range_sigma = c.real("base_laser_sigma");
+    path_params.odometry_trans_noise = c.real("odometry_trans_noise");
+    path_params.odometry_rot_noise = c.real("odometry_rot_noise");
+    if (c.boolean("drive")) {
+      drive = sim::drive_through(scene, caster, poses, path_params, sim::stream_seed(ctx.seed(), 0xd71e));
+      semap::log().info("drove through the scan poses: {} base-laser scans", drive.samples.size());
+    }
+    const auto episodes = make_episodes(scene, info.objects, params, pull, calibration, c.integer("interactions"), c.real("standoff"), ctx.seed());
     ctx.write_directory("dataset", "dataset", 1, [&](const std::filesystem::path& dir) {
       std::filesystem::create_directories(dir / "scans");
       std::filesystem::create_directories(dir / "truth");
@@ -142,8 +221,24 @@ int main(int argc, char** argv) {
         sim::write_raw_scan(dir / "scans" / scan_name(int(i)), scans[i], params, int(i), raw);
         sim::write_scan_truth(dir / "truth" / scan_name(int(i)), scans[i], info.object_of_link, int(i), truth);
       }
-      sim::write_truth_json(dir / "truth.json", info, scans);
-      sim::write_topdown(dir / "topdown.png", caster, scene, scans);
+      const auto trajectory = ctx.provenance("gripper_trajectory", 1);
+      for (std::size_t i = 0; i < episodes.size(); ++i) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%03zu", i);
+        const auto folder = dir / "interactions" / name;
+        std::filesystem::create_directories(folder);
+        std::filesystem::create_directories(dir / "truth" / "interactions");
+        sim::write_raw_scan(folder / "before.h5", episodes[i].before, params, int(i), raw);
+        sim::write_raw_scan(folder / "after.h5", episodes[i].after, params, int(i), raw);
+        sim::write_trajectory(folder / "trajectory.h5", episodes[i], trajectory);
+        sim::write_scan_truth(dir / "truth" / "interactions" / (std::string(name) + "_before.h5"), episodes[i].before, info.object_of_link, int(i), truth);
+        sim::write_scan_truth(dir / "truth" / "interactions" / (std::string(name) + "_after.h5"), episodes[i].after, info.object_of_link, int(i), truth);
+      }
+      if (!drive.samples.empty())
+        sim::write_path(dir / "path.h5", dir / "truth" / "path.h5", drive, path_params, ctx.provenance("laser_path", 1),
+                        ctx.provenance("path_truth", 1));
+      sim::write_truth_json(dir / "truth.json", info, scans, episodes);
+      sim::write_topdown(dir / "topdown.png", caster, scene, scans, drive);
       if (!urdf.empty()) semap::write_file_atomically(dir / "scene.urdf", urdf);
     });
   });

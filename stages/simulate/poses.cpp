@@ -1,7 +1,9 @@
 #include "poses.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <queue>
 
 #include "semap/common/random.hpp"
 
@@ -44,23 +46,113 @@ FloorGrid floor_grid(const Scene& scene, double resolution, double robot_height)
   return grid;
 }
 
-std::vector<Pose2> choose_scan_poses(const Scene& scene, int count, double clearance, std::uint64_t seed) {
-  const FloorGrid grid = floor_grid(scene, 0.1);
+std::vector<std::uint8_t> clearance_mask(const FloorGrid& grid, double clearance) {
   const int r = int(std::ceil(clearance / grid.resolution));
-  std::vector<Eigen::Vector2d> candidates;
+  std::vector<std::uint8_t> mask(grid.blocked.size(), 0);
   for (int iy = 0; iy < grid.ny; ++iy)
     for (int ix = 0; ix < grid.nx; ++ix) {
       bool free = true;
       for (int dy = -r; dy <= r && free; ++dy)
         for (int dx = -r; dx <= r && free; ++dx)
           if (dx * dx + dy * dy <= r * r && grid.is_blocked(ix + dx, iy + dy)) free = false;
-      if (free) candidates.push_back(grid.origin + grid.resolution * Eigen::Vector2d(ix + 0.5, iy + 0.5));
+      mask[std::size_t(iy) * grid.nx + ix] = free;
     }
+  return mask;
+}
+
+namespace {
+
+int cell_of(const FloorGrid& grid, const Eigen::Vector2d& p) {
+  const int ix = std::clamp(int((p.x() - grid.origin.x()) / grid.resolution), 0, grid.nx - 1);
+  const int iy = std::clamp(int((p.y() - grid.origin.y()) / grid.resolution), 0, grid.ny - 1);
+  return iy * grid.nx + ix;
+}
+
+Eigen::Vector2d centre_of(const FloorGrid& grid, int cell) {
+  return grid.origin + grid.resolution * Eigen::Vector2d(cell % grid.nx + 0.5, cell / grid.nx + 0.5);
+}
+
+bool line_inside(const FloorGrid& grid, const std::vector<std::uint8_t>& mask, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const int steps = std::max(1, int(std::ceil((b - a).norm() / (grid.resolution / 2))));
+  for (int k = 0; k <= steps; ++k)
+    if (!mask[std::size_t(cell_of(grid, a + (b - a) * double(k) / steps))]) return false;
+  return true;
+}
+
+// Dijkstra over 8-connected cells of the mask; the predecessor of each reached cell.
+std::vector<int> shortest_paths(const FloorGrid& grid, const std::vector<std::uint8_t>& mask, int start) {
+  std::vector<double> cost(mask.size(), std::numeric_limits<double>::infinity());
+  std::vector<int> previous(mask.size(), -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  cost[start] = 0;
+  open.push({0, start});
+  while (!open.empty()) {
+    const auto [c, cell] = open.top();
+    open.pop();
+    if (c > cost[cell]) continue;
+    const int x = cell % grid.nx, y = cell / grid.nx;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= grid.nx || ny >= grid.ny) continue;
+        const int next = ny * grid.nx + nx;
+        if (!mask[next]) continue;
+        const double step = (dx && dy) ? M_SQRT2 : 1.0;
+        if (c + step < cost[next]) {
+          cost[next] = c + step;
+          previous[next] = cell;
+          open.push({cost[next], next});
+        }
+      }
+  }
+  return previous;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> plan_path(const FloorGrid& grid, const std::vector<std::uint8_t>& mask, const Eigen::Vector2d& from,
+                                       const Eigen::Vector2d& to) {
+  const int start = cell_of(grid, from), goal = cell_of(grid, to);
+  if (!mask[start] || !mask[goal]) return {};
+  const auto previous = shortest_paths(grid, mask, start);
+  if (goal != start && previous[goal] < 0) return {};
+  std::vector<Eigen::Vector2d> cells;
+  for (int c = goal; c != start; c = previous[c]) cells.push_back(centre_of(grid, c));
+  std::reverse(cells.begin(), cells.end());
+  // Shortcut: from each kept point, jump to the farthest point still in straight sight.
+  std::vector<Eigen::Vector2d> path = {from};
+  cells.push_back(to);
+  std::size_t i = 0;
+  while (i < cells.size()) {
+    std::size_t j = cells.size() - 1;
+    while (j > i && !line_inside(grid, mask, path.back(), cells[j])) --j;
+    path.push_back(cells[j]);
+    i = j + 1;
+  }
+  return path;
+}
+
+std::vector<Pose2> choose_scan_poses(const Scene& scene, int count, double clearance, std::uint64_t seed) {
+  const FloorGrid grid = floor_grid(scene, 0.1);
+  const auto mask = clearance_mask(grid, clearance);
+  std::vector<int> free_cells;
+  for (std::size_t i = 0; i < mask.size(); ++i)
+    if (mask[i]) free_cells.push_back(int(i));
   std::vector<Pose2> poses;
-  if (candidates.empty() || count <= 0) return poses;
+  if (free_cells.empty() || count <= 0) return poses;
   Rng rng(seed);
+  // Only cells reachable from the first pose, so the robot can drive between all of them.
+  const int first = free_cells[rng.below(free_cells.size())];
+  const auto previous = shortest_paths(grid, mask, first);
+  std::vector<Eigen::Vector2d> candidates;
+  std::size_t next = 0;
+  for (int cell : free_cells) {
+    if (cell != first && previous[cell] < 0) continue;
+    if (cell == first) next = candidates.size();
+    candidates.push_back(centre_of(grid, cell));
+  }
   std::vector<double> nearest(candidates.size(), std::numeric_limits<double>::infinity());
-  std::size_t next = rng.below(candidates.size());
   while (int(poses.size()) < count) {
     poses.push_back({candidates[next].x(), candidates[next].y(), rng.uniform(-M_PI, M_PI)});
     std::size_t best = 0;
@@ -71,7 +163,25 @@ std::vector<Pose2> choose_scan_poses(const Scene& scene, int count, double clear
     if (nearest[best] <= 0) break;  // every free cell is taken
     next = best;
   }
-  return poses;
+  // Visit them as a robot would: each next pose the nearest one not yet scanned, so that
+  // consecutive scans overlap and the drive between them is short.
+  std::vector<Pose2> tour = {poses.front()};
+  std::vector<bool> used(poses.size(), false);
+  used[0] = true;
+  while (tour.size() < poses.size()) {
+    std::size_t best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const double d = std::hypot(poses[i].x - tour.back().x, poses[i].y - tour.back().y);
+      if (!used[i] && d < best_d) {
+        best_d = d;
+        best = i;
+      }
+    }
+    used[best] = true;
+    tour.push_back(poses[best]);
+  }
+  return tour;
 }
 
 }  // namespace semap::simulate

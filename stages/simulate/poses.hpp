@@ -23,8 +23,16 @@ struct FloorGrid {
 // Blocked cells: any geometry overlapping heights [0.05, robot_height] m.
 FloorGrid floor_grid(const Scene& scene, double resolution, double robot_height = 1.9);
 
-// `count` poses at least `clearance` from anything blocked, spread by farthest-point sampling
-// from a seeded start; yaw random. Fewer when the floor has fewer free cells.
+// Cells whose centre is at least `clearance` from every blocked cell (where the robot fits).
+std::vector<std::uint8_t> clearance_mask(const FloorGrid& grid, double clearance);
+
+// A collision-free path over the cells of `mask` (8-connected, shortest), as world points from
+// `from` to `to`, shortened where a straight line stays inside the mask; empty if none.
+std::vector<Eigen::Vector2d> plan_path(const FloorGrid& grid, const std::vector<std::uint8_t>& mask, const Eigen::Vector2d& from,
+                                       const Eigen::Vector2d& to);
+
+// `count` poses at least `clearance` from anything blocked, all reachable from each other, spread by farthest-point sampling
+// from a seeded start and then ordered as a nearest-neighbour tour; yaw random. Fewer when the floor has fewer free cells.
 std::vector<Pose2> choose_scan_poses(const Scene& scene, int count, double clearance, std::uint64_t seed);
 
 Eigen::Isometry3d to_isometry(const Pose2& pose);
