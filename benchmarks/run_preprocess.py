@@ -4,10 +4,7 @@ API) on the same 120 000-point cloud, at 1 and 2 threads. Writes benchmarks/resu
 Usage: /usr/bin/python3 benchmarks/run_preprocess.py [--build build] [--repetitions 5]"""
 import argparse
 import datetime
-import json
 import os
-import platform
-import shutil
 import statistics
 import subprocess
 import sys
@@ -15,35 +12,14 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+from bench_common import ROOT, kernel_medians, machine, step_seconds
 MEAN_K, STDDEV_MUL, NORMAL_K = 20, 1.0, 20  # configs/quickstart.toml
-
-
-def machine():
-    model = "unknown"
-    for line in Path("/proc/cpuinfo").read_text().splitlines():
-        if line.startswith("model name"):
-            model = line.split(":", 1)[1].strip()
-            break
-    mem = int(Path("/proc/meminfo").read_text().split()[1]) // (1024 * 1024)
-    return f"{model}, {os.cpu_count()} cores, {mem} GiB, {platform.system()} {platform.release()}"
 
 
 def timed(cmd, env=None):
     start = time.perf_counter()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     return time.perf_counter() - start
-
-
-def kernels(build, repetitions):
-    out = subprocess.run([str(build / "bin" / "bench_preprocess"), f"--benchmark_repetitions={repetitions}",
-                          "--benchmark_report_aggregates_only=true", "--benchmark_format=json"],
-                         check=True, capture_output=True, text=True).stdout
-    medians = {}
-    for b in json.loads(out)["benchmarks"]:
-        if b.get("aggregate_name") == "median":
-            medians[b["run_name"].replace("/real_time", "")] = b["real_time"]  # ms
-    return medians
 
 
 def end_to_end(build, repetitions, work):
@@ -56,8 +32,7 @@ def end_to_end(build, repetitions, work):
         samples = []
         for _ in range(repetitions):
             subprocess.run(runner + ["--threads", str(threads), "--force", "preprocess"], check=True, stderr=subprocess.DEVNULL)
-            manifest = json.loads((run_dir / "manifest.json").read_text())
-            samples += [s["wall_seconds"] for s in manifest["steps"] if s["name"] == "preprocess"]
+            samples.append(step_seconds(run_dir, "preprocess")["wall_seconds"])
         times[f"semap/{threads}"] = statistics.median(samples)
     # PCL's own tools: StatisticalOutlierRemoval then NormalEstimation (single-threaded).
     samples = []
@@ -82,7 +57,7 @@ def main():
     args = parser.parse_args()
     build = Path(args.build)
     with tempfile.TemporaryDirectory() as tmp:
-        k = kernels(build, args.repetitions)
+        k = kernel_medians(build / "bin" / "bench_preprocess", args.repetitions)
         e = end_to_end(build, args.repetitions, Path(tmp))
     lines = ["# Preprocessing benchmark", "",
              f"- date: {datetime.date.today().isoformat()}", f"- machine: {machine()}",

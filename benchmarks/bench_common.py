@@ -1,0 +1,32 @@
+"""Shared by the benchmark scripts: machine facts, Google Benchmark medians, runner timings."""
+import json
+import os
+import platform
+import subprocess
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def machine():
+    model = "unknown"
+    for line in Path("/proc/cpuinfo").read_text().splitlines():
+        if line.startswith("model name"):
+            model = line.split(":", 1)[1].strip()
+            break
+    mem = int(Path("/proc/meminfo").read_text().split()[1]) // (1024 * 1024)
+    return f"{model}, {os.cpu_count()} cores, {mem} GiB, {platform.system()} {platform.release()}"
+
+
+def kernel_medians(binary, repetitions):
+    """Median real time (ms) per benchmark name ("semap_raycast/2") of a Google Benchmark binary."""
+    out = subprocess.run([str(binary), f"--benchmark_repetitions={repetitions}", "--benchmark_report_aggregates_only=true",
+                          "--benchmark_format=json"], check=True, capture_output=True, text=True).stdout
+    return {b["run_name"].replace("/real_time", ""): b["real_time"]
+            for b in json.loads(out)["benchmarks"] if b.get("aggregate_name") == "median"}
+
+
+def step_seconds(run_dir, step):
+    """Wall seconds of one step in a semap-run manifest."""
+    manifest = json.loads((Path(run_dir) / "manifest.json").read_text())
+    return [s for s in manifest["steps"] if s["name"] == step][0]
