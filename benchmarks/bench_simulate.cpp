@@ -48,7 +48,31 @@ std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> sweep_rays() {
   return rays;
 }
 
+// Packets of 16 neighbouring beams, as the sensors cast them.
 void semap_raycast(benchmark::State& state) {
+  const semap::ThreadLimit limit(int(state.range(0)));
+  const auto rays = sweep_rays();
+  std::vector<Eigen::Vector3f> origins, directions;
+  for (const auto& [o, d] : rays) {
+    origins.push_back(o);
+    directions.push_back(d);
+  }
+  std::vector<Hit> hits(rays.size());
+  std::vector<char> found(rays.size() + 16);
+  for (auto _ : state) {
+    tbb::parallel_for(std::size_t(0), (rays.size() + 15) / 16, [&](std::size_t b) {
+      const std::size_t i = 16 * b;
+      bool flags[16];
+      caster().cast16(&origins[i], &directions[i], int(std::min<std::size_t>(16, rays.size() - i)), 0, 30, &hits[i], flags);
+      found[i] = flags[0];
+    });
+    benchmark::DoNotOptimize(hits.data());
+  }
+  state.SetItemsProcessed(std::int64_t(state.iterations() * rays.size()));
+}
+
+// One ray at a time, for comparison.
+void semap_raycast_single(benchmark::State& state) {
   const semap::ThreadLimit limit(int(state.range(0)));
   const auto rays = sweep_rays();
   std::vector<float> hits(rays.size());
@@ -97,6 +121,7 @@ BENCHMARK(open3d_raycast)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRea
 #endif
 
 BENCHMARK(semap_raycast)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(semap_raycast_single)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(semap_laser_sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(semap_camera_image)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 

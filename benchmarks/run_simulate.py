@@ -45,12 +45,15 @@ def main():
              "| kernel | threads | semap ms | Open3D ms | ratio Open3D/semap |", "|---|---|---|---|---|"]
     for t in (1, 2):
         s, o = k[f"semap_raycast/{t}"], k.get(f"open3d_raycast/{t}")
-        lines.append(f"| cast one sweep (30 268 rays) | {t} | {s:.2f} | " + (f"{o:.2f} | {o / s:.2f} |" if o else "n/a | n/a |"))
+        lines.append(f"| cast one sweep (30 268 rays), packets of 16 | {t} | {s:.2f} | " + (f"{o:.2f} | {o / s:.2f} |" if o else "n/a | n/a |"))
+        single = k[f"semap_raycast_single/{t}"]
+        lines.append(f"| the same, one ray at a time | {t} | {single:.2f} | " + (f"{o:.2f} | {o / single:.2f} |" if o else "n/a | n/a |"))
     for name, label in (("semap_laser_sweep", "tilting-laser sweep with noise and frames"), ("semap_camera_image", "640x480 camera image")):
         for t in (1, 2):
             lines.append(f"| {label} | {t} | {k[f'{name}/{t}']:.2f} | no peer | |")
-    lines += ["", "Open3D's RaycastingScene wraps the same Embree library and casts rays in batches; semap casts one ray at a",
-              "time (rtcIntersect1) inside a TBB loop. Neither peer simulates a PR2's sensors, so the sweep and image rows have none.", "",
+    lines += ["", "Open3D's RaycastingScene wraps the same Embree library (rtcIntersect1M streams); semap's sensors cast",
+              "packets of 16 coherent rays (rtcIntersect16) inside a TBB loop. Neither peer simulates a PR2's sensors, so the",
+              "sweep and image rows have none.", "",
               "## End to end: `semap-simulate` on the default kitchen (semap-run manifest)", "",
               "| threads | seconds | peak memory MB |", "|---|---|---|"]
     for t in (1, 2):

@@ -70,4 +70,39 @@ bool RayCaster::cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direc
   return true;
 }
 
+void RayCaster::cast16(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, int count, float near, float far, Hit* hits,
+                       bool* found) const {
+  alignas(64) int valid[16];
+  alignas(64) RTCRayHit16 rays{};
+  for (int i = 0; i < 16; ++i) {
+    valid[i] = i < count ? -1 : 0;
+    const int k = i < count ? i : 0;
+    rays.ray.org_x[i] = origins[k].x();
+    rays.ray.org_y[i] = origins[k].y();
+    rays.ray.org_z[i] = origins[k].z();
+    rays.ray.dir_x[i] = directions[k].x();
+    rays.ray.dir_y[i] = directions[k].y();
+    rays.ray.dir_z[i] = directions[k].z();
+    rays.ray.tnear[i] = near;
+    rays.ray.tfar[i] = far;
+    rays.ray.mask[i] = std::numeric_limits<unsigned>::max();
+    rays.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcIntersect16(valid, impl_->scene, &context, &rays);
+  for (int i = 0; i < count; ++i) {
+    found[i] = rays.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    if (!found[i]) continue;
+    const unsigned prim = rays.hit.primID[i];
+    hits[i].distance = rays.ray.tfar[i];
+    hits[i].link = impl_->soup.triangle_link[prim];
+    hits[i].rgb = impl_->soup.triangle_rgb[prim];
+    Eigen::Vector3f n(rays.hit.Ng_x[i], rays.hit.Ng_y[i], rays.hit.Ng_z[i]);
+    n.normalize();
+    hits[i].normal = n.dot(directions[i]) > 0 ? -n : n;
+  }
+}
+
 }  // namespace semap::simulate

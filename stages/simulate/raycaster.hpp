@@ -25,6 +25,10 @@ class RayCaster {
 
   // Nearest hit along origin + t * direction (direction unit length) for t in [near, far].
   bool cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float near, float far, Hit& hit) const;
+  // Up to 16 rays at once through Embree's packet kernels: faster for coherent rays (a row of
+  // pixels, neighbouring beams). hit[i] is valid where found[i].
+  void cast16(const Eigen::Vector3f* origins, const Eigen::Vector3f* directions, int count, float near, float far, Hit* hits,
+              bool* found) const;
   std::size_t triangle_count() const;
 
  private:

@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <array>
 #include <cmath>
 
 #include "semap/common/random.hpp"
@@ -31,20 +32,30 @@ Sweep laser_sweep(const RayCaster& caster, const Eigen::Isometry3d& world_from_b
     Rng rng(stream_seed(noise_seed, std::uint64_t(line)));
     const double tilt = (lines > 1 ? p.tilt_min_deg + (p.tilt_max_deg - p.tilt_min_deg) * line / (lines - 1) : p.tilt_min_deg) * M_PI / 180;
     Sweep& out = per_line[std::size_t(line)];
-    for (int beam = 0; beam < p.beams; ++beam) {
-      const double azimuth = (-p.fov_deg / 2 + step * beam) * M_PI / 180;
-      // The fan is horizontal at tilt 0; a positive tilt raises it.
-      const Eigen::Vector3d dir_base(std::cos(tilt) * std::cos(azimuth), std::cos(tilt) * std::sin(azimuth), std::sin(tilt));
-      const Eigen::Vector3f dir = (world_from_base.linear() * dir_base).cast<float>();
-      Hit hit;
-      const double noise = rng.normal(0.0, p.range_sigma);  // drawn for every beam: the stream does not depend on hits
-      if (!caster.cast(origin_world, dir, 0.0f, float(p.max_range), hit)) continue;
-      const double range = hit.distance + noise;
-      if (range < p.min_range || range > p.max_range) continue;
-      const Eigen::Vector3d point_world = origin_world.cast<double>() + range * dir.cast<double>();
-      out.points.push_back((base_from_world * point_world).cast<float>());
-      out.link.push_back(hit.link);
-      out.line.push_back(std::uint16_t(line));
+    std::array<Eigen::Vector3f, 16> origins, dirs;
+    origins.fill(origin_world);
+    std::array<Hit, 16> hits;
+    std::array<bool, 16> found{};
+    std::array<double, 16> noise{};
+    for (int beam0 = 0; beam0 < p.beams; beam0 += 16) {
+      const int count = std::min(16, p.beams - beam0);
+      for (int i = 0; i < count; ++i) {
+        const double azimuth = (-p.fov_deg / 2 + step * (beam0 + i)) * M_PI / 180;
+        // The fan is horizontal at tilt 0; a positive tilt raises it.
+        const Eigen::Vector3d dir_base(std::cos(tilt) * std::cos(azimuth), std::cos(tilt) * std::sin(azimuth), std::sin(tilt));
+        dirs[i] = (world_from_base.linear() * dir_base).cast<float>();
+        noise[i] = rng.normal(0.0, p.range_sigma);  // drawn for every beam: the stream does not depend on hits
+      }
+      caster.cast16(origins.data(), dirs.data(), count, 0.0f, float(p.max_range), hits.data(), found.data());
+      for (int i = 0; i < count; ++i) {
+        if (!found[i]) continue;
+        const double range = hits[i].distance + noise[i];
+        if (range < p.min_range || range > p.max_range) continue;
+        const Eigen::Vector3d point_world = origin_world.cast<double>() + range * dirs[i].cast<double>();
+        out.points.push_back((base_from_world * point_world).cast<float>());
+        out.link.push_back(hits[i].link);
+        out.line.push_back(std::uint16_t(line));
+      }
     }
   });
   Sweep sweep;
@@ -77,15 +88,24 @@ std::vector<std::uint8_t> render(const RayCaster& caster, const Eigen::Isometry3
   const Eigen::Matrix3f rotation = world_from_camera.linear().cast<float>();
   tbb::parallel_for(0, p.height, [&](int v) {
     Rng rng(stream_seed(noise_seed, std::uint64_t(v)));
-    for (int u = 0; u < p.width; ++u) {
-      const Eigen::Vector3f ray = rotation * Eigen::Vector3f(float((u - p.cx) / p.fx), float((v - p.cy) / p.fy), 1.f).normalized();
-      Hit hit;
-      std::uint8_t* px = &image[(std::size_t(v) * p.width + u) * 3];
-      const double noise = rng.normal(0.0, p.noise_sigma);
-      if (!caster.cast(origin, ray, 0.05f, 50.f, hit)) continue;
-      const double shade = 0.55 + 0.45 * std::abs(double(hit.normal.dot(ray)));
-      const int channels[3] = {int((hit.rgb >> 16) & 255), int((hit.rgb >> 8) & 255), int(hit.rgb & 255)};
-      for (int k = 0; k < 3; ++k) px[k] = std::uint8_t(std::clamp(std::lround(channels[k] * shade + noise), 0L, 255L));
+    std::array<Eigen::Vector3f, 16> origins, rays;
+    origins.fill(origin);
+    std::array<Hit, 16> hits;
+    std::array<bool, 16> found{};
+    for (int u0 = 0; u0 < p.width; u0 += 16) {
+      const int count = std::min(16, p.width - u0);
+      for (int i = 0; i < count; ++i)
+        rays[i] = rotation * Eigen::Vector3f(float((u0 + i - p.cx) / p.fx), float((v - p.cy) / p.fy), 1.f).normalized();
+      caster.cast16(origins.data(), rays.data(), count, 0.05f, 50.f, hits.data(), found.data());
+      for (int i = 0; i < count; ++i) {
+        std::uint8_t* px = &image[(std::size_t(v) * p.width + u0 + i) * 3];
+        const double noise = rng.normal(0.0, p.noise_sigma);  // drawn for every pixel: the stream does not depend on hits
+        if (!found[i]) continue;
+        const Hit& hit = hits[i];
+        const double shade = 0.55 + 0.45 * std::abs(double(hit.normal.dot(rays[i])));
+        const int channels[3] = {int((hit.rgb >> 16) & 255), int((hit.rgb >> 8) & 255), int(hit.rgb & 255)};
+        for (int k = 0; k < 3; ++k) px[k] = std::uint8_t(std::clamp(std::lround(channels[k] * shade + noise), 0L, 255L));
+      }
     }
   });
   return image;

@@ -65,5 +65,30 @@ TEST_F(KillTest, KilledRerunLeavesThePreviousOutputIntactAndTheNextRunCompletes)
     EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
 }
 
+// A folder artifact (a dataset) is swapped in whole: a killed simulator leaves the earlier
+// dataset exactly as it was, and no half-written folder.
+TEST_F(KillTest, KilledSimulatorLeavesTheEarlierDatasetIntact) {
+  const auto config = (testing::source_dir() / "configs/datasets/kitchen-small.toml").string();
+  auto simulate = [&](int seed) {
+    return std::vector<std::string>{bin("semap-simulate"), "--config", config, "--seed", std::to_string(seed), "--out",
+                                    "dataset=" + (dir / "ds").string()};
+  };
+  ASSERT_EQ(run(simulate(1)).exit_code, 0);
+  const std::string truth = read_text(dir / "ds/truth.json");
+  const std::string provenance = read_text(dir / "ds/provenance.toml");
+  int killed = 0;
+  for (int delay_ms : {300, 900, 1500}) {
+    if (!kill_after(simulate(2), std::chrono::milliseconds(delay_ms))) continue;
+    ++killed;
+    EXPECT_EQ(read_text(dir / "ds/truth.json"), truth) << delay_ms;
+    EXPECT_EQ(read_text(dir / "ds/provenance.toml"), provenance) << delay_ms;
+  }
+  EXPECT_GE(killed, 2);
+  ASSERT_EQ(run(simulate(2)).exit_code, 0);
+  EXPECT_NE(read_text(dir / "ds/truth.json"), truth);
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
+}
+
 }  // namespace
 }  // namespace semap
