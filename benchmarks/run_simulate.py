@@ -51,7 +51,7 @@ def main():
     for name, label in (("semap_laser_sweep", "tilting-laser sweep with noise and frames"), ("semap_camera_image", "640x480 camera image")):
         for t in (1, 2):
             lines.append(f"| {label} | {t} | {k[f'{name}/{t}']:.2f} | no peer | |")
-    lines += ["", "Open3D's RaycastingScene wraps the same Embree library (rtcIntersect1M streams); semap's sensors cast",
+    lines += ["", "Open3D's RaycastingScene wraps the same Embree library; semap's sensors cast",
               "packets of 16 coherent rays (rtcIntersect16) inside a TBB loop. Neither peer simulates a PR2's sensors, so the",
               "sweep and image rows have none.", "",
               "## End to end: `semap-simulate` on the default kitchen (semap-run manifest)", "",
