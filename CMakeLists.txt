@@ -12,8 +12,11 @@ endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  # Paths under the source tree are hashed relative to it, so a fresh clone in another folder
+  # (CI's) still hits the cache of earlier builds.
+  set(SEMAP_CCACHE env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=true ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${SEMAP_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SEMAP_CCACHE})
 endif()
 
 option(SEMAP_BUILD_TESTS "Build the GoogleTest suite" ON)
