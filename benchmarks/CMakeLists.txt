@@ -9,6 +9,9 @@ target_include_directories(bench_preprocess PRIVATE ${PCL_INCLUDE_DIRS})
 add_executable(bench_simulate bench_simulate.cpp)
 target_link_libraries(bench_simulate PRIVATE semap_simulate benchmark::benchmark)
 
+add_executable(bench_colorize bench_colorize.cpp)
+target_link_libraries(bench_colorize PRIVATE semap_colorize semap_simulate benchmark::benchmark)
+
 if(Open3D_FOUND)
   foreach(bench bench_preprocess bench_simulate)
     target_link_libraries(${bench} PRIVATE Open3D::Open3D)

@@ -5,11 +5,13 @@ add_library(semap_common STATIC
   src/error.cpp
   src/hash.cpp
   src/hdf5.cpp
+  src/image.cpp
   src/log.cpp
   src/pcd_io.cpp
   src/pointcloud.cpp
   src/progress.cpp
   src/provenance.cpp
+  src/raw_scan.cpp
   src/stage.cpp
   src/subprocess.cpp
   src/threads.cpp
@@ -22,4 +24,4 @@ target_compile_options(semap_common PRIVATE -Wall -Wextra -Wno-restrict)
 target_link_libraries(semap_common
   PUBLIC Eigen3::Eigen TBB::tbb spdlog::spdlog nanoflann::nanoflann
   PRIVATE ${HDF5_LIBRARIES} ${LZF_LIBRARY} tomlplusplus::tomlplusplus CLI11::CLI11 nlohmann_json::nlohmann_json
-          OpenSSL::Crypto OpenMP::OpenMP_CXX opencv_core)
+          OpenSSL::Crypto OpenMP::OpenMP_CXX opencv_core opencv_imgproc opencv_imgcodecs)

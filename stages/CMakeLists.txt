@@ -1,3 +1,4 @@
 add_subdirectory(generate_cloud)
 add_subdirectory(preprocess)
 add_subdirectory(simulate)
+add_subdirectory(colorize)

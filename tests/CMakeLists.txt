@@ -26,7 +26,8 @@ semap_add_test(unit_tests
   unit/simulate_test.cpp
   unit/urdf_scene_test.cpp
   unit/episodes_test.cpp
-  LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate)
+  unit/colorize_test.cpp
+  LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate semap_colorize)
 
 # PCL reads what semap writes and semap reads what PCL writes (PCL only in this file).
 semap_find_pcl()
@@ -39,5 +40,6 @@ semap_add_test(e2e_tests
   e2e/kill_test.cpp
   e2e/runner_test.cpp
   e2e/real_data_test.cpp
-  e2e/simulate_e2e_test.cpp)
-add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-simulate semap-run semap-inspect)
+  e2e/simulate_e2e_test.cpp
+  e2e/colorize_e2e_test.cpp)
+add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-simulate semap-colorize semap-run semap-inspect)

@@ -14,6 +14,7 @@ PointCloud PointCloud::subset(const std::vector<std::size_t>& keep) const {
   if (has_normals()) for (std::size_t i : keep) out.normals.push_back(normals[i]);
   if (!curvature.empty()) for (std::size_t i : keep) out.curvature.push_back(curvature[i]);
   if (has_labels()) for (std::size_t i : keep) out.labels.push_back(labels[i]);
+  if (!flags.empty()) for (std::size_t i : keep) out.flags.push_back(flags[i]);
   out.width = std::uint32_t(out.points.size());
   out.height = 1;
   return out;
@@ -29,6 +30,7 @@ void PointCloud::check_consistent() const {
   check(normals.size(), "normals");
   check(curvature.size(), "curvatures");
   check(labels.size(), "labels");
+  check(flags.size(), "flags");
 }
 
 }  // namespace semap

@@ -1,7 +1,6 @@
 #include "dataset_writer.hpp"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <tbb/parallel_for.h>
@@ -10,16 +9,11 @@
 
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
+#include "semap/common/image.hpp"
+#include "semap/common/raw_scan.hpp"
 
 namespace semap::simulate {
 namespace {
-
-std::vector<double> matrix4(const Eigen::Isometry3d& t) {
-  std::vector<double> out;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) out.push_back(t.matrix()(r, c));
-  return out;
-}
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -27,39 +21,31 @@ nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 void write_raw_scan(const std::filesystem::path& path, const SimulatedScan& scan, const ScanParams& params, int index,
                     const Provenance& provenance) {
-  H5File file = H5File::create(path);
-  file.write<double>("/odometry", {scan.odometry.x, scan.odometry.y, scan.odometry.yaw}, {3});
-  file.set_attribute("/", "scan_index", std::int64_t(index));
-  for (std::size_t k = 0; k < scan.sweeps.size(); ++k) {
-    const Sweep& sweep = scan.sweeps[k];
-    const std::string g = "/sweeps/" + std::to_string(k);
-    std::vector<float> points;
-    points.reserve(sweep.points.size() * 3);
-    for (const auto& p : sweep.points) points.insert(points.end(), {p.x(), p.y(), p.z()});
-    file.write<float>(g + "/points", points, {sweep.points.size(), 3});
-    file.write<float>(g + "/sensor_origin", {sweep.sensor_origin.x(), sweep.sensor_origin.y(), sweep.sensor_origin.z()}, {3});
-    file.write<double>(g + "/base_from_sweep", matrix4(scan.base_from_sweep[k]), {4, 4});
-  }
+  RawScan raw;
+  raw.index = index;
+  raw.odometry_x = scan.odometry.x;
+  raw.odometry_y = scan.odometry.y;
+  raw.odometry_yaw = scan.odometry.yaw;
+  for (std::size_t k = 0; k < scan.sweeps.size(); ++k)
+    raw.sweeps.push_back({scan.sweeps[k].points, scan.sweeps[k].sensor_origin, scan.base_from_sweep[k]});
   const auto& cam = params.camera;
+  raw.images.resize(scan.images.size());
   // PNG encoding is the slow part and independent per image; HDF5 writes stay sequential.
-  std::vector<std::vector<std::uint8_t>> pngs(scan.images.size());
   tbb::parallel_for(std::size_t(0), scan.images.size(), [&](std::size_t j) {
-    const cv::Mat rgb(cam.height, cam.width, CV_8UC3, const_cast<std::uint8_t*>(scan.images[j].rgb.data()));
-    cv::Mat bgr;
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    cv::imencode(".png", bgr, pngs[j]);
-  });
-  for (std::size_t j = 0; j < scan.images.size(); ++j) {
     const SimulatedImage& image = scan.images[j];
-    const std::string g = "/images/" + std::to_string(j);
-    if (pngs[j].empty()) throw InternalError("PNG encoding failed");
-    file.write<std::uint8_t>(g + "/png", pngs[j], {pngs[j].size()});
-    file.write<double>(g + "/intrinsics", {cam.fx, cam.fy, cam.cx, cam.cy}, {4});
-    file.write<double>(g + "/base_from_camera", matrix4(image.base_from_camera), {4, 4});
-    file.set_attribute(g, "sweep", std::int64_t(image.sweep));
-    file.set_attribute(g, "width", std::int64_t(cam.width));
-    file.set_attribute(g, "height", std::int64_t(cam.height));
-  }
+    RawImage& out = raw.images[j];
+    out.sweep = image.sweep;
+    out.width = cam.width;
+    out.height = cam.height;
+    out.fx = cam.fx;
+    out.fy = cam.fy;
+    out.cx = cam.cx;
+    out.cy = cam.cy;
+    out.base_from_camera = image.base_from_camera;
+    out.png = encode_png(Image{cam.width, cam.height, image.rgb});
+  });
+  H5File file = H5File::create(path);
+  semap::write_raw_scan(file, raw);
   write_provenance(file, provenance);
   file.close();
 }
@@ -75,10 +61,10 @@ void write_scan_truth(const std::filesystem::path& path, const SimulatedScan& sc
     objects.reserve(scan.sweeps[k].link.size());
     for (auto link : scan.sweeps[k].link) objects.push_back(object_of_link[link]);
     file.write<std::int32_t>(g + "/object", objects, {objects.size()});
-    file.write<double>(g + "/true_base_from_sweep", matrix4(scan.true_base_from_sweep[k]), {4, 4});
+    file.write<double>(g + "/true_base_from_sweep", matrix_row_major(scan.true_base_from_sweep[k]), {4, 4});
   }
   for (std::size_t j = 0; j < scan.images.size(); ++j)
-    file.write<double>("/images/" + std::to_string(j) + "/true_base_from_camera", matrix4(scan.images[j].true_base_from_camera), {4, 4});
+    file.write<double>("/images/" + std::to_string(j) + "/true_base_from_camera", matrix_row_major(scan.images[j].true_base_from_camera), {4, 4});
   write_provenance(file, provenance);
   file.close();
 }
@@ -211,8 +197,9 @@ void write_topdown(const std::filesystem::path& path, const RayCaster& caster, c
   const cv::Point bar(30, height - 30);
   cv::line(image, bar, bar + cv::Point(int(1.0 / resolution), 0), cv::Scalar(0, 0, 0), 4);
   cv::putText(image, "1 m", bar + cv::Point(int(0.35 / resolution), -12), cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
-  std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", image, png)) throw InternalError("PNG encoding failed");
+  cv::Mat rgb;
+  cv::cvtColor(image, rgb, cv::COLOR_BGR2RGB);
+  const auto png = encode_png(Image{rgb.cols, rgb.rows, std::vector<std::uint8_t>(rgb.data, rgb.data + rgb.total() * 3)});
   std::ofstream out(path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
   if (!out.flush()) throw InternalError("cannot write " + path.string());

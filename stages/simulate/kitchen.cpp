@@ -65,22 +65,29 @@ class Builder {
 
 struct Palette {
   std::uint32_t wall = pack_rgb(238, 236, 228), floor = pack_rgb(140, 108, 78), ceiling = pack_rgb(250, 250, 250);
-  std::uint32_t carcass = pack_rgb(225, 222, 215), front = 0, handle = 0, counter = pack_rgb(52, 52, 58);
+  std::uint32_t carcass = pack_rgb(225, 222, 215), front = 0, counter = pack_rgb(52, 52, 58);
   std::uint32_t steel = pack_rgb(188, 190, 195), knob = pack_rgb(25, 25, 25), table = pack_rgb(150, 100, 60);
   std::uint32_t shelf = pack_rgb(210, 188, 150), interior = pack_rgb(230, 230, 230);
 };
 
+// Handles stand out from their front, as real ones do: dark on light fronts, metal on dark ones.
+std::uint32_t handle_colour(std::uint32_t front) {
+  const double luminance = 0.299 * ((front >> 16) & 255) + 0.587 * ((front >> 8) & 255) + 0.114 * (front & 255);
+  return luminance > 120 ? pack_rgb(45, 45, 48) : pack_rgb(205, 207, 212);
+}
+
 // A bar handle in front of a front's face: two standoffs and the bar. `along_z`: vertical bar.
 void bar_handle(Builder& b, const std::string& name, int front, const Eigen::Vector3d& centre, double length, bool along_z,
-                const Palette& c) {
+                std::uint32_t front_colour) {
+  const std::uint32_t colour = handle_colour(front_colour);
   const int h = b.fixed(name, ObjectType::Handle, front, centre);
   const double bar = 0.015, standoff = 0.03;
   const Eigen::Vector3d bar_size = along_z ? Eigen::Vector3d(bar, bar, length) : Eigen::Vector3d(length, bar, bar);
-  b.box(h, Eigen::Vector3d(0, standoff + bar / 2, 0), bar_size, c.handle);
+  b.box(h, Eigen::Vector3d(0, standoff + bar / 2, 0), bar_size, colour);
   for (double s : {-1.0, 1.0}) {
     const Eigen::Vector3d at = along_z ? Eigen::Vector3d(0, standoff / 2, s * (length / 2 - 0.02))
                                        : Eigen::Vector3d(s * (length / 2 - 0.02), standoff / 2, 0);
-    b.box(h, at, Eigen::Vector3d(0.01, standoff, 0.01), c.handle);
+    b.box(h, at, Eigen::Vector3d(0.01, standoff, 0.01), colour);
   }
 }
 
@@ -108,10 +115,10 @@ void drawer(Builder& b, const std::string& name, int unit, double x0, double w, 
   const double handle_z = h - std::min(0.06, h / 3);
   const Eigen::Vector3d face(0, kFrontThickness, 0);
   if (w >= 0.8) {  // wide drawers get two handles, as real ones do
-    bar_handle(b, name + "_handle_left", d, face + Eigen::Vector3d(w * 0.25, 0, handle_z), 0.16, false, c);
-    bar_handle(b, name + "_handle_right", d, face + Eigen::Vector3d(w * 0.75, 0, handle_z), 0.16, false, c);
+    bar_handle(b, name + "_handle_left", d, face + Eigen::Vector3d(w * 0.25, 0, handle_z), 0.16, false, c.front);
+    bar_handle(b, name + "_handle_right", d, face + Eigen::Vector3d(w * 0.75, 0, handle_z), 0.16, false, c.front);
   } else {
-    bar_handle(b, name + "_handle", d, face + Eigen::Vector3d(w / 2, 0, handle_z), std::min(0.3, w * 0.5), false, c);
+    bar_handle(b, name + "_handle", d, face + Eigen::Vector3d(w / 2, 0, handle_z), std::min(0.3, w * 0.5), false, c.front);
   }
 }
 
@@ -128,7 +135,7 @@ void side_hinged_door(Builder& b, const std::string& name, int unit, double x0, 
   b.box(door, {sx * w / 2, kFrontThickness / 2, h / 2}, {w - 0.004, kFrontThickness, h - 0.004}, colour);
   const double handle_len = std::min(0.3, h * 0.4);
   const double handle_z = h > 1.2 ? h * 0.55 : h - handle_len / 2 - 0.06;  // tall doors: at hand height
-  bar_handle(b, name + "_handle", door, Eigen::Vector3d(sx * (w - 0.05), kFrontThickness, handle_z), handle_len, true, c);
+  bar_handle(b, name + "_handle", door, Eigen::Vector3d(sx * (w - 0.05), kFrontThickness, handle_z), handle_len, true, colour);
 }
 
 // A door hinged at its bottom edge (oven, dishwasher), opening down to 90 degrees.
@@ -138,7 +145,7 @@ void bottom_hinged_door(Builder& b, const std::string& name, int unit, double x0
   const int door = b.link(name, ObjectType::Door, unit, JointType::Revolute,
                           Eigen::Isometry3d(Eigen::Translation3d(x0, kCarcassDepth, z0)), -Eigen::Vector3d::UnitX(), 0.0, M_PI / 2);
   b.box(door, {w / 2, kFrontThickness / 2, h / 2}, {w - 0.004, kFrontThickness, h - 0.004}, colour);
-  bar_handle(b, name + "_handle", door, Eigen::Vector3d(w / 2, kFrontThickness, h - 0.05), std::min(0.4, w * 0.6), false, c);
+  bar_handle(b, name + "_handle", door, Eigen::Vector3d(w / 2, kFrontThickness, h - 0.05), std::min(0.4, w * 0.6), false, colour);
 }
 
 }  // namespace
@@ -150,7 +157,6 @@ Scene generate_kitchen(const KitchenParams& p) {
   static const std::array<std::uint32_t, 6> fronts = {pack_rgb(200, 60, 50), pack_rgb(90, 110, 135), pack_rgb(175, 125, 75),
                                                       pack_rgb(85, 125, 85), pack_rgb(160, 160, 150), pack_rgb(230, 200, 90)};
   c.front = fronts[rng.below(fronts.size())];
-  c.handle = rng.uniform() < 0.5 ? pack_rgb(60, 60, 62) : pack_rgb(170, 172, 178);
   const int root = 0;
   const double X = p.room_x, Y = p.room_y, H = p.room_height, t = 0.1;
 

@@ -14,6 +14,7 @@ struct PointCloud {
   std::vector<Eigen::Vector3f> normals;   // unit normals per point, or empty
   std::vector<float> curvature;           // lambda0 / (lambda0 + lambda1 + lambda2), or empty
   std::vector<std::uint32_t> labels;      // per-point label, or empty
+  std::vector<std::uint32_t> flags;       // per-point bits (kFlagColourSeen, ...), or empty
   std::uint32_t width = 0;                // organized clouds: width x height; else size x 1
   std::uint32_t height = 1;
   Eigen::Vector3f sensor_origin = Eigen::Vector3f::Zero();
@@ -31,6 +32,9 @@ struct PointCloud {
   // Throws InternalError if an attribute array's length differs from the point count.
   void check_consistent() const;
 };
+
+// flags bit: some image saw the point, so its rgb is a measurement (not a placeholder).
+inline constexpr std::uint32_t kFlagColourSeen = 1u;
 
 inline std::uint32_t pack_rgb(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   return (std::uint32_t(r) << 16) | (std::uint32_t(g) << 8) | std::uint32_t(b);

@@ -1,0 +1,45 @@
+#pragma once
+// The raw_scan artifact (docs/artifacts.md): one scan pose's laser sweeps and colour images as
+// the robot recorded them. Written by the simulator (and importers), read by colorize,
+// registration and the octree.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace semap {
+
+class H5File;
+
+struct RawSweep {
+  std::vector<Eigen::Vector3f> points;  // in the sweep's base frame
+  Eigen::Vector3f sensor_origin = Eigen::Vector3f::Zero();
+  Eigen::Isometry3d base_from_sweep = Eigen::Isometry3d::Identity();  // scan frame from sweep frame
+};
+
+struct RawImage {
+  int sweep = 0;  // the sweep whose base frame base_from_camera refers to
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> png;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  Eigen::Isometry3d base_from_camera = Eigen::Isometry3d::Identity();  // optical camera frame
+};
+
+struct RawScan {
+  std::int64_t index = 0;
+  double odometry_x = 0, odometry_y = 0, odometry_yaw = 0;  // the pose estimate in the map
+  std::vector<RawSweep> sweeps;
+  std::vector<RawImage> images;
+  std::size_t point_count() const;
+};
+
+// Datasets and attributes only; the caller adds provenance and closes the file.
+void write_raw_scan(H5File& file, const RawScan& scan);
+// Checks the artifact type and schema, then reads; InputError naming the file otherwise.
+RawScan read_raw_scan(const std::filesystem::path& path);
+
+std::vector<double> matrix_row_major(const Eigen::Isometry3d& transform);
+// InputError naming `origin` when the 16 values are not a rigid transform.
+Eigen::Isometry3d rigid_from_row_major(const std::vector<double>& values, const std::string& origin);
+
+}  // namespace semap

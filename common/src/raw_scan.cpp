@@ -1,0 +1,111 @@
+#include "semap/common/raw_scan.hpp"
+
+#include <cmath>
+
+#include "semap/common/artifacts.hpp"
+#include "semap/common/error.hpp"
+#include "semap/common/hdf5.hpp"
+
+namespace semap {
+
+std::size_t RawScan::point_count() const {
+  std::size_t n = 0;
+  for (const auto& s : sweeps) n += s.points.size();
+  return n;
+}
+
+std::vector<double> matrix_row_major(const Eigen::Isometry3d& t) {
+  std::vector<double> out;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) out.push_back(t.matrix()(r, c));
+  return out;
+}
+
+Eigen::Isometry3d rigid_from_row_major(const std::vector<double>& v, const std::string& origin) {
+  if (v.size() != 16) throw InputError(origin, "a transform needs 16 values");
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = v[std::size_t(4 * r + c)];
+  const Eigen::Matrix3d rotation = m.topLeftCorner<3, 3>();
+  if (!m.allFinite() || (rotation * rotation.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-4 ||
+      std::abs(rotation.determinant() - 1) > 1e-4 || (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+    throw InputError(origin, "is not a rigid transform");
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.matrix() = m;
+  return t;
+}
+
+void write_raw_scan(H5File& file, const RawScan& scan) {
+  file.write<double>("/odometry", {scan.odometry_x, scan.odometry_y, scan.odometry_yaw}, {3});
+  file.set_attribute("/", "scan_index", scan.index);
+  for (std::size_t k = 0; k < scan.sweeps.size(); ++k) {
+    const RawSweep& sweep = scan.sweeps[k];
+    const std::string g = "/sweeps/" + std::to_string(k);
+    std::vector<float> points;
+    points.reserve(sweep.points.size() * 3);
+    for (const auto& p : sweep.points) points.insert(points.end(), {p.x(), p.y(), p.z()});
+    file.write<float>(g + "/points", points, {sweep.points.size(), 3});
+    file.write<float>(g + "/sensor_origin", {sweep.sensor_origin.x(), sweep.sensor_origin.y(), sweep.sensor_origin.z()}, {3});
+    file.write<double>(g + "/base_from_sweep", matrix_row_major(sweep.base_from_sweep), {4, 4});
+  }
+  for (std::size_t j = 0; j < scan.images.size(); ++j) {
+    const RawImage& image = scan.images[j];
+    const std::string g = "/images/" + std::to_string(j);
+    file.write<std::uint8_t>(g + "/png", image.png, {image.png.size()});
+    file.write<double>(g + "/intrinsics", {image.fx, image.fy, image.cx, image.cy}, {4});
+    file.write<double>(g + "/base_from_camera", matrix_row_major(image.base_from_camera), {4, 4});
+    file.set_attribute(g, "sweep", std::int64_t(image.sweep));
+    file.set_attribute(g, "width", std::int64_t(image.width));
+    file.set_attribute(g, "height", std::int64_t(image.height));
+  }
+}
+
+RawScan read_raw_scan(const std::filesystem::path& path) {
+  const H5File file = H5File::open_read(path);
+  check_schema(file, "raw_scan");
+  const std::string name = path.string();
+  RawScan scan;
+  scan.index = file.has_attribute("/", "scan_index") ? file.integer_attribute("/", "scan_index") : 0;
+  const auto odometry = file.read<double>("/odometry").data;
+  scan.odometry_x = odometry[0];
+  scan.odometry_y = odometry[1];
+  scan.odometry_yaw = odometry[2];
+  // Groups are numbered 0, 1, ...; read them in number order, not name order.
+  const std::size_t sweeps = file.list("/sweeps").size();
+  for (std::size_t k = 0; k < sweeps; ++k) {
+    const std::string g = "/sweeps/" + std::to_string(k);
+    const auto points = file.read<float>(g + "/points");
+    if (points.dims.size() != 2 || points.dims[1] != 3) throw InputError(name, "dataset " + g + "/points is not [n, 3]");
+    RawSweep sweep;
+    sweep.points.resize(points.dims[0]);
+    for (std::size_t i = 0; i < sweep.points.size(); ++i)
+      sweep.points[i] = Eigen::Vector3f(points.data[3 * i], points.data[3 * i + 1], points.data[3 * i + 2]);
+    const auto origin = file.read<float>(g + "/sensor_origin").data;
+    if (origin.size() != 3) throw InputError(name, "dataset " + g + "/sensor_origin is not [3]");
+    sweep.sensor_origin = Eigen::Vector3f(origin[0], origin[1], origin[2]);
+    sweep.base_from_sweep = rigid_from_row_major(file.read<double>(g + "/base_from_sweep").data, name + ": " + g + "/base_from_sweep");
+    scan.sweeps.push_back(std::move(sweep));
+  }
+  const std::size_t images = file.exists("/images") ? file.list("/images").size() : 0;
+  for (std::size_t j = 0; j < images; ++j) {
+    const std::string g = "/images/" + std::to_string(j);
+    RawImage image;
+    image.png = file.read<std::uint8_t>(g + "/png").data;
+    const auto k = file.read<double>(g + "/intrinsics").data;
+    if (k.size() != 4) throw InputError(name, "dataset " + g + "/intrinsics is not [4]");
+    image.fx = k[0];
+    image.fy = k[1];
+    image.cx = k[2];
+    image.cy = k[3];
+    image.base_from_camera = rigid_from_row_major(file.read<double>(g + "/base_from_camera").data, name + ": " + g + "/base_from_camera");
+    image.sweep = int(file.integer_attribute(g, "sweep"));
+    image.width = int(file.integer_attribute(g, "width"));
+    image.height = int(file.integer_attribute(g, "height"));
+    if (image.sweep < 0 || image.sweep >= int(scan.sweeps.size())) throw InputError(name, g + "@sweep names no sweep");
+    if (image.fx <= 0 || image.fy <= 0) throw InputError(name, g + "/intrinsics has a non-positive focal length");
+    scan.images.push_back(std::move(image));
+  }
+  return scan;
+}
+
+}  // namespace semap

@@ -1,0 +1,1 @@
+semap_add_stage(colorize colorize.cpp)
