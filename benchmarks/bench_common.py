@@ -1,6 +1,7 @@
 """Shared by the benchmark scripts: machine facts, Google Benchmark medians, runner timings."""
 import json
 import os
+import statistics
 import platform
 import subprocess
 from pathlib import Path
@@ -30,3 +31,15 @@ def step_seconds(run_dir, step):
     """Wall seconds of one step in a semap-run manifest."""
     manifest = json.loads((Path(run_dir) / "manifest.json").read_text())
     return [s for s in manifest["steps"] if s["name"] == step][0]
+
+
+def forced_step_timing(runner, run_dir, step, threads, repetitions):
+    """Runs `runner` (a semap-run command line) with the step forced, `repetitions` times:
+    (median wall seconds, largest peak memory in MB) of that step from the manifest."""
+    seconds, memory = [], []
+    for _ in range(repetitions):
+        subprocess.run(list(runner) + ["--threads", str(threads), "--force", step], check=True, stderr=subprocess.DEVNULL)
+        entry = step_seconds(run_dir, step)
+        seconds.append(entry["wall_seconds"])
+        memory.append(entry["peak_rss_mb"])
+    return statistics.median(seconds), max(memory)

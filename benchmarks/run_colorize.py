@@ -5,13 +5,12 @@ Writes benchmarks/results/colorize.md.
 Usage: /usr/bin/python3 benchmarks/run_colorize.py [--build build] [--repetitions 3]"""
 import argparse
 import datetime
-import statistics
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
-from bench_common import ROOT, kernel_medians, machine, step_seconds
+from bench_common import ROOT, forced_step_timing, kernel_medians, machine
 
 
 def main():
@@ -31,13 +30,7 @@ def main():
         runner = [str(build / "bin" / "semap-run"), str(pipeline), "--out", tmp]
         subprocess.run(runner, check=True, stderr=subprocess.DEVNULL)
         for threads in (1, 2):
-            samples, rss = [], []
-            for _ in range(args.repetitions):
-                subprocess.run(runner + ["--threads", str(threads), "--force", "colorize"], check=True, stderr=subprocess.DEVNULL)
-                step = step_seconds(tmp, "colorize")
-                samples.append(step["wall_seconds"])
-                rss.append(step["peak_rss_mb"])
-            e2e[threads] = (statistics.median(samples), max(rss))
+            e2e[threads] = forced_step_timing(runner, tmp, "colorize", threads, args.repetitions)
     lines = ["# Colourisation benchmark", "", f"- date: {datetime.date.today().isoformat()}", f"- machine: {machine()}",
              f"- command: `/usr/bin/python3 benchmarks/run_colorize.py --repetitions {args.repetitions}`",
              "- data: the default generated kitchen; one pose has about 121 000 points and 24 images of 640x480; medians", "",

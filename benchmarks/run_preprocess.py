@@ -12,7 +12,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from bench_common import ROOT, kernel_medians, machine, step_seconds
+from bench_common import ROOT, forced_step_timing, kernel_medians, machine
 MEAN_K, STDDEV_MUL, NORMAL_K = 20, 1.0, 20  # configs/quickstart.toml
 
 
@@ -29,11 +29,7 @@ def end_to_end(build, repetitions, work):
     cloud = run_dir / "scan/cloud.pcd"
     times = {}
     for threads in (1, 2):
-        samples = []
-        for _ in range(repetitions):
-            subprocess.run(runner + ["--threads", str(threads), "--force", "preprocess"], check=True, stderr=subprocess.DEVNULL)
-            samples.append(step_seconds(run_dir, "preprocess")["wall_seconds"])
-        times[f"semap/{threads}"] = statistics.median(samples)
+        times[f"semap/{threads}"] = forced_step_timing(runner, run_dir, "preprocess", threads, repetitions)[0]
     # PCL's own tools: StatisticalOutlierRemoval then NormalEstimation (single-threaded).
     samples = []
     for _ in range(repetitions):

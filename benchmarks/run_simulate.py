@@ -6,13 +6,11 @@ Usage: /usr/bin/python3 benchmarks/run_simulate.py [--build build] [--repetition
 import argparse
 import datetime
 import json
-import statistics
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
-from bench_common import ROOT, kernel_medians, machine, step_seconds
+from bench_common import ROOT, forced_step_timing, kernel_medians, machine
 
 
 def main():
@@ -27,15 +25,9 @@ def main():
         pipeline = Path(tmp) / "simulate.toml"
         pipeline.write_text("[[steps]]\nname = \"simulate\"\nstage = \"simulate\"\nseed = 1\n"
                             f"config = \"{ROOT / 'configs/datasets/kitchen-default.toml'}\"\nout = {{ dataset = \"kitchen-default\" }}\n")
+        runner = [str(build / "bin" / "semap-run"), str(pipeline), "--out", tmp]
         for threads in (1, 2):
-            samples, rss = [], []
-            for _ in range(args.repetitions):
-                subprocess.run([str(build / "bin" / "semap-run"), str(pipeline), "--out", tmp, "--threads", str(threads),
-                                "--force", "simulate"], check=True, stderr=subprocess.DEVNULL)
-                step = step_seconds(tmp, "simulate")
-                samples.append(step["wall_seconds"])
-                rss.append(step["peak_rss_mb"])
-            e2e[threads] = (statistics.median(samples), max(rss))
+            e2e[threads] = forced_step_timing(runner, tmp, "simulate", threads, args.repetitions)
         truth = json.loads((Path(tmp) / "kitchen-default" / "truth.json").read_text())
         contents = (f"{len(truth['scan_poses'])} scan poses, {len(truth['interactions'])} interaction episodes")
     lines = ["# Simulator benchmark", "", f"- date: {datetime.date.today().isoformat()}", f"- machine: {machine()}",
