@@ -12,6 +12,9 @@ target_link_libraries(bench_simulate PRIVATE semap_simulate benchmark::benchmark
 add_executable(bench_colorize bench_colorize.cpp)
 target_link_libraries(bench_colorize PRIVATE semap_colorize semap_simulate benchmark::benchmark)
 
+add_executable(bench_register bench_register.cpp)
+target_link_libraries(bench_register PRIVATE semap_register semap_preprocess semap_simulate benchmark::benchmark)
+
 if(Open3D_FOUND)
   foreach(bench bench_preprocess bench_simulate)
     target_link_libraries(${bench} PRIVATE Open3D::Open3D)

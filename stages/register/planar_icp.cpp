@@ -1,0 +1,118 @@
+#include "planar_icp.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "semap/common/kdtree.hpp"
+
+namespace semap::register_scans {
+
+Eigen::Isometry3d fit_planar_motion(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  if (from.empty()) return t;
+  Eigen::Vector2d mean_from = Eigen::Vector2d::Zero(), mean_to = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    mean_from += from[i];
+    mean_to += to[i];
+  }
+  mean_from /= double(from.size());
+  mean_to /= double(to.size());
+  // Closed form in 2D: the angle that best rotates the centred source onto the centred target.
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    const Eigen::Vector2d a = from[i] - mean_from, b = to[i] - mean_to;
+    sxx += a.dot(b);
+    sxy += a.x() * b.y() - a.y() * b.x();
+  }
+  const double yaw = std::atan2(sxy, sxx);
+  const Eigen::Rotation2Dd rotation(yaw);
+  const Eigen::Vector2d translation = mean_to - rotation * mean_from;
+  t.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  t.translation() = Eigen::Vector3d(translation.x(), translation.y(), 0);
+  return t;
+}
+
+PairResult planar_icp(const PointCloud& target, const PointCloud& source, const Eigen::Isometry3d& initial,
+                      const PlanarIcpParams& p) {
+  PairResult result;
+  result.target_from_source = initial;
+  if (target.empty() || source.empty()) return result;
+  const KdTree tree(target.points);
+  const bool curvature = !target.curvature.empty() && !source.curvature.empty();
+  const bool normals = target.has_normals();
+  const std::size_t n = source.size();
+  // Per source point: its correspondence (or none) this iteration; written in parallel, read in order.
+  std::vector<std::int64_t> match(n, -1);
+  std::vector<Eigen::Vector3d> moved(n);
+  for (int it = 0; it < p.max_iterations; ++it) {
+    // Coarse to fine: halve the distance every few iterations down to the overlap radius.
+    const double distance = std::max(p.overlap_radius, p.start_distance * std::pow(0.5, it / 5));
+    const float distance_sq = float(distance * distance);
+    const Eigen::Isometry3d& t = result.target_from_source;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2048), [&](const tbb::blocked_range<std::size_t>& range) {
+      std::vector<std::uint32_t> index;
+      std::vector<float> squared;
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        match[i] = -1;
+        if (!source.points[i].allFinite()) continue;
+        moved[i] = t * source.points[i].cast<double>();
+        if (tree.knn(moved[i].cast<float>(), 1, index, squared) == 0 || squared[0] > distance_sq) continue;
+        const auto j = index[0];
+        if (std::abs(double(target.points[j].z()) - moved[i].z()) > p.height_band) continue;
+        if (curvature && std::abs(target.curvature[j] - source.curvature[i]) > p.curvature_band) continue;
+        match[i] = j;
+      }
+    });
+    std::vector<Eigen::Vector2d> from, to;
+    // Point-to-plane in the plane where the target has normals: each correspondence constrains the
+    // motion along its wall's horizontal normal, so scans slide into place along walls instead of
+    // crawling point to point. Floor points (vertical normals) constrain nothing in x, y, yaw.
+    Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d normal_rhs = Eigen::Vector3d::Zero();
+    std::size_t constrained = 0;
+    double squared_sum = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (match[i] < 0) continue;
+      const std::size_t j = std::size_t(match[i]);
+      const Eigen::Vector3d q = target.points[j].cast<double>();
+      from.push_back(moved[i].head<2>());
+      to.push_back(q.head<2>());
+      squared_sum += (q - moved[i]).squaredNorm();
+      if (!normals) continue;
+      const Eigen::Vector2d nrm = target.normals[j].head<2>().cast<double>();
+      if (!nrm.allFinite() || nrm.norm() < 0.3) continue;
+      const Eigen::Vector2d x = moved[i].head<2>();
+      const Eigen::Vector3d jacobian(nrm.x(), nrm.y(), nrm.dot(Eigen::Vector2d(-x.y(), x.x())));
+      const double residual = nrm.dot(x - q.head<2>());
+      normal_matrix += jacobian * jacobian.transpose();
+      normal_rhs -= jacobian * residual;
+      ++constrained;
+    }
+    result.iterations = it + 1;
+    result.correspondences = from.size();
+    result.rmse = from.empty() ? 0 : std::sqrt(squared_sum / double(from.size()));
+    if (from.size() < p.min_correspondences) break;
+    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+    const Eigen::LDLT<Eigen::Matrix3d> solver(normal_matrix);
+    if (constrained >= p.min_correspondences && solver.info() == Eigen::Success && solver.isPositive() &&
+        normal_matrix.determinant() > 1e-9 * std::pow(double(constrained), 3)) {
+      const Eigen::Vector3d delta = solver.solve(normal_rhs);  // tx, ty, yaw about the target origin
+      step.linear() = Eigen::AngleAxisd(delta.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      step.translation() = Eigen::Vector3d(delta.x(), delta.y(), 0);
+    } else {
+      step = fit_planar_motion(from, to);  // no walls in view: point to point
+    }
+    result.target_from_source = step * result.target_from_source;
+    const double moved_by = step.translation().norm(), turned_by = std::abs(Eigen::AngleAxisd(step.linear()).angle());
+    if (distance <= p.overlap_radius && moved_by < p.converged_translation && turned_by < p.converged_rotation) {
+      result.converged = true;
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace semap::register_scans

@@ -1,0 +1,62 @@
+// Planar ICP on two simulated scans of the default kitchen: from a wrong odometry guess back
+// to the true relative pose, in x, y and yaw only.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kitchen.hpp"
+#include "planar_icp.hpp"
+#include "preprocess.hpp"
+#include "raycaster.hpp"
+#include "simulate.hpp"
+
+namespace semap::register_scans {
+namespace {
+
+// One scan pose's sweeps merged into its scan frame, preprocessed (normals, curvature).
+PointCloud scan_at(const simulate::RayCaster& caster, const simulate::Pose2& pose, std::uint64_t seed) {
+  simulate::ScanParams params;
+  params.images = false;
+  params.turn_sigma_deg = 0;  // turns exact: this test is about the pair, not the local step
+  const auto scan = simulate::simulate_scan(caster, pose, params, Eigen::Isometry3d::Identity(), seed, 0);
+  PointCloud cloud;
+  for (std::size_t k = 0; k < scan.sweeps.size(); ++k)
+    for (const auto& p : scan.sweeps[k].points) cloud.points.push_back((scan.true_base_from_sweep[k] * p.cast<double>()).cast<float>());
+  cloud.width = std::uint32_t(cloud.size());
+  preprocess::Params pp;
+  pp.voxel_size = 0.03;
+  preprocess::Report report;
+  return preprocess::run(cloud, pp, report);
+}
+
+TEST(PlanarMotion, ClosedFormRecoversARigidMotion) {
+  const Eigen::Rotation2Dd r(0.3);
+  const Eigen::Vector2d t(0.5, -0.2);
+  std::vector<Eigen::Vector2d> from = {{0, 0}, {1, 0}, {0, 2}, {3, 1}}, to;
+  for (const auto& p : from) to.push_back(r * p + t);
+  const auto m = fit_planar_motion(from, to);
+  EXPECT_NEAR(std::atan2(m.linear()(1, 0), m.linear()(0, 0)), 0.3, 1e-12);
+  EXPECT_NEAR((m.translation().head<2>() - t).norm(), 0, 1e-12);
+}
+
+TEST(PlanarIcp, RecoversTheRelativePoseFromAWrongGuess) {
+  const simulate::Scene scene = simulate::generate_kitchen({});
+  const simulate::RayCaster caster(scene);
+  const simulate::Pose2 a{2.0, 2.4, 0.3}, b{2.9, 2.1, 1.2};
+  const PointCloud target = scan_at(caster, a, 1), source = scan_at(caster, b, 2);
+  const Eigen::Isometry3d truth = simulate::to_isometry(a).inverse() * simulate::to_isometry(b);
+  // Odometry off by 15 cm and 4 degrees.
+  Eigen::Isometry3d guess = truth;
+  guess.translation() += Eigen::Vector3d(0.12, -0.09, 0);
+  guess.linear() = Eigen::AngleAxisd(4 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();
+  const PairResult r = planar_icp(target, source, guess, PlanarIcpParams{});
+  EXPECT_TRUE(r.converged);
+  const Eigen::Isometry3d error = truth.inverse() * r.target_from_source;
+  EXPECT_LT(error.translation().norm(), 0.01);                                                    // 1 cm
+  EXPECT_LT(std::abs(Eigen::AngleAxisd(error.linear()).angle()) * 180 / M_PI, 0.2);                // 0.2 degrees
+  EXPECT_EQ(r.target_from_source.translation().z(), guess.translation().z());                     // height held
+  EXPECT_GT(r.correspondences, 1000u);
+}
+
+}  // namespace
+}  // namespace semap::register_scans
