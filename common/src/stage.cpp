@@ -165,6 +165,27 @@ void StageContext::commit() {
   pending_directories_.clear();
 }
 
+bool StageContext::single_not_folder(const std::string& in_single, const std::string& in_folder, const std::string& out_single,
+                                     const std::string& out_folder) const {
+  const bool single = has_input(in_single);
+  if (single == has_input(in_folder)) throw InputError("--in", "give exactly one of " + in_single + "=FILE and " + in_folder + "=DIR");
+  if (single != has_output(out_single) || single == has_output(out_folder))
+    throw InputError("--out", single ? "--in " + in_single + " goes with --out " + out_single + "=FILE"
+                                     : "--in " + in_folder + " goes with --out " + out_folder + "=DIR");
+  return single;
+}
+
+std::vector<fs::path> StageContext::folder_files(const std::string& input_folder, const std::string& sub, const std::string& extension) const {
+  const fs::path folder = sub.empty() ? input(input_folder) : input(input_folder) / sub;
+  std::vector<fs::path> files;
+  if (fs::is_directory(folder))
+    for (const auto& entry : fs::directory_iterator(folder))
+      if (entry.is_regular_file() && entry.path().extension() == extension) files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw InputError(input(input_folder).string(), "no " + extension + " files in " + (sub.empty() ? "the folder" : sub + "/"));
+  return files;
+}
+
 std::string stage_help(const StageSpec& spec) {
   std::ostringstream out;
   out << "semap-" << spec.name << ": " << spec.summary << "\n\n"

@@ -63,6 +63,7 @@ ImageSamples sample(const std::vector<Eigen::Vector3f>& points, const RawImage& 
 
 PointCloud colorize(const RawScan& scan, const std::vector<Image>& images, const Params& p, Report& report) {
   if (images.size() != scan.images.size()) throw InternalError("colorize: decoded images do not match the scan's");
+  if (scan.images.empty()) throw InputError("", "the scan has no images: nothing to take colour from");
   PointCloud cloud;
   for (const auto& sweep : scan.sweeps) {
     const Eigen::Isometry3f scan_from_sweep = sweep.base_from_sweep.cast<float>();

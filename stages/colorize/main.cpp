@@ -1,9 +1,9 @@
 // semap-colorize: colour laser points from the scan's images (Blodow et al. IV).
 #include <tbb/parallel_for.h>
 
-#include <fstream>
 
 #include "colorize.hpp"
+#include "semap/common/atomic_file.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/log.hpp"
 #include "semap/common/pcd_io.hpp"
@@ -56,28 +56,16 @@ int main(int argc, char** argv) {
     params.occlusion_tolerance = ctx.config().real("occlusion_tolerance");
     params.splat_radius = int(ctx.config().integer("splat_radius"));
     params.min_depth = ctx.config().real("min_depth");
-    const bool single = ctx.has_input("scan");
-    if (single == ctx.has_input("dataset")) throw semap::InputError("--in", "give exactly one of scan=FILE and dataset=DIR");
-    if (single != ctx.has_output("cloud") || single == ctx.has_output("clouds"))
-      throw semap::InputError("--out", single ? "--in scan goes with --out cloud=FILE" : "--in dataset goes with --out clouds=DIR");
-    if (single) {
+    if (ctx.single_not_folder("scan", "dataset", "cloud", "clouds")) {
       ctx.write_cloud("cloud", colorize_file(ctx.input("scan"), params), "colourised_scan", 1);
       return;
     }
-    const fs::path dataset = ctx.input("dataset");
-    std::vector<fs::path> scans;
-    if (fs::is_directory(dataset / "scans"))
-      for (const auto& entry : fs::directory_iterator(dataset / "scans"))
-        if (entry.path().extension() == ".h5") scans.push_back(entry.path());
-    std::sort(scans.begin(), scans.end());
-    if (scans.empty()) throw semap::InputError(dataset.string(), "no raw scans in scans/ (not a dataset folder?)");
+    const auto scans = ctx.folder_files("dataset", "scans", ".h5");
     ctx.write_directory("clouds", "colourised_scans", 1, [&](const fs::path& dir) {
       semap::Progress progress("colorize", scans.size());
       for (const auto& scan : scans) {
-        const std::string bytes = semap::encode_pcd(colorize_file(scan, params), semap::PcdFormat::BinaryCompressed);
-        std::ofstream out(dir / (scan.stem().string() + ".pcd"), std::ios::binary);
-        out.write(bytes.data(), std::streamsize(bytes.size()));
-        if (!out.flush()) throw semap::InternalError("cannot write into " + dir.string());
+        semap::write_file_atomically(dir / (scan.stem().string() + ".pcd"),
+                                     semap::encode_pcd(colorize_file(scan, params), semap::PcdFormat::BinaryCompressed));
         progress.advance();
       }
     });

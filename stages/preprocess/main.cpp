@@ -1,6 +1,8 @@
 // semap-preprocess: filtered scan with normals and curvature (Blodow et al. IV-A).
 #include "preprocess.hpp"
+#include "semap/common/atomic_file.hpp"
 #include "semap/common/log.hpp"
+#include "semap/common/progress.hpp"
 #include "semap/common/pcd_io.hpp"
 #include "semap/common/stage.hpp"
 
@@ -11,8 +13,10 @@ const semap::StageSpec& spec() {
   static const StageSpec s{
       "preprocess",
       "statistical outlier removal, optional voxel grid, normals and curvature by local PCA",
-      {{"cloud", "scan_cloud", "point cloud (PCD, any PCL field layout with x y z)"}},
-      {{"cloud", "preprocessed_scan", "PointXYZRGBNormal PCD with curvature"}},
+      {{"cloud", "scan_cloud", "point cloud (PCD, any PCL field layout with x y z); or give clouds", false},
+       {"clouds", "colourised_scans", "a folder of PCD clouds (semap-colorize's clouds), each preprocessed", false}},
+      {{"cloud", "preprocessed_scan", "with --in cloud: PointXYZRGBNormal PCD with curvature", false},
+       {"clouds", "preprocessed_scans", "with --in clouds: folder of preprocessed PCDs, named as their inputs", false}},
       {real_param("voxel_size", 0.0, "m", "voxel grid leaf size applied first; 0 keeps every point", 0.0, 10.0),
        bool_param("remove_outliers", true, "statistical outlier removal on or off"),
        integer_param("outlier_mean_k", 20, "points", "neighbours whose mean distance is compared", 1, 1000),
@@ -40,13 +44,26 @@ int main(int argc, char** argv) {
     params.normal_radius = c.real("normal_radius");
     params.drop_without_normal = c.boolean("drop_without_normal");
 
-    const semap::PointCloud input = semap::read_pcd(ctx.input("cloud"));
-    pp::Report report;
-    const semap::PointCloud output = pp::run(input, params, report);
-    semap::log().info("{} points in, {} non-finite, {} after voxel grid, {} outliers (mean distance > {:.4f} m), "
-                      "{} without normal, {} out",
-                      report.input_points, report.non_finite, report.after_voxel, report.outliers,
-                      report.outlier_threshold, report.without_normal, report.output_points);
-    ctx.write_cloud("cloud", output, "preprocessed_scan", 1);
+    auto process = [&](const std::filesystem::path& path) {
+      pp::Report report;
+      semap::PointCloud output = pp::run(semap::read_pcd(path), params, report);
+      semap::log().info("{}: {} points in, {} non-finite, {} after voxel grid, {} outliers (mean distance > {:.4f} m), "
+                        "{} without normal, {} out",
+                        path.filename().string(), report.input_points, report.non_finite, report.after_voxel, report.outliers,
+                        report.outlier_threshold, report.without_normal, report.output_points);
+      return output;
+    };
+    if (ctx.single_not_folder("cloud", "clouds", "cloud", "clouds")) {
+      ctx.write_cloud("cloud", process(ctx.input("cloud")), "preprocessed_scan", 1);
+      return;
+    }
+    const auto clouds = ctx.folder_files("clouds", "", ".pcd");
+    ctx.write_directory("clouds", "preprocessed_scans", 1, [&](const std::filesystem::path& dir) {
+      semap::Progress progress("preprocess", clouds.size());
+      for (const auto& cloud : clouds) {
+        semap::write_file_atomically(dir / cloud.filename(), semap::encode_pcd(process(cloud), semap::PcdFormat::BinaryCompressed));
+        progress.advance();
+      }
+    });
   });
 }

@@ -76,10 +76,32 @@ TEST_F(ColorizeE2E, ColoursFollowTheObjectsOfTheSimulatedKitchen) {
   }
 }
 
+// The front half as the main job runs it: dataset -> coloured clouds -> preprocessed clouds.
+TEST_F(ColorizeE2E, ColouredCloudsPreprocessAsAFolder) {
+  ASSERT_EQ(run({bin("semap-simulate"), "--config", (testing::source_dir() / "configs/datasets/kitchen-small.toml").string(), "--set",
+                 "interactions=0", "--out", "dataset=" + (dir / "ds").string()})
+                .exit_code,
+            0);
+  ASSERT_EQ(run({bin("semap-colorize"), "--in", "dataset=" + (dir / "ds").string(), "--out", "clouds=" + (dir / "c").string()}).exit_code, 0);
+  const auto r = run({bin("semap-preprocess"), "--set", "voxel_size=0.02", "--in", "clouds=" + (dir / "c").string(), "--out",
+                      "clouds=" + (dir / "p").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  for (const char* name : {"scan_000.pcd", "scan_001.pcd", "scan_002.pcd"}) {
+    const PointCloud coloured = read_pcd(dir / "c" / name), pre = read_pcd(dir / "p" / name);
+    ASSERT_TRUE(pre.has_normals() && pre.has_rgb()) << name;
+    EXPECT_LT(pre.size(), coloured.size());
+    EXPECT_GT(pre.size(), coloured.size() / 4);
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "p" / "provenance.toml"));
+  const auto mixed = run({bin("semap-preprocess"), "--in", "clouds=" + (dir / "c").string(), "--out", "cloud=" + (dir / "x.pcd").string()});
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.stderr_text.find("--in clouds goes with --out clouds=DIR"), std::string::npos) << mixed.stderr_text;
+}
+
 TEST_F(ColorizeE2E, WrongInputsExitTwo) {
   const auto r = run({bin("semap-colorize"), "--in", "dataset=" + dir.string(), "--out", "clouds=" + (dir / "c").string()});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.stderr_text.find("no raw scans"), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("no .h5 files in scans/"), std::string::npos) << r.stderr_text;
   const auto both = run({bin("semap-colorize"), "--in", "dataset=" + dir.string(), "--out", "cloud=" + (dir / "c.pcd").string()});
   EXPECT_EQ(both.exit_code, 2);
   EXPECT_NE(both.stderr_text.find("--in dataset goes with --out clouds"), std::string::npos) << both.stderr_text;

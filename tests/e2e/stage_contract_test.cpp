@@ -60,7 +60,7 @@ TEST_F(StageContract, ConfigErrorsExitTwoNamingKeyAndFile) {
 
 TEST_F(StageContract, CommandLineErrorsExitTwo) {
   generate();
-  expect_bad_input(run({bin("semap-preprocess"), "--out", "cloud=" + (dir / "o.pcd").string()}), {"missing required input cloud"});
+  expect_bad_input(run({bin("semap-preprocess"), "--out", "cloud=" + (dir / "o.pcd").string()}), {"give exactly one of cloud=FILE and clouds=DIR"});
   expect_bad_input(preprocess({"--in", "extra=x"}), {"no input 'extra'"});
   expect_bad_input(preprocess({}, "missing.pcd"), {"missing.pcd", "input file not found"});
   expect_bad_input(preprocess({}, "scan.pcd", "scan.pcd"), {"is both input cloud and an output"});

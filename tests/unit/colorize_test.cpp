@@ -71,12 +71,14 @@ TEST(Colorize, OverlappingImagesAreAveragedAndSweepsMergeIntoTheScanFrame) {
   EXPECT_NEAR(report.images_per_seen_point, 2.0, 1e-12);
 }
 
-TEST(Colorize, AnImageOfTheWrongSizeIsAnInputError) {
+TEST(Colorize, AnImageOfTheWrongSizeOrNoImageIsAnInputError) {
   RawScan scan;
   scan.sweeps.push_back(RawSweep{{{2, 0, 0}}, {}, Eigen::Isometry3d::Identity()});
   scan.images.push_back(camera(64, 48));
   Report report;
   EXPECT_THROW(colorize(scan, {split_image(32, 48)}, Params{}, report), InputError);
+  scan.images.clear();
+  EXPECT_THROW(colorize(scan, {}, Params{}, report), InputError);  // no images: a clear error, not a black cloud
 }
 
 }  // namespace

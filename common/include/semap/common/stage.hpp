@@ -71,6 +71,14 @@ class StageContext {
                        const std::function<void(const std::filesystem::path&)>& fill);
   void commit();
 
+  // Stages that take one file or a folder of them: true for --in single=FILE --out single=FILE,
+  // false for --in folder=DIR --out folder=DIR; any other combination is an InputError.
+  bool single_not_folder(const std::string& input_single, const std::string& input_folder, const std::string& output_single,
+                         const std::string& output_folder) const;
+  // The files in an input folder (its sub-folder `sub` when given) with this extension, sorted;
+  // InputError when there are none.
+  std::vector<std::filesystem::path> folder_files(const std::string& input_folder, const std::string& sub, const std::string& extension) const;
+
  private:
   const StageSpec& spec_;
   Config config_;
