@@ -13,10 +13,11 @@ add_executable(bench_colorize bench_colorize.cpp)
 target_link_libraries(bench_colorize PRIVATE semap_colorize semap_simulate benchmark::benchmark)
 
 add_executable(bench_register bench_register.cpp)
-target_link_libraries(bench_register PRIVATE semap_register semap_preprocess semap_simulate benchmark::benchmark)
+target_link_libraries(bench_register PRIVATE semap_register semap_preprocess semap_simulate benchmark::benchmark ${PCL_LIBRARIES} OpenMP::OpenMP_CXX)
+target_include_directories(bench_register PRIVATE ${PCL_INCLUDE_DIRS})
 
 if(Open3D_FOUND)
-  foreach(bench bench_preprocess bench_simulate)
+  foreach(bench bench_preprocess bench_simulate bench_register)
     target_link_libraries(${bench} PRIVATE Open3D::Open3D)
     target_compile_definitions(${bench} PRIVATE SEMAP_HAVE_OPEN3D=1)
   endforeach()

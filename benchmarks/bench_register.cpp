@@ -2,8 +2,17 @@
 // of the default kitchen, from odometry guesses off by the three noise levels; the
 // final error is reported beside the time (counters err_cm, err_deg, converged).
 #include <benchmark/benchmark.h>
+#include <omp.h>
+#include <pcl/registration/icp.h>
+
+#ifdef SEMAP_HAVE_OPEN3D
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/pipelines/registration/Registration.h>
+#include <open3d/pipelines/registration/TransformationEstimation.h>
+#endif
 
 #include <cmath>
+#include <map>
 
 #include "kitchen.hpp"
 #include "planar_icp.hpp"
@@ -68,6 +77,73 @@ void planar_icp(benchmark::State& state) {
   state.counters["iterations"] = r.iterations;
   state.counters["points"] = double(p.source.size());
 }
+
+Eigen::Isometry3d guess_for(const Pair& p, double cm, double deg) {
+  Eigen::Isometry3d guess = p.truth;
+  guess.translation() += Eigen::Vector3d(cm / 100 / std::sqrt(2.0), -cm / 100 / std::sqrt(2.0), 0);
+  guess.linear() = Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();
+  return guess;
+}
+
+void report_error(benchmark::State& state, const Pair& p, const Eigen::Isometry3d& estimate) {
+  const Eigen::Isometry3d error = p.truth.inverse() * estimate;
+  state.counters["err_cm"] = error.translation().norm() * 100;
+  state.counters["err_deg"] = std::abs(Eigen::AngleAxisd(error.linear()).angle()) * 180 / M_PI;
+  state.counters["points"] = double(p.source.size());
+}
+
+// PCL's IterativeClosestPoint (6-DoF point to point), the paper's baseline: 30 iterations,
+// correspondences up to 0.5 m (enough for the 5 cm / 2 degree guess).
+void pcl_icp(benchmark::State& state) {
+  omp_set_num_threads(int(state.range(0)));
+  const Pair& p = pair(double(state.range(3)) / 1000);
+  auto convert = [](const PointCloud& c) {
+    auto out = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    for (const auto& q : c.points) out->push_back(pcl::PointXYZ(q.x(), q.y(), q.z()));
+    return out;
+  };
+  const auto target = convert(p.target), source = convert(p.source);
+  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+  icp.setInputTarget(target);
+  icp.setInputSource(source);
+  icp.setMaximumIterations(30);
+  icp.setMaxCorrespondenceDistance(0.5);
+  icp.setTransformationEpsilon(1e-10);
+  const Eigen::Matrix4f guess = guess_for(p, double(state.range(1)), double(state.range(2))).matrix().cast<float>();
+  pcl::PointCloud<pcl::PointXYZ> aligned;
+  for (auto _ : state) icp.align(aligned, guess);
+  Eigen::Isometry3d estimate;
+  estimate.matrix() = icp.getFinalTransformation().cast<double>();
+  report_error(state, p, estimate);
+}
+
+#ifdef SEMAP_HAVE_OPEN3D
+// Open3D's registration_icp, point to plane (its best on these scenes), 30 iterations, 0.5 m.
+void open3d_icp(benchmark::State& state) {
+  omp_set_num_threads(int(state.range(0)));
+  const Pair& p = pair(double(state.range(3)) / 1000);
+  auto convert = [](const PointCloud& c) {
+    open3d::geometry::PointCloud out;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      out.points_.push_back(c.points[i].cast<double>());
+      out.normals_.push_back(c.normals[i].cast<double>());
+    }
+    return out;
+  };
+  const auto target = convert(p.target), source = convert(p.source);
+  const Eigen::Matrix4d guess = guess_for(p, double(state.range(1)), double(state.range(2))).matrix();
+  namespace reg = open3d::pipelines::registration;
+  reg::RegistrationResult result;
+  for (auto _ : state)
+    result = reg::RegistrationICP(source, target, 0.5, guess, reg::TransformationEstimationPointToPlane(), reg::ICPConvergenceCriteria(1e-6, 1e-6, 30));
+  Eigen::Isometry3d estimate;
+  estimate.matrix() = result.transformation_;
+  report_error(state, p, estimate);
+}
+BENCHMARK(open3d_icp)->ArgsProduct({{1, 2}, {5}, {2}, {0, 30}})->ArgNames({"threads", "cm", "deg", "voxel_mm"})->Unit(benchmark::kMillisecond)->UseRealTime();
+#endif
+
+BENCHMARK(pcl_icp)->ArgsProduct({{2}, {5}, {2}, {0, 30}})->ArgNames({"threads", "cm", "deg", "voxel_mm"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK(planar_icp)
     ->ArgsProduct({{1, 2}, {5}, {2}, {0, 30}})
