@@ -42,5 +42,6 @@ semap_add_test(e2e_tests
   e2e/runner_test.cpp
   e2e/real_data_test.cpp
   e2e/simulate_e2e_test.cpp
-  e2e/colorize_e2e_test.cpp)
-add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-simulate semap-colorize semap-run semap-inspect)
+  e2e/colorize_e2e_test.cpp
+  e2e/register_e2e_test.cpp)
+add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-simulate semap-colorize semap-register semap-run semap-inspect)
