@@ -65,9 +65,14 @@ PointCloud colorize(const RawScan& scan, const std::vector<Image>& images, const
   if (images.size() != scan.images.size()) throw InternalError("colorize: decoded images do not match the scan's");
   if (scan.images.empty()) throw InputError("", "the scan has no images: nothing to take colour from");
   PointCloud cloud;
-  for (const auto& sweep : scan.sweeps) {
-    const Eigen::Isometry3f scan_from_sweep = sweep.base_from_sweep.cast<float>();
-    for (const auto& point : sweep.points) cloud.points.push_back(scan_from_sweep * point);
+  std::vector<std::uint32_t> sweep_bits;
+  if (scan.sweeps.size() > 256) throw InputError("", "more than 256 sweeps in one scan");
+  for (std::size_t k = 0; k < scan.sweeps.size(); ++k) {
+    const Eigen::Isometry3f scan_from_sweep = scan.sweeps[k].base_from_sweep.cast<float>();
+    for (const auto& point : scan.sweeps[k].points) {
+      cloud.points.push_back(scan_from_sweep * point);
+      sweep_bits.push_back(std::uint32_t(k) << kFlagSweepShift);
+    }
   }
   if (!scan.sweeps.empty()) cloud.sensor_origin = scan.sweeps.front().base_from_sweep.cast<float>() * scan.sweeps.front().sensor_origin;
   cloud.width = std::uint32_t(cloud.size());
@@ -85,7 +90,7 @@ PointCloud colorize(const RawScan& scan, const std::vector<Image>& images, const
 
   // Averages in image order, so the result does not depend on the thread count.
   cloud.rgb.assign(n, 0);
-  cloud.flags.assign(n, 0);
+  cloud.flags = std::move(sweep_bits);
   report = Report{};
   report.points = n;
   std::size_t sightings = 0;
@@ -105,7 +110,7 @@ PointCloud colorize(const RawScan& scan, const std::vector<Image>& images, const
       continue;
     }
     cloud.rgb[i] = pack_rgb(std::uint8_t((r + count / 2) / count), std::uint8_t((g + count / 2) / count), std::uint8_t((b + count / 2) / count));
-    cloud.flags[i] = kFlagColourSeen;
+    cloud.flags[i] |= kFlagColourSeen;
     ++report.seen;
     sightings += count;
   }

@@ -63,7 +63,9 @@ PointCloud voxel_grid(const PointCloud& cloud, double leaf_size) {
     out.points.push_back((sum / n).cast<float>());
     if (cloud.has_rgb())
       out.rgb.push_back(pack_rgb(std::uint8_t(std::lround(r / n)), std::uint8_t(std::lround(g / n)), std::uint8_t(std::lround(b / n))));
-    if (cloud.has_labels()) out.labels.push_back(cloud.labels[entries[begin].index]);  // label of the voxel's first point
+    // Label and flags of the voxel's first point: they name a thing, they do not average.
+    if (cloud.has_labels()) out.labels.push_back(cloud.labels[entries[begin].index]);
+    if (!cloud.flags.empty()) out.flags.push_back(cloud.flags[entries[begin].index]);
     begin = end;
   }
   out.width = std::uint32_t(out.points.size());

@@ -28,7 +28,8 @@ const semap::StageSpec& spec() {
        real_param("height_band", 0.01, "m", "largest |dz| of a correspondence", 0.0001, 1.0),
        real_param("curvature_band", 0.01, "", "largest |dcurvature| of a correspondence", 0.0, 1.0),
        integer_param("max_iterations", 100, "iterations", "per scan", 1, 10000),
-       real_param("map_voxel", 0.03, "m", "the map keeps one point per voxel of this size", 0.001, 1.0)}};
+       real_param("map_voxel", 0.03, "m", "the map keeps one point per voxel of this size", 0.001, 1.0),
+       bool_param("local_step", true, "align the sweeps of each pose to each other before the pose is registered")}};
   return s;
 }
 
@@ -52,6 +53,7 @@ int main(int argc, char** argv) {
     params.icp.curvature_band = c.real("curvature_band");
     params.icp.max_iterations = int(c.integer("max_iterations"));
     params.map_voxel = c.real("map_voxel");
+    params.local_step = c.boolean("local_step");
 
     const auto raw = ctx.folder_files("dataset", "scans", ".h5");
     std::vector<semap::PointCloud> scans;
@@ -72,9 +74,11 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < results.size(); ++i) {
       const auto& r = results[i];
       const Eigen::Isometry3d moved = odometry[i].inverse() * r.map_from_scan;
-      semap::log().info("{}: {} after {} iterations, {} correspondences, rmse {:.4f} m; moved {:.3f} m, {:.2f} deg from odometry",
-                        raw[i].stem().string(), r.pair.converged ? "converged" : "NOT converged", r.pair.iterations, r.pair.correspondences,
-                        r.pair.rmse, moved.translation().norm(), std::abs(Eigen::AngleAxisd(moved.linear()).angle()) * 180 / M_PI);
+      semap::log().info("{}: {}/{} sweeps aligned locally (largest turn correction {:.2f} deg); {} after {} iterations, "
+                        "{} correspondences, rmse {:.4f} m; moved {:.3f} m, {:.2f} deg from odometry",
+                        raw[i].stem().string(), r.local.aligned + (r.local.sweeps > 0), r.local.sweeps, r.local.largest_correction_deg,
+                        r.pair.converged ? "converged" : "NOT converged", r.pair.iterations, r.pair.correspondences, r.pair.rmse,
+                        moved.translation().norm(), std::abs(Eigen::AngleAxisd(moved.linear()).angle()) * 180 / M_PI);
       failed += !r.pair.converged;
     }
     if (failed) semap::log().warn("{} of {} scans did not converge; they keep their last estimate and are left out of the map", failed, results.size());

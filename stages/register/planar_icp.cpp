@@ -99,7 +99,8 @@ PairResult planar_icp(const PointCloud& target, const PointCloud& source, const 
     const Eigen::LDLT<Eigen::Matrix3d> solver(normal_matrix);
     if (constrained >= p.min_correspondences && solver.info() == Eigen::Success && solver.isPositive() &&
         normal_matrix.determinant() > 1e-9 * std::pow(double(constrained), 3)) {
-      const Eigen::Vector3d delta = solver.solve(normal_rhs);  // tx, ty, yaw about the target origin
+      Eigen::Vector3d delta = solver.solve(normal_rhs);  // tx, ty, yaw about the target origin
+      if (p.yaw_only) delta = Eigen::Vector3d(0, 0, normal_rhs.z() / normal_matrix(2, 2));
       step.linear() = Eigen::AngleAxisd(delta.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
       step.translation() = Eigen::Vector3d(delta.x(), delta.y(), 0);
     } else {

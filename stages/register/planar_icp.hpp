@@ -24,6 +24,7 @@ struct PlanarIcpParams {
   double converged_translation = 1e-4;  // m per iteration
   double converged_rotation = 1e-5;     // rad per iteration
   std::size_t min_correspondences = 30;
+  bool yaw_only = false;  // turns in place: only the heading is estimated (x, y held)
 };
 
 struct PairResult {

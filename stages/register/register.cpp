@@ -48,21 +48,57 @@ class VoxelMap {
 
 }  // namespace
 
+PointCloud align_sweeps(const PointCloud& scan, const PlanarIcpParams& params, LocalResult& result) {
+  result = LocalResult{};
+  if (scan.flags.size() != scan.size()) return scan;
+  std::map<std::uint32_t, std::vector<std::size_t>> by_sweep;
+  for (std::size_t i = 0; i < scan.size(); ++i) by_sweep[sweep_of(scan.flags[i])].push_back(i);
+  result.sweeps = by_sweep.size();
+  if (by_sweep.size() < 2) return scan;
+  // Turning in place changes the heading only, by a little: yaw alone, from near correspondences.
+  PlanarIcpParams local = params;
+  local.yaw_only = true;
+  local.start_distance = params.overlap_radius;
+  PointCloud aligned = scan.subset(by_sweep.begin()->second);
+  for (auto it = std::next(by_sweep.begin()); it != by_sweep.end(); ++it) {
+    const PointCloud sweep = scan.subset(it->second);
+    const PairResult pair = planar_icp(aligned, sweep, Eigen::Isometry3d::Identity(), local);
+    const PointCloud placed = pair.converged ? transformed(sweep, pair.target_from_source) : sweep;
+    if (pair.converged) {
+      ++result.aligned;
+      result.largest_correction_deg =
+          std::max(result.largest_correction_deg, std::abs(Eigen::AngleAxisd(pair.target_from_source.linear()).angle()) * 180 / M_PI);
+    }
+    // Appending keeps every attribute aligned with its point (subset() kept them all).
+    aligned.points.insert(aligned.points.end(), placed.points.begin(), placed.points.end());
+    if (aligned.has_rgb()) aligned.rgb.insert(aligned.rgb.end(), placed.rgb.begin(), placed.rgb.end());
+    if (aligned.has_normals()) aligned.normals.insert(aligned.normals.end(), placed.normals.begin(), placed.normals.end());
+    if (!aligned.curvature.empty()) aligned.curvature.insert(aligned.curvature.end(), placed.curvature.begin(), placed.curvature.end());
+    aligned.flags.insert(aligned.flags.end(), placed.flags.begin(), placed.flags.end());
+    if (aligned.has_labels()) aligned.labels.insert(aligned.labels.end(), placed.labels.begin(), placed.labels.end());
+  }
+  aligned.width = std::uint32_t(aligned.size());
+  aligned.sensor_origin = scan.sensor_origin;
+  return aligned;
+}
+
 std::vector<ScanResult> register_to_map(const std::vector<PointCloud>& scans, const std::vector<Eigen::Isometry3d>& odometry,
                                         const RegisterParams& params, PointCloud& map) {
   if (scans.size() != odometry.size()) throw InternalError("register: one odometry pose per scan needed");
   std::vector<ScanResult> results(scans.size());
   VoxelMap voxels(params.map_voxel);
   for (std::size_t i = 0; i < scans.size(); ++i) {
+    // Local level first (the sweeps of one pose), then the pose against the map.
+    const PointCloud scan = params.local_step ? align_sweeps(scans[i], params.icp, results[i].local) : scans[i];
     if (i == 0) {
       results[0].map_from_scan = odometry[0];
       results[0].pair.converged = true;
     } else {
-      results[i].pair = planar_icp(voxels.cloud(), scans[i], odometry[i], params.icp);
+      results[i].pair = planar_icp(voxels.cloud(), scan, odometry[i], params.icp);
       results[i].map_from_scan = results[i].pair.target_from_source;
     }
     // A scan that did not converge keeps its estimate but does not grow the map.
-    if (results[i].pair.converged) voxels.add(transformed(scans[i], results[i].map_from_scan));
+    if (results[i].pair.converged) voxels.add(transformed(scan, results[i].map_from_scan));
   }
   map = voxels.cloud();
   return results;

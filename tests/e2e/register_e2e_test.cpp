@@ -25,7 +25,8 @@ class RegisterE2E : public testing::TempDirTest {};
 
 TEST_F(RegisterE2E, PlanarIcpRecoversTheTruePosesFromNoisyOdometry) {
   const std::string config = (testing::source_dir() / "configs/datasets/kitchen-small.toml").string();
-  // Odometry 20 cm / 5 degrees off; turns in place exact (the local step is not built yet).
+  // Odometry 20 cm / 5 degrees off; turns in place exact: this checks the pose level (the local step is
+  // measured on the default dataset, benchmarks/results/register.md).
   ASSERT_EQ(run({bin("semap-simulate"), "--config", config, "--seed", "4", "--set", "interactions=0", "--set", "turn_sigma_deg=0", "--set",
                  "odometry_sigma_xy=0.2", "--set", "odometry_sigma_yaw_deg=5", "--out", "dataset=" + (dir / "ds").string()})
                 .exit_code,

@@ -44,7 +44,7 @@ TEST(Colorize, PointsTakeThePixelTheyProjectOntoAndHiddenOnesAreFlagged) {
   ASSERT_EQ(cloud.size(), sweep.points.size());
   EXPECT_EQ(cloud.rgb[0], pack_rgb(200, 0, 0));  // left of the optical axis: the red half
   EXPECT_EQ(cloud.rgb[1], pack_rgb(0, 0, 200));
-  EXPECT_EQ(cloud.flags[0], kFlagColourSeen);
+  EXPECT_EQ(cloud.flags[0], kFlagColourSeen);  // seen, from sweep 0
   EXPECT_EQ(cloud.flags[2], 0u);  // behind the wall: hidden from the camera
   EXPECT_EQ(cloud.rgb[2], 0u);
   EXPECT_EQ(cloud.flags[3], 0u);  // behind the camera
@@ -67,6 +67,8 @@ TEST(Colorize, OverlappingImagesAreAveragedAndSweepsMergeIntoTheScanFrame) {
   const PointCloud cloud = colorize(scan, {split_image(64, 48, 200), split_image(64, 48, 100)}, Params{}, report);
   ASSERT_EQ(cloud.size(), 2u);
   EXPECT_TRUE(cloud.points[1].isApprox(cloud.points[0], 1e-5f));
+  EXPECT_EQ(sweep_of(cloud.flags[0]), 0u);
+  EXPECT_EQ(sweep_of(cloud.flags[1]), 1u);
   EXPECT_EQ(cloud.rgb[0], pack_rgb(150, 0, 0));  // the mean of both images
   EXPECT_NEAR(report.images_per_seen_point, 2.0, 1e-12);
 }

@@ -33,8 +33,12 @@ struct PointCloud {
   void check_consistent() const;
 };
 
-// flags bit: some image saw the point, so its rgb is a measurement (not a placeholder).
+// flags bit 0: some image saw the point, so its rgb is a measurement (not a placeholder).
 inline constexpr std::uint32_t kFlagColourSeen = 1u;
+// flags bits 8-15: the sweep of its scan pose the point came from (registration's local step).
+inline constexpr int kFlagSweepShift = 8;
+inline constexpr std::uint32_t kFlagSweepMask = 0xFFu << kFlagSweepShift;
+inline std::uint32_t sweep_of(std::uint32_t flags) { return (flags & kFlagSweepMask) >> kFlagSweepShift; }
 
 inline std::uint32_t pack_rgb(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   return (std::uint32_t(r) << 16) | (std::uint32_t(g) << 8) | std::uint32_t(b);
