@@ -6,6 +6,7 @@
 
 #include "kitchen.hpp"
 #include "planar_icp.hpp"
+#include "register.hpp"
 #include "preprocess.hpp"
 #include "raycaster.hpp"
 #include "simulate.hpp"
@@ -56,6 +57,54 @@ TEST(PlanarIcp, RecoversTheRelativePoseFromAWrongGuess) {
   EXPECT_LT(std::abs(Eigen::AngleAxisd(error.linear()).angle()) * 180 / M_PI, 0.2);                // 0.2 degrees
   EXPECT_EQ(r.target_from_source.translation().z(), guess.translation().z());                     // height held
   EXPECT_GT(r.correspondences, 1000u);
+}
+
+// The local step: sweeps merged with the commanded turns, each turn really off by up to a degree
+// or two; aligning the sweeps in yaw brings their relative headings back to the true ones.
+TEST(LocalStep, AligningSweepsUndoesTheTurnErrors) {
+  const simulate::Scene scene = simulate::generate_kitchen({});
+  const simulate::RayCaster caster(scene);
+  simulate::ScanParams params;
+  params.images = false;
+  params.turn_sigma_deg = 1.0;
+  const auto scan = simulate::simulate_scan(caster, {2.4, 2.2, 0.4}, params, Eigen::Isometry3d::Identity(), 7, 3);
+  PointCloud merged;  // as colorize merges them: commanded turns, sweep index in the flags
+  for (std::size_t k = 0; k < scan.sweeps.size(); ++k)
+    for (const auto& p : scan.sweeps[k].points) {
+      merged.points.push_back((scan.base_from_sweep[k] * p.cast<double>()).cast<float>());
+      merged.flags.push_back(std::uint32_t(k) << kFlagSweepShift);
+    }
+  merged.width = std::uint32_t(merged.size());
+  preprocess::Params pp;
+  pp.voxel_size = 0.03;
+  preprocess::Report report;
+  const PointCloud cloud = preprocess::run(merged, pp, report);
+  LocalResult local;
+  const PointCloud aligned = align_sweeps(cloud, PlanarIcpParams{}, local);
+  EXPECT_EQ(local.sweeps, 4u);
+  EXPECT_EQ(local.aligned, 3u);
+  ASSERT_EQ(aligned.size(), cloud.size());
+  // The correction applied to each sweep against the true turn error.
+  double worst_before = 0, worst_after = 0;
+  for (std::size_t k = 1; k < scan.sweeps.size(); ++k) {
+    const auto yaw = [](const Eigen::Isometry3d& t) { return std::atan2(t.linear()(1, 0), t.linear()(0, 0)); };
+    const double error = std::remainder(yaw(scan.true_base_from_sweep[k]) - yaw(scan.base_from_sweep[k]), 2 * M_PI);
+    // Sweep k's points before and after: the rotation between them is the applied correction.
+    std::vector<Eigen::Vector2d> a, b;
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      if (sweep_of(cloud.flags[i]) == k) a.push_back(cloud.points[i].head<2>().cast<double>());
+    for (std::size_t i = 0; i < aligned.size(); ++i)
+      if (sweep_of(aligned.flags[i]) == k) b.push_back(aligned.points[i].head<2>().cast<double>());
+    ASSERT_EQ(a.size(), b.size());
+    const auto motion = fit_planar_motion(a, b);
+    const double applied = std::atan2(motion.linear()(1, 0), motion.linear()(0, 0));
+    worst_before = std::max(worst_before, std::abs(error));
+    worst_after = std::max(worst_after, std::abs(error - applied));
+  }
+  EXPECT_GT(worst_before * 180 / M_PI, 0.3) << worst_before * 180 / M_PI;  // the seed gives real turn errors
+  // ...and the local step removes most of them: below the 0.2 degree bar and a third of before.
+  EXPECT_LT(worst_after * 180 / M_PI, 0.2) << worst_before * 180 / M_PI;
+  EXPECT_LT(worst_after, worst_before / 3);
 }
 
 }  // namespace
