@@ -30,10 +30,7 @@ PointCloud scan_at(const simulate::RayCaster& caster, const simulate::Pose2& pos
   params.images = false;
   params.turn_sigma_deg = 0;
   const auto scan = simulate::simulate_scan(caster, pose, params, Eigen::Isometry3d::Identity(), seed, 0);
-  PointCloud cloud;
-  for (std::size_t k = 0; k < scan.sweeps.size(); ++k)
-    for (const auto& p : scan.sweeps[k].points) cloud.points.push_back((scan.true_base_from_sweep[k] * p.cast<double>()).cast<float>());
-  cloud.width = std::uint32_t(cloud.size());
+  const PointCloud cloud = simulate::merge_sweeps(scan, true);
   preprocess::Params pp;
   pp.voxel_size = voxel;
   preprocess::Report report;

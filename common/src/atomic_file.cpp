@@ -38,18 +38,21 @@ void fsync_path(const fs::path& path) {
   ::fsync(fd);
   ::close(fd);
 }
-}  // namespace
-
-AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
-  const fs::path folder = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+// A temporary name beside `target`, hidden and unique per process and write, so concurrent
+// stages never share one; creates the folder and clears temporaries of dead processes first.
+fs::path temporary_beside(const fs::path& target) {
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(folder, ec);
   if (ec) throw InputError(folder.string(), "cannot create output folder: " + ec.message());
-  // Hidden, and unique per process and file, so concurrent stages never share a temp name.
-  const std::string prefix = "." + target_.filename().string() + ".tmp.";
+  const std::string prefix = "." + target.filename().string() + ".tmp.";
   remove_orphaned_temps(folder, prefix);
-  temp_ = folder / (prefix + std::to_string(::getpid()) + "." + std::to_string(temp_counter++));
+  return folder / (prefix + std::to_string(::getpid()) + "." + std::to_string(temp_counter++));
 }
+
+}  // namespace
+
+AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)), temp_(temporary_beside(target_)) {}
 
 AtomicFile::AtomicFile(AtomicFile&& other) noexcept
     : target_(std::move(other.target_)), temp_(std::move(other.temp_)), committed_(other.committed_) {
@@ -75,13 +78,7 @@ void AtomicFile::commit() {
 
 AtomicDirectory::AtomicDirectory(fs::path target) : target_(std::move(target)) {
   if (target_.filename().empty()) target_ = target_.parent_path();  // "dir/" names the folder
-  const fs::path folder = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec) throw InputError(folder.string(), "cannot create output folder: " + ec.message());
-  const std::string prefix = "." + target_.filename().string() + ".tmp.";
-  remove_orphaned_temps(folder, prefix);
-  temp_ = folder / (prefix + std::to_string(::getpid()) + "." + std::to_string(temp_counter++));
+  temp_ = temporary_beside(target_);
   fs::create_directories(temp_);
 }
 

@@ -17,6 +17,19 @@ Eigen::Isometry3d calibration_error(double pixels, double focal_length, std::uin
   return t;
 }
 
+PointCloud merge_sweeps(const SimulatedScan& scan, bool true_turns) {
+  PointCloud cloud;
+  for (std::size_t k = 0; k < scan.sweeps.size(); ++k) {
+    const Eigen::Isometry3d& scan_from_sweep = true_turns ? scan.true_base_from_sweep[k] : scan.base_from_sweep[k];
+    for (const auto& p : scan.sweeps[k].points) {
+      cloud.points.push_back((scan_from_sweep * p.cast<double>()).cast<float>());
+      cloud.flags.push_back(std::uint32_t(k) << kFlagSweepShift);
+    }
+  }
+  cloud.width = std::uint32_t(cloud.size());
+  return cloud;
+}
+
 SimulatedScan simulate_scan(const RayCaster& caster, const Pose2& true_pose, const ScanParams& p,
                             const Eigen::Isometry3d& calibration, std::uint64_t seed, int scan_index) {
   Rng rng(stream_seed(seed, 0x5ca9, std::uint64_t(scan_index)));

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "poses.hpp"
+#include "semap/common/pointcloud.hpp"
 #include "raycaster.hpp"
 #include "sensors.hpp"
 
@@ -39,6 +40,11 @@ struct SimulatedScan {
 // `calibration` is the dataset's fixed camera calibration error (true-from-believed camera).
 SimulatedScan simulate_scan(const RayCaster& caster, const Pose2& true_pose, const ScanParams& params,
                             const Eigen::Isometry3d& calibration, std::uint64_t seed, int scan_index);
+
+// The sweeps of a scan merged into its scan frame, by the true turns or by the commanded ones
+// (as the pipeline merges them), each point's sweep in flags bits 8-15. For tests and benchmarks
+// that need a scan cloud without going through files.
+PointCloud merge_sweeps(const SimulatedScan& scan, bool true_turns);
 
 // The dataset's calibration error: a rotation whose re-projection error at 5 m is `pixels`.
 Eigen::Isometry3d calibration_error(double pixels, double focal_length, std::uint64_t seed);

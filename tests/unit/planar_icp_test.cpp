@@ -20,10 +20,7 @@ PointCloud scan_at(const simulate::RayCaster& caster, const simulate::Pose2& pos
   params.images = false;
   params.turn_sigma_deg = 0;  // turns exact: this test is about the pair, not the local step
   const auto scan = simulate::simulate_scan(caster, pose, params, Eigen::Isometry3d::Identity(), seed, 0);
-  PointCloud cloud;
-  for (std::size_t k = 0; k < scan.sweeps.size(); ++k)
-    for (const auto& p : scan.sweeps[k].points) cloud.points.push_back((scan.true_base_from_sweep[k] * p.cast<double>()).cast<float>());
-  cloud.width = std::uint32_t(cloud.size());
+  const PointCloud cloud = simulate::merge_sweeps(scan, true);
   preprocess::Params pp;
   pp.voxel_size = 0.03;
   preprocess::Report report;
@@ -68,13 +65,7 @@ TEST(LocalStep, AligningSweepsUndoesTheTurnErrors) {
   params.images = false;
   params.turn_sigma_deg = 1.0;
   const auto scan = simulate::simulate_scan(caster, {2.4, 2.2, 0.4}, params, Eigen::Isometry3d::Identity(), 7, 3);
-  PointCloud merged;  // as colorize merges them: commanded turns, sweep index in the flags
-  for (std::size_t k = 0; k < scan.sweeps.size(); ++k)
-    for (const auto& p : scan.sweeps[k].points) {
-      merged.points.push_back((scan.base_from_sweep[k] * p.cast<double>()).cast<float>());
-      merged.flags.push_back(std::uint32_t(k) << kFlagSweepShift);
-    }
-  merged.width = std::uint32_t(merged.size());
+  const PointCloud merged = simulate::merge_sweeps(scan, false);  // as colorize merges them: commanded turns
   preprocess::Params pp;
   pp.voxel_size = 0.03;
   preprocess::Report report;
