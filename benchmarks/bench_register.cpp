@@ -1,12 +1,16 @@
-// Planar ICP (work in progress for semap-register) on a pair of simulated default-density scans
-// of the default kitchen, from odometry guesses off by the issue's three noise levels; the
-// final error is reported beside the time (counters err_cm, err_deg, converged).
+// The pairwise kernel of semap-register on a pair of simulated default-density scans of the
+// default kitchen, from guesses off by the issue's noise levels and more; the final error is
+// reported beside the time (counters err_cm, err_deg, converged). `recovery` runs every method
+// of register.method (the stage's defaults: 7 cm sample, start distance 1.5 m) from growing
+// errors: the largest it recovers from is read off its rows.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 #include <pcl/registration/icp.h>
 
 #ifdef SEMAP_HAVE_OPEN3D
 #include <open3d/geometry/PointCloud.h>
+
+#include "peers/open3d_cloud.hpp"
 #include <open3d/pipelines/registration/Registration.h>
 #include <open3d/pipelines/registration/TransformationEstimation.h>
 #endif
@@ -15,6 +19,7 @@
 #include <map>
 
 #include "kitchen.hpp"
+#include "pairwise.hpp"
 #include "planar_icp.hpp"
 #include "preprocess.hpp"
 #include "raycaster.hpp"
@@ -119,15 +124,7 @@ void pcl_icp(benchmark::State& state) {
 void open3d_icp(benchmark::State& state) {
   omp_set_num_threads(int(state.range(0)));
   const Pair& p = pair(double(state.range(3)) / 1000);
-  auto convert = [](const PointCloud& c) {
-    open3d::geometry::PointCloud out;
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      out.points_.push_back(c.points[i].cast<double>());
-      out.normals_.push_back(c.normals[i].cast<double>());
-    }
-    return out;
-  };
-  const auto target = convert(p.target), source = convert(p.source);
+  const auto target = bench::to_open3d(p.target), source = bench::to_open3d(p.source);
   const Eigen::Matrix4d guess = guess_for(p, double(state.range(1)), double(state.range(2))).matrix();
   namespace reg = open3d::pipelines::registration;
   reg::RegistrationResult result;
@@ -141,6 +138,38 @@ BENCHMARK(open3d_icp)->ArgsProduct({{1, 2}, {5}, {2}, {0, 30}})->ArgNames({"thre
 #endif
 
 BENCHMARK(pcl_icp)->ArgsProduct({{2}, {5}, {2}, {0, 30}})->ArgNames({"threads", "cm", "deg", "voxel_mm"})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Arguments: method index (register_scans::Method), odometry error in cm and in degrees.
+void recovery(benchmark::State& state) {
+  const ThreadLimit limit(2);
+  const Pair& p = pair(0.0);
+  static std::map<int, std::pair<PointCloud, PointCloud>> sampled;
+  auto& [target, source] = sampled[0];
+  if (target.empty()) target = voxel_sample(p.target, 0.07), source = voxel_sample(p.source, 0.07);
+  register_scans::PairwiseParams params;
+  params.method = register_scans::Method(state.range(0));
+  params.icp.start_distance = 1.5;
+  params.icp.height_band = 0.05;
+  params.icp.curvature_band = 1.0;
+  const Eigen::Isometry3d guess = guess_for(p, double(state.range(1)), double(state.range(2)));
+  register_scans::PairResult r;
+  for (auto _ : state) r = register_scans::align_pair(target, source, guess, params);
+  report_error(state, p, r.target_from_source);
+  state.counters["converged"] = r.converged;
+  state.counters["points"] = double(source.size());
+  state.SetLabel(register_scans::method_name(params.method));
+}
+BENCHMARK(recovery)
+    ->ArgsProduct({{0, 1, 2, 3}, {5}, {2}})
+    ->ArgsProduct({{0, 1, 2, 3}, {20}, {5}})
+    ->ArgsProduct({{0, 1, 2, 3}, {50}, {10}})
+    ->ArgsProduct({{0, 1, 2, 3}, {75}, {15}})
+    ->ArgsProduct({{0, 1, 2, 3}, {100}, {20}})
+    ->ArgsProduct({{0, 1, 2, 3}, {150}, {30}})
+    ->ArgNames({"method", "cm", "deg"})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK(planar_icp)
     ->ArgsProduct({{1, 2}, {5}, {2}, {0, 30}})

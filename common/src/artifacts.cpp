@@ -22,9 +22,10 @@ const std::vector<ArtifactSchema>& artifact_schemas() {
        {{"/positions", "float64", {-1, 3}}, {"/grasp", "float64", {3}}}},
       {"laser_path", 1, "base-laser scans and odometry along the drive between scan poses",
        {{"/odometry", "float64", {-2, 3}}, {"/ranges", "float32", {-2, -1}}, {"/scan_sample", "int64", {-1}}, {"/laser_in_base", "float64", {3}}}},
-      {"poses", 1, "map-from-scan transforms of a dataset's scans and the per-scan registration result",
-       {{"/map_from_scan", "float64", {-2, 4, 4}}, {"/odometry", "float64", {-2, 4, 4}}, {"/pair/converged", "int32", {-2}},
-        {"/pair/iterations", "int32", {-2}}, {"/pair/correspondences", "int64", {-2}}, {"/pair/rmse", "float64", {-2}}}},
+      {"poses", 2, "map-from-scan transforms of the scans and the per-scan, per-pair and pose-graph results of registration",
+       {{"/map_from_scan", "float64", {-2, 4, 4}}, {"/odometry", "float64", {-2, 4, 4}}, {"/registered", "int32", {-2}},
+        {"/to_map/converged", "int32", {-2}}, {"/to_map/fitness", "float64", {-2}}, {"/pairs/target", "int32", {-3}},
+        {"/pairs/source", "int32", {-3}}, {"/pairs/converged", "int32", {-3}}, {"/pairs/target_from_source", "float64", {-3, 4, 4}}}},
       {"path_truth", 1, "true poses of the laser_path samples", {{"/true_poses", "float64", {-1, 3}}}},
   };
   return schemas;

@@ -1,5 +1,8 @@
 #include "semap/common/pointcloud.hpp"
 
+#include <cmath>
+#include <unordered_set>
+
 #include "semap/common/error.hpp"
 
 namespace semap {
@@ -31,6 +34,66 @@ void PointCloud::check_consistent() const {
   check(curvature.size(), "curvatures");
   check(labels.size(), "labels");
   check(flags.size(), "flags");
+}
+
+void PointCloud::append(const PointCloud& other) {
+  if (has_rgb() != other.has_rgb() || has_normals() != other.has_normals() || curvature.empty() != other.curvature.empty() ||
+      has_labels() != other.has_labels() || flags.empty() != other.flags.empty())
+    if (!empty() && !other.empty()) throw InternalError("appending a point cloud with other attributes");
+  if (empty()) {
+    const Eigen::Vector3f origin = sensor_origin;
+    const Eigen::Quaternionf orientation = sensor_orientation;
+    *this = other;
+    sensor_origin = origin;
+    sensor_orientation = orientation;
+    return;
+  }
+  points.insert(points.end(), other.points.begin(), other.points.end());
+  rgb.insert(rgb.end(), other.rgb.begin(), other.rgb.end());
+  normals.insert(normals.end(), other.normals.begin(), other.normals.end());
+  curvature.insert(curvature.end(), other.curvature.begin(), other.curvature.end());
+  labels.insert(labels.end(), other.labels.begin(), other.labels.end());
+  flags.insert(flags.end(), other.flags.begin(), other.flags.end());
+  width = std::uint32_t(points.size());
+  height = 1;
+}
+
+std::uint64_t voxel_key(const Eigen::Vector3f& point, double voxel) {
+  std::uint64_t key = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto cell = std::int64_t(std::floor(double(point[axis]) / voxel)) & 0x1FFFFF;
+    key = (key << 21) | std::uint64_t(cell);
+  }
+  return key;
+}
+
+struct VoxelSampler::Occupied {
+  std::unordered_set<std::uint64_t> keys;
+};
+
+VoxelSampler::VoxelSampler(double voxel) : voxel_(voxel), occupied_(std::make_unique<Occupied>()) {
+  if (!(voxel > 0)) throw InternalError("voxel size must be positive");
+}
+VoxelSampler::~VoxelSampler() = default;
+
+void VoxelSampler::add(const PointCloud& cloud) {
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f& p = cloud.points[i];
+    if (!p.allFinite()) continue;
+    if (occupied_->keys.insert(voxel_key(p, voxel_)).second) keep.push_back(i);
+  }
+  cloud_.append(cloud.subset(keep));
+}
+
+PointCloud voxel_sample(const PointCloud& cloud, double voxel) {
+  if (!(voxel > 0)) return cloud;
+  VoxelSampler sampler(voxel);
+  sampler.add(cloud);
+  PointCloud out = sampler.take();
+  out.sensor_origin = cloud.sensor_origin;
+  out.sensor_orientation = cloud.sensor_orientation;
+  return out;
 }
 
 }  // namespace semap

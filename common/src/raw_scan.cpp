@@ -14,6 +14,13 @@ std::size_t RawScan::point_count() const {
   return n;
 }
 
+Eigen::Isometry3d planar_isometry(double x, double y, double yaw) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(x, y, 0);
+  t.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return t;
+}
+
 std::vector<double> matrix_row_major(const Eigen::Isometry3d& t) {
   std::vector<double> out;
   for (int r = 0; r < 4; ++r)

@@ -114,8 +114,12 @@ Provenance StageContext::provenance(const std::string& artifact_type, std::int64
 
 void StageContext::write_cloud(const std::string& output_name, const PointCloud& cloud, const std::string& artifact_type,
                                std::int64_t schema_version) {
+  write_bytes(output_name, encode_pcd(cloud, PcdFormat::BinaryCompressed), artifact_type, schema_version);
+}
+
+void StageContext::write_bytes(const std::string& output_name, const std::string& bytes, const std::string& artifact_type,
+                               std::int64_t schema_version) {
   const fs::path& target = output(output_name);
-  const std::string bytes = encode_pcd(cloud, PcdFormat::BinaryCompressed);
   Provenance p = provenance(artifact_type, schema_version);
   p.artifact_sha256 = sha256_hex(bytes);
   AtomicFile data(target);

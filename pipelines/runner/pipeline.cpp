@@ -29,11 +29,13 @@ void only_keys(const std::string& file, const toml::table& table, const std::set
 
 std::string expand(const std::string& text, const Placeholders& placeholders, const std::string& file) {
   std::string out = text;
-  const std::string token = "{dataset}";
-  if (const auto at = out.find(token); at != std::string::npos) {
+  if (const auto at = out.find("{dataset}"); at != std::string::npos) {
     if (placeholders.dataset.empty()) throw InputError(file, "path '" + text + "' uses {dataset} but no --dataset was given");
-    out.replace(at, token.size(), placeholders.dataset.string());
+    out.replace(at, std::string("{dataset}").size(), placeholders.dataset.string());
   }
+  // {pipeline}: the folder of the pipeline file, for inputs that ship with the project.
+  if (const auto at = out.find("{pipeline}"); at != std::string::npos)
+    out.replace(at, std::string("{pipeline}").size(), fs::absolute(file).parent_path().string());
   return fs::path(out).lexically_normal().string();
 }
 

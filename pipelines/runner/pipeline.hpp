@@ -28,7 +28,7 @@ struct Pipeline {
 };
 
 struct Placeholders {
-  std::filesystem::path dataset;  // {dataset}
+  std::filesystem::path dataset;  // {dataset}; {pipeline} is always the pipeline file's folder
 };
 
 // Parses and validates the file (unknown keys, duplicate names or outputs, cycles: InputError

@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <optional>
 
 #include "semap/common/kdtree.hpp"
 
@@ -36,28 +37,35 @@ Eigen::Isometry3d fit_planar_motion(const std::vector<Eigen::Vector2d>& from, co
 }
 
 PairResult planar_icp(const PointCloud& target, const PointCloud& source, const Eigen::Isometry3d& initial,
-                      const PlanarIcpParams& p) {
+                      const PlanarIcpParams& p, const KdTree* target_tree) {
   PairResult result;
   result.target_from_source = initial;
   if (target.empty() || source.empty()) return result;
-  const KdTree tree(target.points);
+  std::optional<KdTree> own_tree;
+  if (!target_tree) own_tree.emplace(target.points);
+  const KdTree& tree = target_tree ? *target_tree : *own_tree;
   const bool curvature = !target.curvature.empty() && !source.curvature.empty();
   const bool normals = target.has_normals();
   const std::size_t n = source.size();
   // Per source point: its correspondence (or none) this iteration; written in parallel, read in order.
   std::vector<std::int64_t> match(n, -1);
   std::vector<Eigen::Vector3d> moved(n);
+  std::vector<Eigen::Isometry3d> at_final_distance;
+  int level = 0, at_level = 0;
   for (int it = 0; it < p.max_iterations; ++it) {
-    // Coarse to fine: halve the distance every few iterations down to the overlap radius.
-    const double distance = std::max(p.overlap_radius, p.start_distance * std::pow(0.5, it / 5));
+    // Coarse to fine: halve the distance after five iterations, or sooner once the steps
+    // are small, down to the overlap radius.
+    const double distance = std::max(p.overlap_radius, p.start_distance * std::pow(0.5, level));
     const float distance_sq = float(distance * distance);
+    // Far from the final distance every fourth source point is enough to move the scan.
+    const std::size_t stride = distance > 2 * p.overlap_radius ? 4 : 1;
     const Eigen::Isometry3d& t = result.target_from_source;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2048), [&](const tbb::blocked_range<std::size_t>& range) {
       std::vector<std::uint32_t> index;
       std::vector<float> squared;
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         match[i] = -1;
-        if (!source.points[i].allFinite()) continue;
+        if (i % stride != 0 || !source.points[i].allFinite()) continue;
         moved[i] = t * source.points[i].cast<double>();
         if (tree.knn(moved[i].cast<float>(), 1, index, squared) == 0 || squared[0] > distance_sq) continue;
         const auto j = index[0];
@@ -108,7 +116,21 @@ PairResult planar_icp(const PointCloud& target, const PointCloud& source, const 
     }
     result.target_from_source = step * result.target_from_source;
     const double moved_by = step.translation().norm(), turned_by = std::abs(Eigen::AngleAxisd(step.linear()).angle());
-    if (distance <= p.overlap_radius && moved_by < p.converged_translation && turned_by < p.converged_rotation) {
+    if (distance > p.overlap_radius) {
+      if (++at_level >= 5 || (moved_by < 10 * p.converged_translation && turned_by < 10 * p.converged_rotation)) ++level, at_level = 0;
+      continue;
+    }
+    // Converged: the step is tiny, or on sampled clouds the correspondences flip back and
+    // forth and the estimate circles within a few steps' worth of the thresholds.
+    at_final_distance.push_back(result.target_from_source);
+    bool settled = moved_by < p.converged_translation && turned_by < p.converged_rotation;
+    constexpr std::size_t window = 5;
+    if (!settled && at_final_distance.size() > window) {
+      const Eigen::Isometry3d net = at_final_distance[at_final_distance.size() - 1 - window].inverse() * result.target_from_source;
+      settled = net.translation().norm() < window * p.converged_translation &&
+                std::abs(Eigen::AngleAxisd(net.linear()).angle()) < window * p.converged_rotation;
+    }
+    if (settled) {
       result.converged = true;
       break;
     }

@@ -5,12 +5,12 @@
 // |dcurvature| < 0.01). Coarse to fine: the correspondence distance shrinks from a start value
 // to the overlap radius (10 cm). Each step minimises point-to-plane distances in the plane
 // (target normals' horizontal part; point to point where the target has no normals).
-// Nearest neighbours by nanoflann, in parallel with TBB.
-// Work in progress towards semap-register (issue 4): the stage, the other variants and the pose
-// graph come next.
+// Nearest neighbours by nanoflann, in parallel with TBB. One of the pairwise methods of
+// pairwise.hpp.
 #include <Eigen/Geometry>
 #include <cstddef>
 
+#include "semap/common/kdtree.hpp"
 #include "semap/common/pointcloud.hpp"
 
 namespace semap::register_scans {
@@ -33,12 +33,16 @@ struct PairResult {
   std::size_t correspondences = 0;  // in the last iteration
   double rmse = 0;                  // m, over the last iteration's correspondences
   bool converged = false;
+  // Measured alike for every method after it stopped (alignment_quality in pairwise.hpp):
+  double fitness = 0;               // share of source points within the overlap radius of the target
+  double inlier_rmse = 0;           // m, over those points
 };
 
 // Aligns `source` to `target` starting from `initial` (target from source). Only x, y and yaw of
-// `initial` are changed. Both clouds in metres with z up.
+// `initial` are changed. Both clouds in metres with z up. `target_tree`, when given, is a tree
+// over target.points (scans aligned many times build theirs once).
 PairResult planar_icp(const PointCloud& target, const PointCloud& source, const Eigen::Isometry3d& initial,
-                      const PlanarIcpParams& params);
+                      const PlanarIcpParams& params, const KdTree* target_tree = nullptr);
 
 // The rigid motion in the plane (x, y, yaw) that best maps `from` onto `to` in least squares.
 Eigen::Isometry3d fit_planar_motion(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to);

@@ -1,8 +1,10 @@
 #include "register.hpp"
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <map>
-#include <tuple>
 
 #include "semap/common/error.hpp"
 
@@ -19,89 +21,221 @@ PointCloud transformed(const PointCloud& cloud, const Eigen::Isometry3d& transfo
 
 namespace {
 
-// A voxel map: the first point to reach a voxel stays, so the map does not blur as it grows
-// and its size is bounded by the surface area, not the number of scans.
-class VoxelMap {
- public:
-  explicit VoxelMap(double voxel) : voxel_(voxel) {}
-  void add(const PointCloud& cloud) {
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      const Eigen::Vector3f& p = cloud.points[i];
-      if (!p.allFinite()) continue;
-      const auto key = std::make_tuple(std::int64_t(std::floor(p.x() / voxel_)), std::int64_t(std::floor(p.y() / voxel_)),
-                                       std::int64_t(std::floor(p.z() / voxel_)));
-      if (!occupied_.emplace(key, cloud_.size()).second) continue;
-      cloud_.points.push_back(p);
-      if (cloud.has_rgb()) cloud_.rgb.push_back(cloud.rgb[i]);
-      if (cloud.has_normals()) cloud_.normals.push_back(cloud.normals[i]);
-      if (!cloud.curvature.empty()) cloud_.curvature.push_back(cloud.curvature[i]);
-    }
-    cloud_.width = std::uint32_t(cloud_.size());
-  }
-  const PointCloud& cloud() const { return cloud_; }
+std::map<std::uint32_t, std::vector<std::size_t>> points_by_sweep(const PointCloud& scan) {
+  std::map<std::uint32_t, std::vector<std::size_t>> by_sweep;
+  if (scan.flags.size() != scan.size()) return by_sweep;
+  for (std::size_t i = 0; i < scan.size(); ++i) by_sweep[sweep_of(scan.flags[i])].push_back(i);
+  return by_sweep;
+}
 
- private:
-  double voxel_;
-  std::map<std::tuple<std::int64_t, std::int64_t, std::int64_t>, std::size_t> occupied_;
-  PointCloud cloud_;
-};
+double angle_deg(const Eigen::Isometry3d& t) { return std::abs(Eigen::AngleAxisd(t.linear()).angle()) * 180 / M_PI; }
 
 }  // namespace
 
-PointCloud align_sweeps(const PointCloud& scan, const PlanarIcpParams& params, LocalResult& result) {
-  result = LocalResult{};
-  if (scan.flags.size() != scan.size()) return scan;
-  std::map<std::uint32_t, std::vector<std::size_t>> by_sweep;
-  for (std::size_t i = 0; i < scan.size(); ++i) by_sweep[sweep_of(scan.flags[i])].push_back(i);
+LocalResult align_sweeps(const PointCloud& scan, const PairwiseParams& params) {
+  LocalResult result;
+  const auto by_sweep = points_by_sweep(scan);
   result.sweeps = by_sweep.size();
-  if (by_sweep.size() < 2) return scan;
-  // Turning in place changes the heading only, by a little: yaw alone, from near correspondences.
-  PlanarIcpParams local = params;
-  local.yaw_only = true;
-  local.start_distance = params.overlap_radius;
+  if (by_sweep.size() < 2) return result;
+  // Turning in place changes the heading only, by a little: near correspondences, and for
+  // the planar methods the yaw alone.
+  PairwiseParams local = params;
+  local.icp.yaw_only = true;
+  local.icp.start_distance = params.icp.overlap_radius;
   PointCloud aligned = scan.subset(by_sweep.begin()->second);
+  result.scan_from_sweep[by_sweep.begin()->first] = Eigen::Isometry3d::Identity();
   for (auto it = std::next(by_sweep.begin()); it != by_sweep.end(); ++it) {
     const PointCloud sweep = scan.subset(it->second);
-    const PairResult pair = planar_icp(aligned, sweep, Eigen::Isometry3d::Identity(), local);
-    const PointCloud placed = pair.converged ? transformed(sweep, pair.target_from_source) : sweep;
+    const PairResult pair = align_pair(aligned, sweep, Eigen::Isometry3d::Identity(), local);
+    const Eigen::Isometry3d correction = pair.converged ? pair.target_from_source : Eigen::Isometry3d::Identity();
     if (pair.converged) {
       ++result.aligned;
-      result.largest_correction_deg =
-          std::max(result.largest_correction_deg, std::abs(Eigen::AngleAxisd(pair.target_from_source.linear()).angle()) * 180 / M_PI);
+      result.largest_correction_deg = std::max(result.largest_correction_deg, angle_deg(correction));
     }
-    // Appending keeps every attribute aligned with its point (subset() kept them all).
-    aligned.points.insert(aligned.points.end(), placed.points.begin(), placed.points.end());
-    if (aligned.has_rgb()) aligned.rgb.insert(aligned.rgb.end(), placed.rgb.begin(), placed.rgb.end());
-    if (aligned.has_normals()) aligned.normals.insert(aligned.normals.end(), placed.normals.begin(), placed.normals.end());
-    if (!aligned.curvature.empty()) aligned.curvature.insert(aligned.curvature.end(), placed.curvature.begin(), placed.curvature.end());
-    aligned.flags.insert(aligned.flags.end(), placed.flags.begin(), placed.flags.end());
-    if (aligned.has_labels()) aligned.labels.insert(aligned.labels.end(), placed.labels.begin(), placed.labels.end());
+    result.scan_from_sweep[it->first] = correction;
+    aligned.append(transformed(sweep, correction));
   }
-  aligned.width = std::uint32_t(aligned.size());
-  aligned.sensor_origin = scan.sensor_origin;
-  return aligned;
+  return result;
 }
 
-std::vector<ScanResult> register_to_map(const std::vector<PointCloud>& scans, const std::vector<Eigen::Isometry3d>& odometry,
-                                        const RegisterParams& params, PointCloud& map) {
-  if (scans.size() != odometry.size()) throw InternalError("register: one odometry pose per scan needed");
-  std::vector<ScanResult> results(scans.size());
-  VoxelMap voxels(params.map_voxel);
-  for (std::size_t i = 0; i < scans.size(); ++i) {
-    // Local level first (the sweeps of one pose), then the pose against the map.
-    const PointCloud scan = params.local_step ? align_sweeps(scans[i], params.icp, results[i].local) : scans[i];
-    if (i == 0) {
-      results[0].map_from_scan = odometry[0];
-      results[0].pair.converged = true;
-    } else {
-      results[i].pair = planar_icp(voxels.cloud(), scan, odometry[i], params.icp);
-      results[i].map_from_scan = results[i].pair.target_from_source;
-    }
-    // A scan that did not converge keeps its estimate but does not grow the map.
-    if (results[i].pair.converged) voxels.add(transformed(scan, results[i].map_from_scan));
+PointCloud apply_sweep_corrections(const PointCloud& scan, const LocalResult& local) {
+  if (local.scan_from_sweep.empty() || scan.flags.size() != scan.size()) return scan;
+  PointCloud out = scan;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto it = local.scan_from_sweep.find(sweep_of(out.flags[i]));
+    if (it == local.scan_from_sweep.end()) continue;
+    const Eigen::Isometry3f t = it->second.cast<float>();
+    out.points[i] = t * out.points[i];
+    if (out.has_normals()) out.normals[i] = t.linear() * out.normals[i];
   }
-  map = voxels.cloud();
-  return results;
+  return out;
+}
+
+std::vector<std::uint64_t> occupied_cells(const PointCloud& cloud, const Eigen::Isometry3d& pose, double cell) {
+  std::vector<std::uint64_t> cells;
+  cells.reserve(cloud.size());
+  const Eigen::Isometry3f t = pose.cast<float>();
+  for (const auto& p : cloud.points)
+    if (p.allFinite()) cells.push_back(voxel_key(t * p, cell));
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  return cells;
+}
+
+double cell_overlap(const std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& b) {
+  if (a.empty() || b.empty()) return 0;
+  std::size_t common = 0;
+  for (auto i = a.begin(), j = b.begin(); i != a.end() && j != b.end();) {
+    if (*i < *j) ++i;
+    else if (*j < *i) ++j;
+    else ++common, ++i, ++j;
+  }
+  return double(common) / double(std::min(a.size(), b.size()));
+}
+
+namespace {
+
+// Scan to map: each scan from its odometry guess against the scans registered before it; a
+// scan that did not converge gets a second try against the map of all the others.
+void register_to_map(const std::vector<PointCloud>& sampled, const std::vector<Eigen::Isometry3d>& odometry,
+                     const RegisterParams& params, std::vector<ScanResult>& results) {
+  VoxelSampler map(params.registration_voxel > 0 ? params.registration_voxel : 0.01);
+  std::vector<std::size_t> retry;
+  for (std::size_t i = 0; i < sampled.size(); ++i) {
+    results[i].map_from_scan = odometry[i];
+    if (i == 0) {
+      results[0].to_map.converged = true;
+      results[0].to_map.target_from_source = odometry[0];
+    } else {
+      results[i].to_map = align_pair(map.cloud(), sampled[i], odometry[i], params.pairwise);
+      if (results[i].to_map.converged) results[i].map_from_scan = results[i].to_map.target_from_source;
+    }
+    // A scan that did not converge keeps its odometry and does not grow the map.
+    if (results[i].to_map.converged) map.add(transformed(sampled[i], results[i].map_from_scan));
+    else retry.push_back(i);
+  }
+  for (const std::size_t i : retry) {
+    const PairResult again = align_pair(map.cloud(), sampled[i], odometry[i], params.pairwise);
+    if (!again.converged) continue;
+    results[i].to_map = again;
+    results[i].map_from_scan = again.target_from_source;
+    map.add(transformed(sampled[i], results[i].map_from_scan));
+  }
+}
+
+// Pairs of registered scans that overlap under the current estimates: for each scan, the
+// earlier scans sharing the most cells (at most max_pairs_per_scan, at least min_overlap of the
+// smaller). A scan that did not register has no estimate to start a pair from: a pair from
+// its guess could converge to a wrong place and the graph would carry it into the map.
+std::vector<PairEdge> overlapping_pairs(const std::vector<PointCloud>& sampled, const std::vector<ScanResult>& results,
+                                        const RegisterParams& params) {
+  std::vector<std::vector<std::uint64_t>> cells(sampled.size());
+  tbb::parallel_for(std::size_t(0), sampled.size(), [&](std::size_t i) {
+    if (results[i].registered) cells[i] = occupied_cells(sampled[i], results[i].map_from_scan, 0.25);
+  });
+  std::vector<PairEdge> pairs;
+  for (std::size_t j = 1; j < sampled.size(); ++j) {
+    std::vector<PairEdge> candidates;
+    if (!results[j].registered) continue;
+    for (std::size_t i = 0; i < j; ++i) {
+      if (!results[i].registered) continue;
+      const double overlap = cell_overlap(cells[i], cells[j]);
+      if (overlap >= params.min_overlap) candidates.push_back({i, j, overlap, i + 1 != j, {}});
+    }
+    std::stable_sort(candidates.begin(), candidates.end(), [](const PairEdge& a, const PairEdge& b) { return a.overlap > b.overlap; });
+    if (candidates.size() > std::size_t(params.max_pairs_per_scan)) candidates.resize(std::size_t(params.max_pairs_per_scan));
+    std::sort(candidates.begin(), candidates.end(), [](const PairEdge& a, const PairEdge& b) { return a.target < b.target; });
+    pairs.insert(pairs.end(), candidates.begin(), candidates.end());
+  }
+  return pairs;
+}
+
+void solve_pose_graph(const std::vector<PointCloud>& sampled, const std::vector<Eigen::Isometry3d>& odometry,
+                      const RegisterParams& params, Registration& out) {
+  const auto started = std::chrono::steady_clock::now();
+  out.pairs = overlapping_pairs(sampled, out.scans, params);
+  // The estimates from the map are good to centimetres: pairs start at the overlap radius.
+  PairwiseParams refine = params.pairwise;
+  refine.icp.start_distance = params.pairwise.icp.overlap_radius;
+  // One tree per scan, not per pair.
+  std::vector<std::unique_ptr<KdTree>> trees(sampled.size());
+  tbb::parallel_for(std::size_t(0), sampled.size(), [&](std::size_t i) { trees[i] = std::make_unique<KdTree>(sampled[i].points); });
+  tbb::parallel_for(std::size_t(0), out.pairs.size(), [&](std::size_t k) {
+    PairEdge& e = out.pairs[k];
+    const Eigen::Isometry3d guess = out.scans[e.target].map_from_scan.inverse() * out.scans[e.source].map_from_scan;
+    e.result = align_pair(sampled[e.target], sampled[e.source], guess, refine, trees[e.target].get());
+  });
+  out.seconds.emplace_back("pairs", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  const bool planar = is_planar(params.pairwise.method);
+  std::vector<PoseGraphEdge> edges;
+  const double deg = M_PI / 180;
+  for (std::size_t i = 0; i + 1 < odometry.size(); ++i) {
+    // Each odometry pose is off by sigma on its own: their difference by sqrt(2) sigma.
+    PoseGraphEdge e;
+    e.from = i;
+    e.to = i + 1;
+    e.from_T_to = odometry[i].inverse() * odometry[i + 1];
+    e.sigma_xy = std::sqrt(2.0) * std::max(params.odometry_sigma_xy, 1e-4);
+    e.sigma_yaw = std::sqrt(2.0) * std::max(params.odometry_sigma_yaw_deg, 0.01) * deg;
+    e.sigma_z = 0.01;  // the base stays on the floor
+    e.sigma_tilt = 0.5 * deg;
+    // Robust too: an odometry error larger than its stated sigma must not drag registered scans.
+    e.robust = true;
+    edges.push_back(e);
+  }
+  for (const auto& pair : out.pairs) {
+    if (!pair.result.converged) continue;
+    PoseGraphEdge e;
+    e.from = pair.target;
+    e.to = pair.source;
+    e.from_T_to = pair.result.target_from_source;
+    e.sigma_xy = e.sigma_z = params.pair_sigma_xy;
+    e.sigma_yaw = e.sigma_tilt = params.pair_sigma_yaw_deg * deg;
+    e.robust = true;
+    edges.push_back(e);
+  }
+  std::vector<Eigen::Isometry3d> poses;
+  for (const auto& s : out.scans) poses.push_back(s.map_from_scan);
+  out.graph = optimise_pose_graph(poses, edges, 0, planar);
+  if (out.graph.solved)
+    for (std::size_t i = 0; i < poses.size(); ++i) out.scans[i].map_from_scan = poses[i];
+}
+
+}  // namespace
+
+Registration register_poses(const std::vector<PointCloud>& scans, const std::vector<Eigen::Isometry3d>& odometry,
+                            const RegisterParams& params) {
+  if (scans.size() != odometry.size()) throw InternalError("register: one odometry pose per scan needed");
+  Registration out;
+  out.scans.resize(scans.size());
+  auto clock = std::chrono::steady_clock::now();
+  auto lap = [&](const char* step) {
+    const auto now = std::chrono::steady_clock::now();
+    out.seconds.emplace_back(step, std::chrono::duration<double>(now - clock).count());
+    clock = now;
+  };
+  std::vector<PointCloud> sampled(scans.size());
+  // Local level first, on the sampled scans: each scan on its own, so scans run in parallel.
+  tbb::parallel_for(std::size_t(0), scans.size(), [&](std::size_t i) {
+    sampled[i] = voxel_sample(scans[i], params.registration_voxel);
+    if (!params.local_step) return;
+    out.scans[i].local = align_sweeps(sampled[i], params.pairwise);
+    sampled[i] = apply_sweep_corrections(sampled[i], out.scans[i].local);
+  });
+  lap("local");
+  register_to_map(sampled, odometry, params, out.scans);
+  for (auto& s : out.scans) s.registered = s.to_map.converged;
+  lap("to_map");
+  if (params.pose_graph && scans.size() > 1) {
+    solve_pose_graph(sampled, odometry, params, out);
+    lap("pairs+graph");
+  }
+  VoxelSampler map(params.map_voxel);
+  for (std::size_t i = 0; i < scans.size(); ++i)
+    if (out.scans[i].registered) map.add(transformed(apply_sweep_corrections(scans[i], out.scans[i].local), out.scans[i].map_from_scan));
+  out.map = map.take();
+  lap("map");
+  return out;
 }
 
 }  // namespace semap::register_scans

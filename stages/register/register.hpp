@@ -1,44 +1,85 @@
 #pragma once
-// Scan-to-map registration of the poses of a dataset (issue 4, first method): each scan is
-// aligned, from its odometry guess, to a voxel map of the scans registered before it; the
-// first scan anchors the map at its odometry pose. The pose graph over all pairs comes next.
+// Registration of all scans of a dataset into one map frame, in the paper's two levels:
+//   local   the sweeps of one pose (the robot turned in place between them) aligned to each other;
+//   global  each scan aligned, from its odometry guess, to a voxel map of the scans before it
+//           (those that fail, once more against the map of all the others); then every pair
+//           of registered scans that overlap aligned directly, and a pose graph over odometry,
+//           consecutive and loop edges solved with Ceres (pose_graph.hpp).
+// The first scan anchors the map at its odometry pose. Registration runs on the scans sampled
+// to one point per `registration_voxel`; the map is built from the full scans.
 #include <Eigen/Geometry>
+#include <map>
 #include <string>
 #include <vector>
 
-#include "planar_icp.hpp"
+#include "pairwise.hpp"
+#include "pose_graph.hpp"
 #include "semap/common/pointcloud.hpp"
 
 namespace semap::register_scans {
 
 struct RegisterParams {
-  PlanarIcpParams icp;
-  double map_voxel = 0.03;  // m: the map keeps one point per voxel (the first to arrive)
-  bool local_step = true;   // align the sweeps of each pose to each other first
+  PairwiseParams pairwise;
+  double registration_voxel = 0.07;  // m; 0 registers the full scans
+  double map_voxel = 0.03;           // m: the output map keeps one point per voxel
+  bool local_step = true;            // align the sweeps of each pose to each other first
+  bool pose_graph = true;            // the global step after scan-to-map
+  double min_overlap = 0.3;          // share of 25 cm cells two scans share to be aligned as a pair
+  int max_pairs_per_scan = 4;        // the best-overlapping earlier scans each scan is paired with
+  double odometry_sigma_xy = 0.05;   // m, per axis, of each odometry pose
+  double odometry_sigma_yaw_deg = 2.0;
+  double pair_sigma_xy = 0.01;       // m, of a converged pairwise result
+  double pair_sigma_yaw_deg = 0.2;
 };
 
 struct LocalResult {
   std::size_t sweeps = 0, aligned = 0;  // sweeps in the scan; how many converged onto the others
   double largest_correction_deg = 0;    // the largest turn correction applied
+  std::map<std::uint32_t, Eigen::Isometry3d> scan_from_sweep;  // the correction of each sweep
 };
 
 // The paper's local level: the robot turned in place between the sweeps of one pose by
-// commanded angles only, so each sweep (flags bits 8-15) is aligned in x, y and yaw to the
-// sweeps before it. A cloud without sweep bits, or with one sweep, is returned unchanged.
-PointCloud align_sweeps(const PointCloud& scan, const PlanarIcpParams& params, LocalResult& result);
+// commanded angles only, so each sweep (flags bits 8-15) is aligned to the sweeps before it,
+// in yaw alone for the planar methods. A cloud without sweep bits, or with one sweep, gives
+// no corrections.
+LocalResult align_sweeps(const PointCloud& scan, const PairwiseParams& params);
+// Moves each sweep of `scan` by its correction.
+PointCloud apply_sweep_corrections(const PointCloud& scan, const LocalResult& local);
 
 struct ScanResult {
   Eigen::Isometry3d map_from_scan = Eigen::Isometry3d::Identity();
-  PairResult pair;  // against the map (the first scan: no pair, converged)
+  PairResult to_map;   // scan against the map of the scans before it (the first: none, converged)
   LocalResult local;
+  bool registered = false;  // to_map converged (in the first pass or the second); only these build the map
 };
 
-// `scans` in the scan frames (normals and curvature expected); `odometry` the map-from-scan
-// guesses. Returns one result per scan and fills `map` with the registered, voxelised cloud.
-std::vector<ScanResult> register_to_map(const std::vector<PointCloud>& scans, const std::vector<Eigen::Isometry3d>& odometry,
-                                        const RegisterParams& params, PointCloud& map);
+struct PairEdge {
+  std::size_t target = 0, source = 0;  // scan indices, target < source
+  double overlap = 0;                  // share of cells in common before the pair was aligned
+  bool loop = false;                   // not consecutive scans: a loop closure
+  PairResult result;                   // source in the target's frame
+};
 
-// Moves a cloud (points, normals) by a rigid transform.
+struct Registration {
+  std::vector<ScanResult> scans;
+  std::vector<PairEdge> pairs;
+  PoseGraphReport graph;
+  PointCloud map;
+  // Wall seconds of the steps: local, to_map, pairs, graph, map.
+  std::vector<std::pair<std::string, double>> seconds;  // the registered scans in the map frame, one point per map voxel
+};
+
+// `scans` in their scan frames (normals and curvature expected); `odometry` the map-from-scan
+// guesses, one per scan.
+Registration register_poses(const std::vector<PointCloud>& scans, const std::vector<Eigen::Isometry3d>& odometry,
+                            const RegisterParams& params);
+
+// Moves a cloud (points, normals, sensor origin) by a rigid transform.
 PointCloud transformed(const PointCloud& cloud, const Eigen::Isometry3d& transform);
+
+// Share of the coarse cells occupied by the smaller of two clouds (already in one frame) that
+// the other occupies too.
+double cell_overlap(const std::vector<std::uint64_t>& sorted_cells_a, const std::vector<std::uint64_t>& sorted_cells_b);
+std::vector<std::uint64_t> occupied_cells(const PointCloud& cloud, const Eigen::Isometry3d& pose, double cell);
 
 }  // namespace semap::register_scans

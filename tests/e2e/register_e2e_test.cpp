@@ -1,60 +1,181 @@
-// semap-register on a simulated kitchen: map-from-scan against the simulator's true poses
-// (relative to the first scan, which anchors the map at its odometry).
+// semap-register as a user runs it: on a small simulated kitchen against the simulator's true
+// poses (relative to the first scan, which anchors the map at its odometry), every method
+// behind `register.method`, the evaluation table, byte-identical reruns, and bad inputs.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <limits>
 
 #include "semap/common/hdf5.hpp"
+#include "semap/common/pcd_io.hpp"
 #include "semap/common/raw_scan.hpp"
 #include "test_support.hpp"
 
 namespace semap {
 namespace {
 
+namespace fs = std::filesystem;
 using testing::bin;
 using testing::run;
 
-Eigen::Isometry3d planar(const std::vector<double>& p) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(p[0], p[1], 0);
-  t.linear() = Eigen::AngleAxisd(p[2], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return t;
-}
+// One small dataset for the whole suite: 3 scan poses, odometry 20 cm / 5 degrees off, each
+// turn in place off by 0.5 degrees (the local step's job), preprocessed at 3 cm.
+class RegisterE2E : public testing::TempDirTest {
+ protected:
+  // One per process: ctest runs each test in a process of its own, two at a time.
+  static fs::path shared() { return fs::path(SEMAP_TEST_TMP) / ("register-suite-" + std::to_string(::getpid())); }
+  static void SetUpTestSuite() {
+    fs::remove_all(shared());
+    fs::create_directories(shared());
+    const std::string config = (testing::source_dir() / "configs/datasets/kitchen-small.toml").string();
+    const auto sim = run({bin("semap-simulate"), "--config", config, "--seed", "4", "--set", "interactions=0", "--set", "odometry_sigma_xy=0.2",
+                          "--set", "odometry_sigma_yaw_deg=5", "--out", "dataset=" + (shared() / "ds").string()});
+    ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
+    ASSERT_EQ(run({bin("semap-colorize"), "--in", "dataset=" + (shared() / "ds").string(), "--out", "clouds=" + (shared() / "c").string()}).exit_code, 0);
+    ASSERT_EQ(run({bin("semap-preprocess"), "--set", "voxel_size=0.03", "--in", "clouds=" + (shared() / "c").string(), "--out",
+                   "clouds=" + (shared() / "p").string()})
+                  .exit_code,
+              0);
+  }
+  static void TearDownTestSuite() { fs::remove_all(shared()); }
 
-class RegisterE2E : public testing::TempDirTest {};
+  ProcessResult register_scans(const std::vector<std::string>& extra, const fs::path& clouds = shared() / "p", const std::string& out = "") {
+    std::vector<std::string> argv = {bin("semap-register"), "--in", "dataset=" + (shared() / "ds").string(), "--in", "clouds=" + clouds.string(),
+                                     "--out", "poses=" + (dir / (out + "poses.h5")).string(), "--out", "cloud=" + (dir / (out + "map.pcd")).string()};
+    // The small preset is sparse (14 laser lines, preprocessed at 3 cm): it is registered at a
+    // 4 cm sample, not the default 7 cm meant for default-density scans.
+    argv.insert(argv.end(), {"--set", "registration_voxel=0.04"});
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return run(argv);
+  }
+
+  // Largest error over the scans, in cm and degrees, of map-from-scan relative to the first scan.
+  std::pair<double, double> worst_error(const fs::path& poses_file) {
+    const H5File poses = H5File::open_read(poses_file);
+    const auto estimates = poses.read<double>("/map_from_scan");
+    std::vector<Eigen::Isometry3d> estimate, truth;
+    for (std::size_t i = 0; i < estimates.dim(0); ++i) {
+      estimate.push_back(rigid_from_row_major(std::vector<double>(estimates.data.begin() + 16 * i, estimates.data.begin() + 16 * (i + 1)), "poses"));
+      const auto t = H5File::open_read(shared() / "ds/truth" / ("scan_00" + std::to_string(i) + ".h5")).read<double>("/true_pose").data;
+      truth.push_back(planar_isometry(t[0], t[1], t[2]));
+    }
+    double cm = 0, deg = 0;
+    for (std::size_t i = 1; i < estimate.size(); ++i) {
+      const Eigen::Isometry3d error = (truth[0].inverse() * truth[i]).inverse() * (estimate[0].inverse() * estimate[i]);
+      cm = std::max(cm, error.translation().norm() * 100);
+      deg = std::max(deg, std::abs(Eigen::AngleAxisd(error.linear()).angle()) * 180 / M_PI);
+    }
+    return {cm, deg};
+  }
+};
 
 TEST_F(RegisterE2E, PlanarIcpRecoversTheTruePosesFromNoisyOdometry) {
-  const std::string config = (testing::source_dir() / "configs/datasets/kitchen-small.toml").string();
-  // Odometry 20 cm / 5 degrees off; turns in place exact: this checks the pose level (the local step is
-  // measured on the default dataset, benchmarks/results/register.md).
-  ASSERT_EQ(run({bin("semap-simulate"), "--config", config, "--seed", "4", "--set", "interactions=0", "--set", "turn_sigma_deg=0", "--set",
-                 "odometry_sigma_xy=0.2", "--set", "odometry_sigma_yaw_deg=5", "--out", "dataset=" + (dir / "ds").string()})
-                .exit_code,
-            0);
-  ASSERT_EQ(run({bin("semap-colorize"), "--in", "dataset=" + (dir / "ds").string(), "--out", "clouds=" + (dir / "c").string()}).exit_code, 0);
-  ASSERT_EQ(run({bin("semap-preprocess"), "--set", "voxel_size=0.03", "--in", "clouds=" + (dir / "c").string(), "--out",
-                 "clouds=" + (dir / "p").string()})
-                .exit_code,
-            0);
-  const auto r = run({bin("semap-register"), "--in", "dataset=" + (dir / "ds").string(), "--in", "clouds=" + (dir / "p").string(), "--out",
-                      "poses=" + (dir / "poses.h5").string(), "--out", "cloud=" + (dir / "map.pcd").string()});
+  const auto r = register_scans({"--set", "odometry_sigma_xy=0.2", "--set", "odometry_sigma_yaw_deg=5"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   ASSERT_EQ(run({bin("semap-inspect"), (dir / "poses.h5").string()}).exit_code, 0);
   const H5File poses = H5File::open_read(dir / "poses.h5");
-  const auto estimates = poses.read<double>("/map_from_scan");
-  ASSERT_EQ(estimates.dim(0), 3u);
-  std::vector<Eigen::Isometry3d> estimate, truth;
-  for (std::size_t i = 0; i < 3; ++i) {
-    estimate.push_back(rigid_from_row_major(std::vector<double>(estimates.data.begin() + 16 * i, estimates.data.begin() + 16 * (i + 1)), "poses"));
-    const H5File t = H5File::open_read(dir / "ds/truth" / ("scan_00" + std::to_string(i) + ".h5"));
-    truth.push_back(planar(t.read<double>("/true_pose").data));
+  EXPECT_EQ(poses.read<std::int32_t>("/registered").data, (std::vector<std::int32_t>{1, 1, 1}));
+  EXPECT_EQ(poses.read<std::int32_t>("/pairs/converged").data.size(), 3u);  // 0-1, 0-2, 1-2: each pair overlaps
+  EXPECT_EQ(poses.string_attribute("/", "pose_graph"), "solved");
+  // The local step found and corrected the turns (each 0.5 degrees off in this dataset).
+  for (const double c : poses.read<double>("/local/largest_correction_deg").data) EXPECT_GT(c, 0.05);
+  const auto [cm, deg] = worst_error(dir / "poses.h5");
+  EXPECT_LT(cm, 1.0);   // the bar, met here by the worst scan
+  EXPECT_LT(deg, 0.2);
+  const PointCloud map = read_pcd(dir / "map.pcd");
+  EXPECT_GT(map.size(), 10000u);
+  EXPECT_TRUE(map.has_rgb() && map.has_normals());
+}
+
+// Every method through the same interface, same inputs: all land near the truth.
+TEST_F(RegisterE2E, EveryMethodRegistersTheScans) {
+  for (const std::string method : {"icp", "point_to_plane", "gicp"}) {
+    const auto r = register_scans({"--set", "method=" + method, "--set", "odometry_sigma_xy=0.2", "--set", "odometry_sigma_yaw_deg=5"}, shared() / "p",
+                                  method + "-");
+    ASSERT_EQ(r.exit_code, 0) << method << ": " << r.stderr_text;
+    const H5File poses = H5File::open_read(dir / (method + "-poses.h5"));
+    EXPECT_EQ(poses.string_attribute("/", "method"), method);
+    EXPECT_EQ(poses.read<std::int32_t>("/registered").data, (std::vector<std::int32_t>{1, 1, 1})) << method;
+    const auto [cm, deg] = worst_error(dir / (method + "-poses.h5"));
+    // From 20 cm / 5 degrees of odometry error per pose (about 50 cm between scans) on this sparse
+    // preset (14 laser lines), the 6-DoF methods land within a few centimetres and a degree or
+    // two (measured: icp and gicp 5 cm; on the default kitchen, benchmarks/results/register.md).
+    EXPECT_LT(cm, 10.0) << method;
+    EXPECT_LT(deg, 2.0) << method;
   }
-  EXPECT_EQ(poses.read<std::int32_t>("/pair/converged").data, (std::vector<std::int32_t>{1, 1, 1}));
-  for (std::size_t i = 1; i < 3; ++i) {
-    const Eigen::Isometry3d error = (truth[0].inverse() * truth[i]).inverse() * (estimate[0].inverse() * estimate[i]);
-    EXPECT_LT(error.translation().norm(), 0.01) << "scan " << i;  // 1 cm
-    EXPECT_LT(std::abs(Eigen::AngleAxisd(error.linear()).angle()) * 180 / M_PI, 0.2) << "scan " << i;
+  // One table over the runs, against the truth.
+  std::vector<std::string> argv = {bin("semap-evaluate"), "--in", "dataset=" + (shared() / "ds").string(), "--out", "report=" + (dir / "t.md").string(),
+                                   "--out", "metrics=" + (dir / "t.json").string()};
+  for (const std::string method : {"icp", "point_to_plane", "gicp"}) argv.insert(argv.end(), {"--in", "poses=" + (dir / (method + "-poses.h5")).string()});
+  const auto e = run(argv);
+  ASSERT_EQ(e.exit_code, 0) << e.stderr_text;
+  const std::string table = testing::read_text(dir / "t.md");
+  for (const std::string method : {"| icp |", "| point_to_plane |", "| gicp |"}) EXPECT_NE(table.find(method), std::string::npos) << table;
+  EXPECT_EQ(testing::count_lines(table), 9u) << table;  // title, blank, text, blank, header, rule, three runs
+}
+
+TEST_F(RegisterE2E, SameInputsSameBytes) {
+  ASSERT_EQ(register_scans({}, shared() / "p", "a-").exit_code, 0);
+  ASSERT_EQ(register_scans({}, shared() / "p", "b-").exit_code, 0);
+  EXPECT_EQ(testing::read_text(dir / "a-poses.h5"), testing::read_text(dir / "b-poses.h5"));
+  EXPECT_EQ(testing::read_text(dir / "a-map.pcd"), testing::read_text(dir / "b-map.pcd"));
+}
+
+// A scan placed far from the others by its guess overlaps nothing: it is reported as not
+// registered and left out of the map, the others are still registered.
+TEST_F(RegisterE2E, AScanWithNoOverlapIsReportedNotRegistered) {
+  testing::write_text(dir / "guess.toml", "[scan_002]\ntranslation = [100.0, 0.0, 0.0]\n");
+  const auto r = register_scans({"--in", "initial=" + (dir / "guess.toml").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("1 of 3 scans did not register"), std::string::npos) << r.stderr_text;
+  const H5File poses = H5File::open_read(dir / "poses.h5");
+  EXPECT_EQ(poses.read<std::int32_t>("/registered").data, (std::vector<std::int32_t>{1, 1, 0}));
+  for (const auto& p : read_pcd(dir / "map.pcd").points) ASSERT_LT(p.x(), 50.f);  // nothing of scan_002 in the map
+}
+
+TEST_F(RegisterE2E, BadInputsExitTwoWithOneLineAndWriteNothing) {
+  // A folder of clouds where one scan is empty, and one where one is all NaN.
+  for (const std::string kind : {"empty", "nan"}) {
+    const fs::path clouds = dir / kind;
+    fs::copy(shared() / "p", clouds);
+    PointCloud cloud = read_pcd(clouds / "scan_001.pcd");
+    if (kind == "empty") cloud = cloud.subset({});
+    for (auto& p : cloud.points) p.setConstant(std::nanf(""));
+    testing::write_text(clouds / "scan_001.pcd", encode_pcd(cloud, PcdFormat::Binary));
+    const auto r = register_scans({}, clouds, kind + "-");
+    EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
+    EXPECT_EQ(testing::count_lines(r.stderr_text), 1u) << r.stderr_text;
+    EXPECT_NE(r.stderr_text.find("scan_001.pcd"), std::string::npos) << r.stderr_text;
+    EXPECT_FALSE(fs::exists(dir / (kind + "-poses.h5")));
+    EXPECT_FALSE(fs::exists(dir / (kind + "-map.pcd")));
   }
+  // Initial guesses that are not numbers, name no scan, or are not finite.
+  for (const std::string guess : {"[scan_001]\ntranslation = [1, 2]\n", "[scan_009]\ntranslation = [1, 2, 3]\n",
+                                  "[scan_001]\nrotation = [0, 0, 1, nan]\n", "[scan_001]\nspeed = 3\n"}) {
+    testing::write_text(dir / "guess.toml", guess);
+    const auto r = register_scans({"--in", "initial=" + (dir / "guess.toml").string()});
+    EXPECT_EQ(r.exit_code, 2) << guess << r.stderr_text;
+    EXPECT_EQ(testing::count_lines(r.stderr_text), 1u) << r.stderr_text;
+    EXPECT_NE(r.stderr_text.find("guess.toml"), std::string::npos) << r.stderr_text;
+  }
+  // Odometry that is not finite in a raw scan.
+  const fs::path dataset = dir / "ds";
+  fs::copy(shared() / "ds", dataset, fs::copy_options::recursive);
+  RawScan scan = read_raw_scan(dataset / "scans/scan_001.h5");
+  scan.odometry_yaw = std::numeric_limits<double>::infinity();
+  {
+    H5File file = H5File::create(dataset / "scans/scan_001.h5");
+    write_raw_scan(file, scan);
+    file.set_attribute("/", "artifact_type", std::string("raw_scan"));
+    file.set_attribute("/", "schema_version", std::int64_t(1));
+  }
+  const auto r = run({bin("semap-register"), "--in", "dataset=" + dataset.string(), "--in", "clouds=" + (shared() / "p").string(), "--out",
+                      "poses=" + (dir / "o.h5").string(), "--out", "cloud=" + (dir / "o.pcd").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("scan_001.h5: odometry is not finite"), std::string::npos) << r.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "o.h5"));
 }
 
 }  // namespace

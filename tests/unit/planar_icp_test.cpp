@@ -70,8 +70,8 @@ TEST(LocalStep, AligningSweepsUndoesTheTurnErrors) {
   pp.voxel_size = 0.03;
   preprocess::Report report;
   const PointCloud cloud = preprocess::run(merged, pp, report);
-  LocalResult local;
-  const PointCloud aligned = align_sweeps(cloud, PlanarIcpParams{}, local);
+  const LocalResult local = align_sweeps(cloud, PairwiseParams{});
+  const PointCloud aligned = apply_sweep_corrections(cloud, local);
   EXPECT_EQ(local.sweeps, 4u);
   EXPECT_EQ(local.aligned, 3u);
   ASSERT_EQ(aligned.size(), cloud.size());

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace semap {
@@ -31,7 +32,33 @@ struct PointCloud {
   PointCloud subset(const std::vector<std::size_t>& keep) const;
   // Throws InternalError if an attribute array's length differs from the point count.
   void check_consistent() const;
+  // Appends the points of `other` with their attributes (both must carry the same ones).
+  void append(const PointCloud& other);
 };
+
+// A voxel's key: 21 bits per axis, a million voxels either way of the origin (1 km at 1 mm).
+std::uint64_t voxel_key(const Eigen::Vector3f& point, double voxel);
+
+// One point per voxel, the first to arrive, with all its attributes: unlike a centroid grid
+// the kept points are measured ones (normals stay valid), the result does not blur as clouds
+// are added, and its size is bounded by the surface area, not the number of clouds.
+class VoxelSampler {
+ public:
+  explicit VoxelSampler(double voxel);
+  ~VoxelSampler();
+  void add(const PointCloud& cloud);  // non-finite points are skipped
+  const PointCloud& cloud() const { return cloud_; }
+  PointCloud take() { return std::move(cloud_); }
+
+ private:
+  double voxel_;
+  struct Occupied;
+  std::unique_ptr<Occupied> occupied_;
+  PointCloud cloud_;
+};
+
+// The cloud sampled to one point per voxel (the first in order); voxel <= 0 returns it unchanged.
+PointCloud voxel_sample(const PointCloud& cloud, double voxel);
 
 // flags bit 0: some image saw the point, so its rgb is a measurement (not a placeholder).
 inline constexpr std::uint32_t kFlagColourSeen = 1u;

@@ -39,6 +39,8 @@ void write_raw_scan(H5File& file, const RawScan& scan);
 RawScan read_raw_scan(const std::filesystem::path& path);
 
 std::vector<double> matrix_row_major(const Eigen::Isometry3d& transform);
+// A pose on the floor (odometry, true poses): x, y in m and yaw in rad about z.
+Eigen::Isometry3d planar_isometry(double x, double y, double yaw);
 // InputError naming `origin` when the 16 values are not a rigid transform.
 Eigen::Isometry3d rigid_from_row_major(const std::vector<double>& values, const std::string& origin);
 

@@ -62,6 +62,9 @@ class StageContext {
   // stage body has returned, so a failing or killed stage leaves earlier outputs untouched.
   void write_cloud(const std::string& output_name, const PointCloud& cloud, const std::string& artifact_type,
                    std::int64_t schema_version);
+  // Any other file artifact (a report, JSON): its bytes, with a provenance sidecar as for clouds.
+  void write_bytes(const std::string& output_name, const std::string& bytes, const std::string& artifact_type,
+                   std::int64_t schema_version);
   // `fill` writes the artifact's datasets; provenance is added as root attributes.
   void write_hdf5(const std::string& output_name, const std::string& artifact_type, std::int64_t schema_version,
                   const std::function<void(H5File&)>& fill);
