@@ -162,8 +162,8 @@ void pcl_icp_job(benchmark::State& state) { pcl_job<pcl::PointNormal, pcl::Itera
 void pcl_icp_normals_job(benchmark::State& state) {
   pcl_job<pcl::PointNormal, pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal>>(state);
 }
-BENCHMARK(pcl_icp_job)->ArgsProduct({{2}, {50, 100}, {10}})->ArgNames({"threads", "voxel_mm", "iterations"})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(pcl_icp_normals_job)->ArgsProduct({{2}, {50, 100}, {10}})->ArgNames({"threads", "voxel_mm", "iterations"})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(pcl_icp_job)->ArgsProduct({{2}, {50, 100}, {10}})->ArgNames({"threads", "voxel_mm", "icp_it"})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(pcl_icp_normals_job)->ArgsProduct({{2}, {50, 100}, {10}})->ArgNames({"threads", "voxel_mm", "icp_it"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 #ifdef SEMAP_HAVE_OPEN3D
 // Open3D: VoxelDownSample, then RegistrationICP point to plane (its tutorial's multi-scale
@@ -198,7 +198,7 @@ void open3d_job(benchmark::State& state) {
   }
   report(state, estimate);
 }
-BENCHMARK(open3d_job)->ArgsProduct({{2}, {50, 100}, {10, 30}})->ArgNames({"threads", "voxel_mm", "iterations"})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(open3d_job)->ArgsProduct({{2}, {50, 100}, {10, 30}})->ArgNames({"threads", "voxel_mm", "icp_it"})->Unit(benchmark::kMillisecond)->UseRealTime();
 #endif
 
 }  // namespace

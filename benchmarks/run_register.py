@@ -33,7 +33,7 @@ def google_benchmark(binary, repetitions, env=None, flt=None):
 
 
 def args_of(run_name):
-    name, *rest = run_name.replace("/real_time", "").replace("/iterations:1", "").split("/")
+    name, *rest = run_name.replace("/real_time", "").split("/")
     return name, dict(p.split(":") for p in rest if ":" in p)
 
 
@@ -100,7 +100,7 @@ def main():
         ok = b["err_cm_median"] < BAR_CM and b["err_deg_median"] < BAR_DEG
         results.append((name, p, b["real_time"] / 1000, ok, b))
         extra = f" (pose graph {'on' if p.get('pose_graph') == '1' else 'off'})" if name == "semap_register" else ""
-        lines.append(f"| {label[name]}{extra} | {p['threads']} | {p.get('voxel_mm', '50')} mm | {p.get('iterations', 'to convergence')} | "
+        lines.append(f"| {label[name]}{extra} | {p['threads']} | {p.get('voxel_mm', '70')} mm | {p.get('icp_it', 'to convergence')} | "
                      f"{b['real_time'] / 1000:.2f} | {b['err_cm_median']:.2f} / {b['err_cm_worst']:.2f} | {b['err_deg_median']:.3f} / "
                      f"{b['err_deg_worst']:.3f} | {'yes' if ok else 'no'} |")
     ours = [r for r in results if r[0] == "semap_register" and r[1]["threads"] == "2" and r[1]["pose_graph"] == "1"][0]
@@ -113,7 +113,7 @@ def main():
             continue
         meeting = [r for r in mine if r[3]]
         pick = min(meeting, key=lambda r: r[2]) if meeting else min(mine, key=lambda r: r[4]["err_cm_median"])
-        lines.append(f"| {label[name]} | voxel {pick[1]['voxel_mm']} mm, {pick[1]['iterations']} it. | {pick[2]:.2f} | {pick[2] / ours[2]:.1f} | "
+        lines.append(f"| {label[name]} | voxel {pick[1]['voxel_mm']} mm, {pick[1]['icp_it']} it. | {pick[2]:.2f} | {pick[2] / ours[2]:.1f} | "
                      f"{'yes' if pick[3] else 'no'} |")
 
     # 3. The stage end to end, every variant, three noise levels.

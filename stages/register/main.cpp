@@ -43,8 +43,10 @@ const semap::StageSpec& spec() {
        bool_param("pose_graph", true, "after scan to map, align overlapping pairs and solve a pose graph (Ceres)"),
        real_param("min_overlap", 0.3, "", "share of 25 cm cells two scans must share to be aligned as a pair", 0.0, 1.0),
        integer_param("max_pairs_per_scan", 4, "pairs", "earlier scans each scan is aligned with, best overlap first", 0, 1000),
-       real_param("odometry_sigma_xy", 0.05, "m", "pose graph: error of each odometry pose per axis", 0.0, 10.0),
-       real_param("odometry_sigma_yaw_deg", 2.0, "deg", "pose graph: error of each odometry heading", 0.0, 180.0),
+       real_param("odometry_sigma_xy", 0.05, "m", "error of each odometry pose per axis (pose graph, plausibility)", 0.0, 10.0),
+       real_param("odometry_sigma_yaw_deg", 2.0, "deg", "error of each odometry heading (pose graph, plausibility)", 0.0, 180.0),
+       real_param("max_correction_sigmas", 4.0, "", "a scan moved further from its guess than this many odometry errors did not converge; 0 = no check",
+                  0.0, 100.0),
        real_param("pair_sigma_xy", 0.01, "m", "pose graph: error of a converged pair per axis", 0.0001, 1.0),
        real_param("pair_sigma_yaw_deg", 0.2, "deg", "pose graph: error of a converged pair's heading", 0.001, 45.0)}};
   return s;
@@ -118,6 +120,7 @@ int main(int argc, char** argv) {
     params.max_pairs_per_scan = int(c.integer("max_pairs_per_scan"));
     params.odometry_sigma_xy = c.real("odometry_sigma_xy");
     params.odometry_sigma_yaw_deg = c.real("odometry_sigma_yaw_deg");
+    params.max_correction_sigmas = c.real("max_correction_sigmas");
     params.pair_sigma_xy = c.real("pair_sigma_xy");
     params.pair_sigma_yaw_deg = c.real("pair_sigma_yaw_deg");
 

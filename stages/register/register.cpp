@@ -95,8 +95,23 @@ double cell_overlap(const std::vector<std::uint64_t>& a, const std::vector<std::
 
 namespace {
 
+// Whether a scan's correction from its guess fits the stated odometry error: the map frame is
+// the first scan's guess, so a scan may be off by its own error and the first's, whose yaw error
+// swings the scans far from it by a lever arm.
+bool plausible(const Eigen::Isometry3d& result, std::size_t i, const std::vector<Eigen::Isometry3d>& odometry, const RegisterParams& params) {
+  if (params.max_correction_sigmas <= 0) return true;
+  const Eigen::Isometry3d correction = odometry[i].inverse() * result;
+  const double yaw_sigma = params.odometry_sigma_yaw_deg * M_PI / 180;
+  const double lever = (odometry[i].translation() - odometry[0].translation()).norm();
+  const double k = params.max_correction_sigmas;
+  const double max_translation = k * (std::sqrt(2.0) * params.odometry_sigma_xy + yaw_sigma * lever) + 0.05;
+  const double max_yaw = k * std::sqrt(2.0) * yaw_sigma + 0.01;
+  return correction.translation().norm() <= max_translation && std::abs(Eigen::AngleAxisd(correction.linear()).angle()) <= max_yaw;
+}
+
 // Scan to map: each scan from its odometry guess against the scans registered before it; a
-// scan that did not converge gets a second try against the map of all the others.
+// scan that did not converge gets a second try against the map of all the others. A result
+// that moves a scan implausibly far from its guess counts as not converged.
 void register_to_map(const std::vector<PointCloud>& sampled, const std::vector<Eigen::Isometry3d>& odometry,
                      const RegisterParams& params, std::vector<ScanResult>& results) {
   VoxelSampler map(params.registration_voxel > 0 ? params.registration_voxel : 0.01);
@@ -108,6 +123,7 @@ void register_to_map(const std::vector<PointCloud>& sampled, const std::vector<E
       results[0].to_map.target_from_source = odometry[0];
     } else {
       results[i].to_map = align_pair(map.cloud(), sampled[i], odometry[i], params.pairwise);
+      results[i].to_map.converged = results[i].to_map.converged && plausible(results[i].to_map.target_from_source, i, odometry, params);
       if (results[i].to_map.converged) results[i].map_from_scan = results[i].to_map.target_from_source;
     }
     // A scan that did not converge keeps its odometry and does not grow the map.
@@ -116,7 +132,7 @@ void register_to_map(const std::vector<PointCloud>& sampled, const std::vector<E
   }
   for (const std::size_t i : retry) {
     const PairResult again = align_pair(map.cloud(), sampled[i], odometry[i], params.pairwise);
-    if (!again.converged) continue;
+    if (!again.converged || !plausible(again.target_from_source, i, odometry, params)) continue;
     results[i].to_map = again;
     results[i].map_from_scan = again.target_from_source;
     map.add(transformed(sampled[i], results[i].map_from_scan));

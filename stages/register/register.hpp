@@ -28,6 +28,9 @@ struct RegisterParams {
   int max_pairs_per_scan = 4;        // the best-overlapping earlier scans each scan is paired with
   double odometry_sigma_xy = 0.05;   // m, per axis, of each odometry pose
   double odometry_sigma_yaw_deg = 2.0;
+  // A scan-to-map result that moves the scan further from its guess than this many stated
+  // odometry errors (relative to the first scan's) is a wrong convergence: rejected. 0: no check.
+  double max_correction_sigmas = 4.0;
   double pair_sigma_xy = 0.01;       // m, of a converged pairwise result
   double pair_sigma_yaw_deg = 0.2;
 };

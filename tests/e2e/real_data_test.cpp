@@ -4,7 +4,9 @@
 
 #include <cmath>
 
+#include "semap/common/hdf5.hpp"
 #include "semap/common/pcd_io.hpp"
+#include "semap/common/raw_scan.hpp"
 #include "test_support.hpp"
 
 namespace semap {
@@ -27,6 +29,43 @@ TEST_F(RealData, PreprocessesPclsRoomScan) {
     ASSERT_GE(out.curvature[i], 0.f);
     ASSERT_LE(out.curvature[i], 1.f / 3.f + 1e-6f);  // lambda0 / sum is at most a third
   }
+}
+
+// PCL's two room scans registered from the NDT tutorial's guess, as pipelines/room_scans.toml
+// does: a folder of PCDs, an initial-guess file, no dataset.
+TEST_F(RealData, RegistersPclsTwoRoomScansFromTheTutorialsGuess) {
+  const std::string folder = "PointCloudLibrary/data/5c26bdd0591ba150b91858b5c9fe5e91cb39ae86/tutorials/";
+  const auto first = testing::mirror_file(folder + "room_scan1.pcd"), second = testing::mirror_file(folder + "room_scan2.pcd");
+  if (first.empty() || second.empty()) GTEST_SKIP() << "real-data mirror not found";
+  std::filesystem::create_directories(dir / "raw");
+  std::filesystem::copy_file(first, dir / "raw/room_scan1.pcd");
+  std::filesystem::copy_file(second, dir / "raw/room_scan2.pcd");
+  const std::string config = (testing::source_dir() / "configs/room_scans.toml").string();
+  ASSERT_EQ(testing::run({testing::bin("semap-preprocess").string(), "--config", config, "--in", "clouds=" + (dir / "raw").string(), "--out",
+                          "clouds=" + (dir / "pre").string()})
+                .exit_code,
+            0);
+  std::vector<Eigen::Isometry3d> poses;
+  for (const std::string method : {"point_to_plane", "gicp"}) {
+    const auto r = testing::run({testing::bin("semap-register").string(), "--config", config, "--set", "method=" + method, "--in",
+                                 "clouds=" + (dir / "pre").string(), "--in",
+                                 "initial=" + (testing::source_dir() / "configs/register/room_scans_initial.toml").string(), "--out",
+                                 "poses=" + (dir / (method + ".h5")).string(), "--out", "cloud=" + (dir / (method + ".pcd")).string()});
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const H5File file = H5File::open_read(dir / (method + ".h5"));
+    EXPECT_EQ(file.read<std::int32_t>("/registered").data, (std::vector<std::int32_t>{1, 1}));
+    EXPECT_GT(file.read<double>("/to_map/fitness").data[1], 0.5);  // measured 0.56
+    const auto m = file.read<double>("/map_from_scan").data;
+    poses.push_back(rigid_from_row_major(std::vector<double>(m.begin() + 16, m.end()), method));
+  }
+  // Two different 6-DoF methods from the same guess agree (measured: 0.1 cm, 0.1 degrees).
+  const Eigen::Isometry3d difference = poses[0].inverse() * poses[1];
+  EXPECT_LT(difference.translation().norm(), 0.02);
+  EXPECT_LT(std::abs(Eigen::AngleAxisd(difference.linear()).angle()) * 180 / M_PI, 0.5);
+  // The guess is rough: registration moves room_scan2 by decimetres (measured 0.68 m).
+  const Eigen::Isometry3d guess = Eigen::Translation3d(1.79387, 0.720047, 0) * Eigen::AngleAxisd(0.6931, Eigen::Vector3d::UnitZ());
+  EXPECT_GT((guess.inverse() * poses[0]).translation().norm(), 0.1);
+  EXPECT_LT((guess.inverse() * poses[0]).translation().norm(), 1.5);
 }
 
 }  // namespace
