@@ -46,7 +46,8 @@ class RegisterE2E : public testing::TempDirTest {
                                      "--out", "poses=" + (dir / (out + "poses.h5")).string(), "--out", "cloud=" + (dir / (out + "map.pcd")).string()};
     // The small preset is sparse (14 laser lines, preprocessed at 3 cm): it is registered at a
     // 4 cm sample, not the default 7 cm meant for default-density scans.
-    argv.insert(argv.end(), {"--set", "registration_voxel=0.04"});
+    // The odometry error is stated as the dataset's (the pose graph and the plausibility check use it).
+    argv.insert(argv.end(), {"--set", "registration_voxel=0.04", "--set", "odometry_sigma_xy=0.2", "--set", "odometry_sigma_yaw_deg=5"});
     argv.insert(argv.end(), extra.begin(), extra.end());
     return run(argv);
   }
@@ -72,7 +73,7 @@ class RegisterE2E : public testing::TempDirTest {
 };
 
 TEST_F(RegisterE2E, PlanarIcpRecoversTheTruePosesFromNoisyOdometry) {
-  const auto r = register_scans({"--set", "odometry_sigma_xy=0.2", "--set", "odometry_sigma_yaw_deg=5"});
+  const auto r = register_scans({});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   ASSERT_EQ(run({bin("semap-inspect"), (dir / "poses.h5").string()}).exit_code, 0);
   const H5File poses = H5File::open_read(dir / "poses.h5");
@@ -92,8 +93,7 @@ TEST_F(RegisterE2E, PlanarIcpRecoversTheTruePosesFromNoisyOdometry) {
 // Every method through the same interface, same inputs: all land near the truth.
 TEST_F(RegisterE2E, EveryMethodRegistersTheScans) {
   for (const std::string method : {"icp", "point_to_plane", "gicp"}) {
-    const auto r = register_scans({"--set", "method=" + method, "--set", "odometry_sigma_xy=0.2", "--set", "odometry_sigma_yaw_deg=5"}, shared() / "p",
-                                  method + "-");
+    const auto r = register_scans({"--set", "method=" + method}, shared() / "p", method + "-");
     ASSERT_EQ(r.exit_code, 0) << method << ": " << r.stderr_text;
     const H5File poses = H5File::open_read(dir / (method + "-poses.h5"));
     EXPECT_EQ(poses.string_attribute("/", "method"), method);
