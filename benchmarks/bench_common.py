@@ -19,12 +19,20 @@ def machine():
     return f"{model}, {os.cpu_count()} cores, {mem} GiB, {platform.system()} {platform.release()}"
 
 
+def benchmark_rows(binary, repetitions, env=None, benchmark_filter=None):
+    """The rows of a Google Benchmark binary's JSON: the medians of the repetitions, or with one
+    repetition (no aggregates) the runs themselves; counters are keys of each row."""
+    argv = [str(binary), f"--benchmark_repetitions={repetitions}", "--benchmark_report_aggregates_only=true", "--benchmark_format=json"]
+    if benchmark_filter:
+        argv.append(f"--benchmark_filter={benchmark_filter}")
+    rows = json.loads(subprocess.run(argv, check=True, capture_output=True, text=True, env=env).stdout)["benchmarks"]
+    medians = [b for b in rows if b.get("aggregate_name") == "median"]
+    return medians or [b for b in rows if b.get("run_type") == "iteration"]
+
+
 def kernel_medians(binary, repetitions):
     """Median real time (ms) per benchmark name ("semap_raycast/2") of a Google Benchmark binary."""
-    out = subprocess.run([str(binary), f"--benchmark_repetitions={repetitions}", "--benchmark_report_aggregates_only=true",
-                          "--benchmark_format=json"], check=True, capture_output=True, text=True).stdout
-    return {b["run_name"].replace("/real_time", ""): b["real_time"]
-            for b in json.loads(out)["benchmarks"] if b.get("aggregate_name") == "median"}
+    return {b["run_name"].replace("/real_time", ""): b["real_time"] for b in benchmark_rows(binary, repetitions)}
 
 
 def step_seconds(run_dir, step):

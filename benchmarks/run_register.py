@@ -17,19 +17,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-from bench_common import ROOT, forced_step_timing, machine
+from bench_common import ROOT, benchmark_rows, forced_step_timing, machine
 
 BAR_CM, BAR_DEG = 1.0, 0.2
-
-
-def google_benchmark(binary, repetitions, env=None, flt=None):
-    argv = [str(binary), f"--benchmark_repetitions={repetitions}", "--benchmark_report_aggregates_only=true", "--benchmark_format=json"]
-    if flt:
-        argv.append(f"--benchmark_filter={flt}")
-    out = subprocess.run(argv, check=True, capture_output=True, text=True, env=env).stdout
-    rows = json.loads(out)["benchmarks"]
-    medians = [b for b in rows if b.get("aggregate_name") == "median"]
-    return medians or [b for b in rows if b.get("run_type") == "iteration"]
 
 
 def args_of(run_name):
@@ -48,7 +38,7 @@ def main():
              f"- command: `/usr/bin/python3 benchmarks/run_register.py --repetitions {args.repetitions}`", "- medians of the repetitions; 2 threads unless said", ""]
 
     # 1. The pair kernel and the recovery of every method.
-    rows = google_benchmark(bin_dir / "bench_register", args.repetitions, flt="planar_icp|pcl_icp|open3d_icp")
+    rows = benchmark_rows(bin_dir / "bench_register", args.repetitions, benchmark_filter="planar_icp|pcl_icp|open3d_icp")
     lines += ["## 1. One pair of scans", "",
               "Two simulated scans of the default kitchen at default density (about 121 000 points each, 0.95 m and 52 degrees apart),",
               "preprocessed (normals, curvature; voxel grid where given); the guess off by the given translation (diagonal) and yaw.", "",
@@ -59,7 +49,7 @@ def main():
         method, p = args_of(b["run_name"])
         lines.append(f"| {names[method]} | {p['threads']} | {p['cm']} cm / {p['deg']} deg | {p['voxel_mm']} mm | {b['points']:.0f} | "
                      f"{b['real_time']:.0f} | {b['err_cm'] * 10:.2f} mm / {b['err_deg']:.3f} deg |")
-    recovery = google_benchmark(bin_dir / "bench_register", 1, flt="recovery")
+    recovery = benchmark_rows(bin_dir / "bench_register", 1, benchmark_filter="recovery")
     methods = ["planar_icp", "icp", "point_to_plane", "gicp"]
     table = {}
     for b in recovery:
@@ -83,7 +73,7 @@ def main():
     sweep = ["build/bin/semap-run", "pipelines/registration_sweep.toml"]
     subprocess.run(sweep + ["--until", "preprocess_5cm"], cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
     env = dict(os.environ, SEMAP_BENCH_DATASET=str(ROOT / "runs/registration_sweep/odometry-5cm"))
-    job = google_benchmark(bin_dir / "bench_register_job", args.repetitions, env=env)
+    job = benchmark_rows(bin_dir / "bench_register_job", args.repetitions, env=env)
     lines += ["", "## 2. The paper's job: 13 scans into one map", "",
               "The default kitchen scanned from 13 poses (`runs/registration_sweep/odometry-5cm`: odometry 5 cm / 2 degrees off",
               "per pose, each turn in place 0.5 degrees off), preprocessed at full resolution; every run starts from the same scans",

@@ -68,7 +68,6 @@ PairResult run_schedule(Registration& registration, const Eigen::Isometry3d& ini
   // Re-orthonormalise: float products drift from a rotation.
   const Eigen::Quaterniond q(result.target_from_source.linear());
   result.target_from_source.linear() = q.normalized().toRotationMatrix();
-  result.rmse = std::sqrt(std::max(0.0, registration.getFitnessScore(params.overlap_radius)));
   return result;
 }
 

@@ -81,14 +81,12 @@ PairResult planar_icp(const PointCloud& target, const PointCloud& source, const 
     Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
     Eigen::Vector3d normal_rhs = Eigen::Vector3d::Zero();
     std::size_t constrained = 0;
-    double squared_sum = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (match[i] < 0) continue;
       const std::size_t j = std::size_t(match[i]);
       const Eigen::Vector3d q = target.points[j].cast<double>();
       from.push_back(moved[i].head<2>());
       to.push_back(q.head<2>());
-      squared_sum += (q - moved[i]).squaredNorm();
       if (!normals) continue;
       const Eigen::Vector2d nrm = target.normals[j].head<2>().cast<double>();
       if (!nrm.allFinite() || nrm.norm() < 0.3) continue;
@@ -101,7 +99,6 @@ PairResult planar_icp(const PointCloud& target, const PointCloud& source, const 
     }
     result.iterations = it + 1;
     result.correspondences = from.size();
-    result.rmse = from.empty() ? 0 : std::sqrt(squared_sum / double(from.size()));
     if (from.size() < p.min_correspondences) break;
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
     const Eigen::LDLT<Eigen::Matrix3d> solver(normal_matrix);

@@ -30,8 +30,7 @@ struct PlanarIcpParams {
 struct PairResult {
   Eigen::Isometry3d target_from_source = Eigen::Isometry3d::Identity();
   int iterations = 0;
-  std::size_t correspondences = 0;  // in the last iteration
-  double rmse = 0;                  // m, over the last iteration's correspondences
+  std::size_t correspondences = 0;  // in the last iteration (planar ICP)
   bool converged = false;
   // Measured alike for every method after it stopped (alignment_quality in pairwise.hpp):
   double fitness = 0;               // share of source points within the overlap radius of the target

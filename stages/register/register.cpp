@@ -168,7 +168,6 @@ std::vector<PairEdge> overlapping_pairs(const std::vector<PointCloud>& sampled, 
 
 void solve_pose_graph(const std::vector<PointCloud>& sampled, const std::vector<Eigen::Isometry3d>& odometry,
                       const RegisterParams& params, Registration& out) {
-  const auto started = std::chrono::steady_clock::now();
   out.pairs = overlapping_pairs(sampled, out.scans, params);
   // The estimates from the map are good to centimetres: pairs start at the overlap radius.
   PairwiseParams refine = params.pairwise;
@@ -181,7 +180,6 @@ void solve_pose_graph(const std::vector<PointCloud>& sampled, const std::vector<
     const Eigen::Isometry3d guess = out.scans[e.target].map_from_scan.inverse() * out.scans[e.source].map_from_scan;
     e.result = align_pair(sampled[e.target], sampled[e.source], guess, refine, trees[e.target].get());
   });
-  out.seconds.emplace_back("pairs", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   const bool planar = is_planar(params.pairwise.method);
   std::vector<PoseGraphEdge> edges;
   const double deg = M_PI / 180;

@@ -68,7 +68,7 @@ struct Registration {
   std::vector<PairEdge> pairs;
   PoseGraphReport graph;
   PointCloud map;
-  // Wall seconds of the steps: local, to_map, pairs, graph, map.
+  // Wall seconds of the steps: local, to_map, pairs+graph, map.
   std::vector<std::pair<std::string, double>> seconds;  // the registered scans in the map frame, one point per map voxel
 };
 
