@@ -3,6 +3,7 @@ add_library(semap_common STATIC
   src/atomic_file.cpp
   src/config.cpp
   src/error.cpp
+  src/geometry.cpp
   src/hash.cpp
   src/hdf5.cpp
   src/image.cpp

@@ -29,7 +29,8 @@ semap_add_test(unit_tests
   unit/colorize_test.cpp
   unit/planar_icp_test.cpp
   unit/pose_graph_test.cpp
-  LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate semap_colorize semap_register)
+  unit/interpretation_test.cpp
+  LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate semap_colorize semap_register semap_fronts)
 
 # PCL reads what semap writes and semap reads what PCL writes (PCL only in this file).
 semap_find_pcl()

@@ -27,6 +27,18 @@ const std::vector<ArtifactSchema>& artifact_schemas() {
         {"/to_map/converged", "int32", {-2}}, {"/to_map/fitness", "float64", {-2}}, {"/pairs/target", "int32", {-3}},
         {"/pairs/source", "int32", {-3}}, {"/pairs/converged", "int32", {-3}}, {"/pairs/target_from_source", "float64", {-3, 4, 4}}}},
       {"path_truth", 1, "true poses of the laser_path samples", {{"/true_poses", "float64", {-1, 3}}}},
+      {"planes", 1, "main axes and the planes along them: coefficients, label, inlier indices, hull polygon",
+       {{"/axes", "float64", {3, 3}}, {"/coefficients", "float64", {-2, 4}}, {"/axis", "int32", {-2}}, {"/label", "int32", {-2}},
+        {"/area", "float64", {-2}}, {"/centroid", "float64", {-2, 3}}, {"/inliers", "uint32", {-1}}, {"/inlier_offsets", "int64", {-1}},
+        {"/hull", "float64", {-1, 3}}, {"/hull_offsets", "int64", {-1}}}},
+      {"fixtures", 1, "handles (line segments) and knobs (circles) in front of the fronts, with their front plane",
+       {{"/handles/front", "int32", {-2}}, {"/handles/segment", "float64", {-2, 2, 3}}, {"/handles/radius", "float64", {-2}},
+        {"/handles/points", "int32", {-2}}, {"/knobs/front", "int32", {-3}}, {"/knobs/centre", "float64", {-3, 3}},
+        {"/knobs/radius", "float64", {-3}}, {"/knobs/points", "int32", {-3}}}},
+      {"hypotheses", 1, "door and drawer front hypotheses: fixtures, rectangle in the front plane, colour model, points, ambiguity",
+       {{"/plane", "int32", {-2}}, {"/rectangle", "float64", {-2, 4, 3}}, {"/width", "float64", {-2}}, {"/height", "float64", {-2}},
+        {"/colour_median", "float64", {-2}}, {"/colour_mad", "float64", {-2}}, {"/ambiguous", "int32", {-2}},
+        {"/fixture_offsets", "int64", {-1}}, {"/fixtures", "int32", {-1}}, {"/point_offsets", "int64", {-1}}, {"/points", "uint32", {-1}}}},
   };
   return schemas;
 }

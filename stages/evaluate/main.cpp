@@ -1,7 +1,9 @@
-// semap-evaluate: results against the simulator's truth. Today: registration runs (poses files)
-// against their datasets, as one comparison table and per-scan metrics.
+// semap-evaluate: results against the simulator's truth: registration runs (poses files) as one
+// comparison table and per-scan metrics; with planes (and fixtures, hypotheses) the
+// interpretation of a registered map.
 #include <nlohmann/json.hpp>
 
+#include "interpretation_metrics.hpp"
 #include "registration_metrics.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/stage.hpp"
@@ -15,10 +17,15 @@ const semap::StageSpec& spec() {
       "compare registration runs against the simulator's truth: one table, per-scan errors",
       {{"poses", "poses", "a registration run (semap-register's poses); one per run to compare", true, true},
        {"dataset", "dataset", "the simulated dataset of the runs (its truth): one for all, or one per poses in the same order; "
-                   "without it (real scans) the table compares the runs' fit and agreement", false, true}},
+                   "without it (real scans) the table compares the runs' fit and agreement", false, true},
+       {"planes", "planes", "semap-planes' planes of the run's map: evaluates the interpretation (one poses, one dataset)", false},
+       {"fixtures", "fixtures", "with planes: semap-fixtures' handles and knobs", false},
+       {"hypotheses", "hypotheses", "with fixtures: semap-fronts' door and drawer hypotheses", false}},
       {{"report", "evaluation_report", "markdown: the comparison table"},
        {"metrics", "evaluation_metrics", "JSON: the table's figures and every scan's error, per run"}},
-      {}};
+      {real_param("handle_match", 0.05, "m", "interpretation: a handle's centre this close to the truth (in the front plane) matches", 0.0, 1.0),
+       real_param("knob_match", 0.04, "m", "interpretation: the same for knobs", 0.0, 1.0),
+       real_param("plane_margin", 0.05, "m", "interpretation: a plane's centroid this close to a truth surface's box belongs to it", 0.0, 1.0)}};
   return s;
 }
 
@@ -27,6 +34,26 @@ const semap::StageSpec& spec() {
 int main(int argc, char** argv) {
   return semap::run_stage(argc, argv, spec(), [](semap::StageContext& ctx) {
     const auto& poses = ctx.inputs("poses");
+    if (ctx.has_input("planes")) {
+      if (poses.size() != 1 || !ctx.has_input("dataset") || ctx.inputs("dataset").size() != 1)
+        throw semap::InputError(ctx.input("planes").string(), "evaluating planes needs one poses file and its dataset");
+      if (ctx.has_input("hypotheses") && !ctx.has_input("fixtures"))
+        throw semap::InputError(ctx.input("hypotheses").string(), "evaluating hypotheses needs the fixtures they were grown from");
+      semap::evaluate::InterpretationInputs in{poses.front(), ctx.inputs("dataset").front(), ctx.input("planes"),
+                                               ctx.has_input("fixtures") ? ctx.input("fixtures") : std::filesystem::path(),
+                                               ctx.has_input("hypotheses") ? ctx.input("hypotheses") : std::filesystem::path()};
+      semap::evaluate::InterpretationParams params;
+      params.handle_match = ctx.config().real("handle_match");
+      params.knob_match = ctx.config().real("knob_match");
+      params.plane_margin = ctx.config().real("plane_margin");
+      const auto metrics = semap::evaluate::interpretation_metrics(in, params);
+      ctx.write_bytes("report", semap::evaluate::interpretation_report(metrics), "evaluation_report", 1);
+      ctx.write_bytes("metrics", metrics.dump(1) + "\n", "evaluation_metrics", 1);
+      return;
+    }
+    if (ctx.has_input("fixtures") || ctx.has_input("hypotheses"))
+      throw semap::InputError(ctx.has_input("fixtures") ? ctx.input("fixtures").string() : ctx.input("hypotheses").string(),
+                              "fixtures and hypotheses are evaluated with their planes (--in planes=)");
     const std::vector<std::filesystem::path> datasets = ctx.has_input("dataset") ? ctx.inputs("dataset") : std::vector<std::filesystem::path>{{}};
     if (datasets.size() != 1 && datasets.size() != poses.size())
       throw semap::InputError(datasets.front().string(), "give one dataset for all runs or one per poses file (" + std::to_string(datasets.size()) +

@@ -108,7 +108,7 @@ OutlierResult statistical_outliers(const PointCloud& cloud, int mean_k, double s
   return result;
 }
 
-void estimate_normals(PointCloud& cloud, NormalSearch search, int k, double radius) {
+void estimate_normals(PointCloud& cloud, NormalSearch search, int k, double radius, double min_spread) {
   const std::size_t n = cloud.size();
   cloud.normals.assign(n, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   cloud.curvature.assign(n, std::numeric_limits<float>::quiet_NaN());
@@ -141,6 +141,7 @@ void estimate_normals(PointCloud& cloud, NormalSearch search, int k, double radi
       covariance /= double(indices.size());
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
       const Eigen::Vector3d eigenvalues = solver.eigenvalues();  // ascending
+      if (eigenvalues[1] < min_spread * eigenvalues[2]) continue;  // neighbours along a line: no surface normal
       Eigen::Vector3f normal = solver.eigenvectors().col(0).cast<float>();
       if (normal.dot(viewpoint - cloud.points[i]) < 0) normal = -normal;
       const double total = eigenvalues.sum();

@@ -49,8 +49,10 @@ struct OutlierResult {
 OutlierResult statistical_outliers(const PointCloud& cloud, int mean_k, double stddev_mul);
 
 // Fills cloud.normals and cloud.curvature; normals point towards cloud.sensor_origin.
-// Points without enough neighbours (radius mode) get NaN normal and curvature.
-void estimate_normals(PointCloud& cloud, NormalSearch search, int k, double radius);
+// Points without enough neighbours (radius mode) get NaN normal and curvature, and so do
+// points whose neighbours lie along a line (second eigenvalue under min_spread times the
+// largest: one scan line of a sparse tilting scan), whose plane the PCA cannot know.
+void estimate_normals(PointCloud& cloud, NormalSearch search, int k, double radius, double min_spread = 0.0);
 
 // The whole stage algorithm.
 PointCloud run(const PointCloud& input, const Params& params, Report& report);

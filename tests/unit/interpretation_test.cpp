@@ -1,0 +1,157 @@
+// Planes, fixtures and fronts (Blodow et al. V-A, V-B) on a synthetic room with known geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixtures.hpp"
+#include "fronts.hpp"
+#include "planes.hpp"
+#include "semap/common/geometry.hpp"
+#include "semap/common/kdtree.hpp"
+#include "synthetic_room.hpp"
+
+namespace semap {
+namespace {
+
+using planes::Label;
+
+TEST(Geometry, ConvexHullAndInsideTest) {
+  const auto hull = convex_hull({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}, {0.5, 0}});
+  ASSERT_EQ(hull.size(), 4u);
+  EXPECT_NEAR(polygon_area(hull), 1.0, 1e-12);
+  EXPECT_TRUE(inside_convex(hull, {0.5, 0.5}));
+  EXPECT_FALSE(inside_convex(hull, {1.2, 0.5}));
+  EXPECT_TRUE(inside_convex(hull, {1.05, 0.5}, 0.1));
+}
+
+TEST(Geometry, MedianAndMadAreRobust) {
+  const auto s = median_and_mad({10, 11, 12, 13, 14, 200});
+  EXPECT_DOUBLE_EQ(s.median, 12.5);
+  EXPECT_DOUBLE_EQ(s.mad, 1.5);
+}
+
+TEST(Geometry, EuclideanClustersSplitAtTheTolerance) {
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 10; ++i) points.emplace_back(0.01f * float(i), 0, 0);
+  for (int i = 0; i < 5; ++i) points.emplace_back(1.0f + 0.01f * float(i), 0, 0);
+  std::vector<std::uint32_t> all(points.size());
+  for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  const auto clusters = euclidean_clusters(points, all, 0.05, 6);
+  ASSERT_EQ(clusters.size(), 1u);  // the 5-point cluster is under the minimum
+  EXPECT_EQ(clusters[0].size(), 10u);
+}
+
+class Interpretation : public ::testing::TestWithParam<double> {};
+
+TEST_P(Interpretation, PlanesAreFoundAlongTheRoomsAxesAndLabelled) {
+  const auto room = testing::synthetic_room(GetParam());
+  planes::Report report;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, report);
+  // The main axes are the room's, whatever the map frame's yaw.
+  const Eigen::Matrix3d room_axes = room.world_from_room.linear();
+  for (int k = 0; k < 3; ++k) {
+    double best = 0;
+    for (int j = 0; j < 3; ++j) best = std::max(best, std::abs(set.axes.col(k).dot(room_axes.col(j))));
+    EXPECT_GT(best, std::cos(0.5 * M_PI / 180)) << "axis " << k;
+  }
+  EXPECT_GT(set.up().z(), 0.999);
+  std::map<Label, int> count;
+  for (const auto& p : set.planes) ++count[p.label];
+  EXPECT_EQ(count[Label::Floor], 1);
+  EXPECT_EQ(count[Label::Ceiling], 1);
+  EXPECT_EQ(count[Label::Wall], 4);
+  EXPECT_EQ(count[Label::CounterTop], 1);
+  EXPECT_EQ(count[Label::Table], 1);
+  EXPECT_EQ(count[Label::Front], 2);  // the counter's front plane and the side panel
+  for (const auto& p : set.planes)
+    if (p.label == Label::Table) EXPECT_NEAR(p.centroid.z(), testing::SyntheticRoom::kTableHeight, 0.005);
+  EXPECT_TRUE(report.found_floor);
+  EXPECT_TRUE(report.found_ceiling);
+}
+
+TEST_P(Interpretation, HandlesAndKnobsInFrontOfTheFrontsAndNothingElse) {
+  const auto room = testing::synthetic_room(GetParam());
+  planes::Report pr;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  fixtures::Report fr;
+  const auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
+  ASSERT_EQ(found.handles.size(), 2u);  // not the shelf board beside the side panel
+  for (const auto& truth : room.handle_centre) {
+    const Eigen::Vector3d centre = room.world_from_room * truth;
+    double best = 1e9;
+    for (const auto& h : found.handles) best = std::min(best, (h.centre() - centre).norm());
+    EXPECT_LT(best, 0.01);
+  }
+  for (const auto& h : found.handles) EXPECT_NEAR(h.length(), 0.20, 0.02);
+  ASSERT_EQ(found.knobs.size(), 1u);
+  EXPECT_LT((found.knobs[0].centre - room.world_from_room * room.knob_centre).norm(), 0.01);
+  EXPECT_NEAR(found.knobs[0].radius, 0.02, 0.01);
+}
+
+TEST_P(Interpretation, FrontsOfDifferentColoursAreSeparateRectangles) {
+  const auto room = testing::synthetic_room(GetParam());
+  planes::Report pr;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  fixtures::Report fr;
+  const auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
+  fronts::Report report;
+  const auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
+  // Two handles and a knob: the knob sits on the blue front, so that region has two fixtures.
+  ASSERT_EQ(hypotheses.size(), 2u);
+  for (const auto& h : hypotheses) {
+    EXPECT_NEAR(h.width(), 1.0, 0.03);
+    EXPECT_NEAR(h.height(), testing::SyntheticRoom::kFrontHigh - testing::SyntheticRoom::kFrontLow, 0.03);
+  }
+  const bool first_is_red = (hypotheses[0].corners[0] - room.world_from_room * Eigen::Vector3d(0.5, 0.6, 0.1)).norm() < 0.05 ||
+                            (hypotheses[0].corners[1] - room.world_from_room * Eigen::Vector3d(0.5, 0.6, 0.1)).norm() < 0.05;
+  const auto& blue = hypotheses[first_is_red ? 1 : 0];
+  EXPECT_EQ(blue.fixtures.size(), 2u);
+  EXPECT_TRUE(blue.ambiguous);  // one region, two fixtures: one front with two, or two fronts alike
+  EXPECT_FALSE(hypotheses[first_is_red ? 0 : 1].ambiguous);
+  EXPECT_TRUE(report.used_colour);
+}
+
+INSTANTIATE_TEST_SUITE_P(Yaw, Interpretation, ::testing::Values(0.0, 0.35));
+
+TEST(Fronts, SameColourFrontsAreOneAmbiguousRegion) {
+  auto room = testing::synthetic_room();
+  for (auto& rgb : room.cloud.rgb)
+    if (rgb == pack_rgb(40, 60, 170)) rgb = pack_rgb(190, 50, 40);
+  planes::Report pr;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  fixtures::Report fr;
+  const auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
+  fronts::Report report;
+  const auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
+  ASSERT_EQ(hypotheses.size(), 1u);
+  EXPECT_TRUE(hypotheses[0].ambiguous);
+  EXPECT_EQ(hypotheses[0].fixtures.size(), 3u);
+  EXPECT_NEAR(hypotheses[0].width(), 2.0, 0.03);
+}
+
+TEST(Fronts, ColourRegionsFollowTheColours) {
+  PointCloud c;
+  Rng rng(3);
+  testing::add_rectangle(c, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, 0.02, pack_rgb(200, 200, 200), rng, 0.0);
+  testing::add_rectangle(c, {1.02, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, 0.02, pack_rgb(40, 40, 40), rng, 0.0);
+  std::size_t regions = 0;
+  const auto labels = fronts::colour_regions(c, fronts::Params{}, 100, regions);
+  EXPECT_EQ(regions, 2u);
+  EXPECT_NE(labels.front(), labels.back());
+  EXPECT_NE(labels.front(), 0u);
+}
+
+TEST(Planes, AllPointsOnOnePlaneGiveOnePlaneAndNoRoom) {
+  PointCloud c;
+  Rng rng(2);
+  testing::add_rectangle(c, {0, 0, 1}, {2, 0, 0}, {0, 2, 0}, {0, 0, 1}, 0.03, 0, rng, 0.002);
+  planes::Report report;
+  const auto set = planes::find_planes(c, planes::Params{}, 1, report);
+  ASSERT_EQ(set.planes.size(), 1u);
+  EXPECT_EQ(set.planes[0].label, Label::Floor);  // the only, lowest upward surface
+  EXPECT_FALSE(report.found_ceiling);
+  EXPECT_NEAR(set.planes[0].area, 4.0, 0.1);
+}
+
+}  // namespace
+}  // namespace semap
