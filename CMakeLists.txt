@@ -44,7 +44,7 @@ find_path(LZF_INCLUDE_DIR lzf.h PATHS /usr/include/liblzf /usr/include REQUIRED)
 macro(semap_find_pcl)
   if(NOT PCL_FOUND)
     find_package(MPI COMPONENTS C)
-    find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters features registration)
+    find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search filters features registration sample_consensus segmentation)
   endif()
 endmacro()
 

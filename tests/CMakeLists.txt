@@ -45,5 +45,8 @@ semap_add_test(e2e_tests
   e2e/real_data_test.cpp
   e2e/simulate_e2e_test.cpp
   e2e/colorize_e2e_test.cpp
-  e2e/register_e2e_test.cpp)
-add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-simulate semap-colorize semap-register semap-run semap-inspect)
+  e2e/register_e2e_test.cpp
+  e2e/interpretation_e2e_test.cpp
+  LIBS semap_fronts)
+add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-simulate semap-colorize semap-register semap-run semap-inspect
+  semap-planes semap-fixtures semap-fronts semap-evaluate)

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "semap/common/kdtree.hpp"
 
 namespace semap {
@@ -17,25 +20,39 @@ std::vector<std::vector<std::uint32_t>> euclidean_clusters(const std::vector<Eig
   std::vector<std::vector<std::uint32_t>> clusters;
   if (subset.empty()) return clusters;
   const KdTree tree(subset);
-  std::vector<char> seen(subset.size(), 0);
-  std::vector<std::pair<std::uint32_t, float>> near;
-  std::vector<std::uint32_t> queue;
-  for (std::size_t start = 0; start < subset.size(); ++start) {
-    if (seen[start]) continue;
-    seen[start] = 1;
-    queue.assign(1, std::uint32_t(start));
-    for (std::size_t q = 0; q < queue.size(); ++q) {
-      tree.radius(subset[queue[q]], float(tolerance), near);
-      for (const auto& [i, d2] : near)
-        if (!seen[i]) {
-          seen[i] = 1;
-          queue.push_back(i);
-        }
+  // Neighbours in parallel, then a union-find: the components do not depend on the order.
+  std::vector<std::vector<std::uint32_t>> later(subset.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, subset.size(), 512), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<std::pair<std::uint32_t, float>> near;
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      tree.radius(subset[i], float(tolerance), near, false);
+      for (const auto& [j, d2] : near)
+        if (j > i) later[i].push_back(j);
     }
-    if (queue.size() < min_size) continue;
+  });
+  std::vector<std::uint32_t> parent(subset.size());
+  for (std::uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  auto root = [&](std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (std::uint32_t i = 0; i < later.size(); ++i)
+    for (auto j : later[i]) {
+      const std::uint32_t a = root(i), b = root(j);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the smallest index is the root
+    }
+  std::vector<std::int64_t> cluster_of(subset.size(), -1);
+  std::vector<std::vector<std::uint32_t>> all;
+  for (std::uint32_t i = 0; i < subset.size(); ++i) {  // ascending: clusters ordered by their smallest member
+    const std::uint32_t r = root(i);
+    if (cluster_of[r] < 0) cluster_of[r] = std::int64_t(all.size()), all.emplace_back();
+    all[std::size_t(cluster_of[r])].push_back(i);
+  }
+  for (auto& c : all) {
+    if (c.size() < min_size) continue;
     std::vector<std::uint32_t> cluster;
-    cluster.reserve(queue.size());
-    for (auto i : queue) cluster.push_back(members[i]);
+    cluster.reserve(c.size());
+    for (auto i : c) cluster.push_back(members[i]);
     std::sort(cluster.begin(), cluster.end());
     clusters.push_back(std::move(cluster));
   }

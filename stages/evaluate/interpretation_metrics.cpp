@@ -260,8 +260,11 @@ json interpretation_metrics(const InterpretationInputs& in, const Interpretation
     front_rows.push_back(row);
   }
   int ambiguous = 0;
-  for (const auto& h : hypotheses) ambiguous += h.ambiguous;
-  out["fronts"] = {{"truth", fronts_total}, {"hypotheses", hypotheses.size()}, {"ambiguous", ambiguous}, {"iou_median", median(ious)},
+  json reasons = json::object();
+  for (const auto& h : hypotheses)
+    if (h.ambiguous) ++ambiguous, reasons[h.why] = reasons.value(h.why, 0) + 1;
+  out["fronts"] = {{"truth", fronts_total}, {"hypotheses", hypotheses.size()}, {"ambiguous", ambiguous}, {"ambiguous_why", reasons},
+                   {"iou_median", median(ious)},
                    {"within_target", good}, {"objects", front_rows}};
   return out;
 }
@@ -285,11 +288,13 @@ std::string interpretation_report(const json& m) {
   }
   if (m.contains("fronts")) {
     const auto& f = m.at("fronts");
-    out += fmt::format("\n## Fronts\n\n{} doors and drawers in the truth, {} hypotheses ({} ambiguous); median best IoU {:.2f}; {} with IoU >= 0.9 "
+    std::string why;
+    for (const auto& [reason, count] : f.at("ambiguous_why").items()) why += (why.empty() ? "" : "; ") + std::to_string(count.get<int>()) + " " + reason;
+    out += fmt::format("\n## Fronts\n\n{} doors and drawers in the truth, {} hypotheses ({} ambiguous{}); median best IoU {:.2f}; {} with IoU >= 0.9 "
                        "and width and height within 2 cm.\n\n| front | type | best IoU | width error cm | height error cm | ambiguous | fixtures |\n"
                        "|---|---|---|---|---|---|---|\n",
-                       f.at("truth").get<int>(), f.at("hypotheses").get<int>(), f.at("ambiguous").get<int>(), f.at("iou_median").get<double>(),
-                       f.at("within_target").get<int>());
+                       f.at("truth").get<int>(), f.at("hypotheses").get<int>(), f.at("ambiguous").get<int>(), why.empty() ? "" : ": " + why,
+                       f.at("iou_median").get<double>(), f.at("within_target").get<int>());
     for (const auto& r : f.at("objects")) {
       if (!r.contains("hypothesis")) {
         out += fmt::format("| {} | {} | 0 | - | - | - | - |\n", r.at("object").get<std::string>(), r.at("type").get<std::string>());

@@ -50,13 +50,13 @@ Region grow(const KdTree& tree, const std::vector<Eigen::Vector3f>& points, cons
     for (auto m : members) values.push_back(intensity[m]);
     const RobustStats next = median_and_mad(values);
     region.members = std::move(members);
-    const bool stable = std::abs(next.median - model.median) < 0.5 && std::abs(next.mad - model.mad) < 0.5;
+    // The region reports the model its members were accepted by.
+    region.median = model.median;
+    region.mad = model.mad;
+    if (std::abs(next.median - model.median) < 0.5 && std::abs(next.mad - model.mad) < 0.5) break;
     model = next;
-    if (stable) break;
   }
   region.iterations = std::min(region.iterations, params.max_iterations);
-  region.median = model.median;
-  region.mad = model.mad;
   return region;
 }
 

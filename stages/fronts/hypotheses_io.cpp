@@ -58,6 +58,14 @@ std::vector<Hypothesis> read_hypotheses(const std::filesystem::path& path) {
   const auto points = file.read<std::uint32_t>("/points").data;
   const auto point_offsets = file.read<std::int64_t>("/point_offsets").data;
   const std::size_t n = plane.size();
+  // One reason per hypothesis, ';'-separated (empty for clear ones).
+  std::vector<std::string> why(n);
+  if (file.has_attribute("/ambiguous", "why")) {
+    const std::string all = file.string_attribute("/ambiguous", "why");
+    std::size_t k = 0, start = 0;
+    for (std::size_t at = 0; at <= all.size() && k < n; ++at)
+      if (at == all.size() || all[at] == ';') why[k++] = all.substr(start, at - start), start = at + 1;
+  }
   if (fixture_offsets.size() != n + 1 || point_offsets.size() != n + 1 || fixture_offsets.back() != std::int64_t(fixture_list.size()) ||
       point_offsets.back() != std::int64_t(points.size()))
     throw InputError(path.string(), "offsets do not match the hypotheses");
@@ -73,6 +81,7 @@ std::vector<Hypothesis> read_hypotheses(const std::filesystem::path& path) {
     h.median = median[i];
     h.mad = mad[i];
     h.ambiguous = ambiguous[i] != 0;
+    h.why = why[i];
     h.fixtures.assign(fixture_list.begin() + fixture_offsets[i], fixture_list.begin() + fixture_offsets[i + 1]);
     h.points.assign(points.begin() + point_offsets[i], points.begin() + point_offsets[i + 1]);
     out.push_back(std::move(h));

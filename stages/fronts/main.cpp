@@ -1,7 +1,10 @@
 // semap-fronts: door and drawer hypotheses by colour region growing from the fixtures
 // (Blodow et al. V-B); without planes and fixtures, the cloud's colour regions.
 #include "fronts.hpp"
+#include <algorithm>
+
 #include "semap/common/error.hpp"
+#include "semap/common/geometry.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/log.hpp"
 #include "semap/common/pcd_io.hpp"
@@ -55,8 +58,20 @@ int main(int argc, char** argv) {
       cloud.labels = fr::colour_regions(cloud, params, std::size_t(c.integer("min_region")), regions);
       std::size_t labelled = 0;
       for (auto l : cloud.labels) labelled += l != 0;
-      log.info("{}: {} colour regions of at least {} points cover {} of {} points", cloud_path.filename().string(), regions,
-               c.integer("min_region"), labelled, cloud.size());
+      // Sizes and spreads, for judging the segmentation without opening it.
+      std::vector<std::vector<double>> grey(regions);
+      const auto intensity = fr::intensities(cloud);
+      for (std::size_t i = 0; i < cloud.size(); ++i)
+        if (cloud.labels[i]) grey[cloud.labels[i] - 1].push_back(intensity[i]);
+      std::vector<double> sizes, mads;
+      for (const auto& g : grey) sizes.push_back(double(g.size())), mads.push_back(semap::median_and_mad(g).mad);
+      std::sort(sizes.begin(), sizes.end());
+      std::sort(mads.begin(), mads.end());
+      auto at = [](const std::vector<double>& v, double q) { return v.empty() ? 0.0 : v[std::size_t(q * double(v.size() - 1))]; };
+      log.info("{}: {} colour regions of at least {} points cover {} of {} points; sizes median {:.0f}, largest {:.0f}; grey-level MAD "
+               "median {:.1f}, 90th percentile {:.1f}, largest {:.1f}",
+               cloud_path.filename().string(), regions, c.integer("min_region"), labelled, cloud.size(), at(sizes, 0.5), at(sizes, 1.0),
+               at(mads, 0.5), at(mads, 0.9), at(mads, 1.0));
       ctx.write_cloud("regions", cloud, "colour_regions", 1);
       return;
     }

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <unordered_set>
 
+#include <tbb/parallel_for.h>
+
 #include "semap/common/random.hpp"
 
 namespace semap::planes {
@@ -241,12 +243,17 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
     return best;
   };
   // Keeps the points of pool `pi` for which `drop` is false (order and offsets kept in step).
+  // Each pool's densest slab is kept until the pool changes.
+  std::array<std::size_t, 6> slab_begin{}, slab_count{};
+  std::array<bool, 6> stale;
+  stale.fill(true);
   auto filter_pool = [&](int pi, const auto& drop) {
     auto& pool = pools[std::size_t(pi)];
     auto& o = offsets[std::size_t(pi)];
     std::size_t kept = 0;
     for (std::size_t j = 0; j < pool.size(); ++j)
       if (!drop(pool[j])) pool[kept] = pool[j], o[kept] = o[j], ++kept;
+    if (kept != pool.size()) stale[std::size_t(pi)] = true;
     pool.resize(kept);
     o.resize(kept);
   };
@@ -255,11 +262,13 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
   for (;;) {
     int pi = -1;
     std::size_t begin = 0, count = 0;
-    for (int candidate = 0; candidate < 6; ++candidate) {
-      std::size_t b = 0;
-      const std::size_t c = densest_slab(candidate, b);
-      if (c > count) count = c, begin = b, pi = candidate;
-    }
+    tbb::parallel_for(0, 6, [&](int candidate) {
+      if (!stale[std::size_t(candidate)]) return;
+      slab_count[std::size_t(candidate)] = densest_slab(candidate, slab_begin[std::size_t(candidate)]);
+      stale[std::size_t(candidate)] = false;
+    });
+    for (int candidate = 0; candidate < 6; ++candidate)
+      if (slab_count[std::size_t(candidate)] > count) count = slab_count[std::size_t(candidate)], begin = slab_begin[std::size_t(candidate)], pi = candidate;
     if (pi < 0 || count < params.min_inliers) break;
     ++report.candidate_planes;
     const int k = pi / 2;
@@ -330,13 +339,13 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
       for (const auto& q : c.plane.hull) c.top = std::max(c.top, q.y()), c.bottom = std::min(c.bottom, q.y());
       // A point on this surface belongs to it whatever its normal says: take such points out
       // of the other directions' pools (wrong normals on scan lines would make false planes).
-      for (int other = 0; other < 6; ++other) {
-        if (other == pi) continue;
+      tbb::parallel_for(0, 6, [&](int other) {  // pools are independent
+        if (other == pi) return;
         filter_pool(other, [&](std::uint32_t i) {
           return plane_distance(c.plane.coefficients, i) <= params.distance &&
                  inside_convex(c.plane.hull, frame.to_plane(cloud.points[i].cast<double>()), 0.0);
         });
-      }
+      });
       found.push_back(std::move(c));
     }
   }

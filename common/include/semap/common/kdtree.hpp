@@ -29,10 +29,11 @@ class KdTree {
     return found;
   }
 
-  // All points within `radius`, nearest first.
-  std::size_t radius(const Eigen::Vector3f& query, float radius,
-                     std::vector<std::pair<std::uint32_t, float>>& matches) const {
-    return index_.radiusSearch(query.data(), radius * radius, matches, nanoflann::SearchParams(32, 0.f, true));
+  // All points within `radius`, nearest first (in no particular order with sorted = false,
+  // which is faster where only the set matters).
+  std::size_t radius(const Eigen::Vector3f& query, float radius, std::vector<std::pair<std::uint32_t, float>>& matches,
+                     bool sorted = true) const {
+    return index_.radiusSearch(query.data(), radius * radius, matches, nanoflann::SearchParams(32, 0.f, sorted));
   }
 
   std::size_t size() const { return adaptor_.points.size(); }
