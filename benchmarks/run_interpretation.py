@@ -127,10 +127,14 @@ def main():
     lines.append(accuracy_rows("IAS kitchen (the paper's), 1 cm", ias))
     m = json.loads(ias.read_text())
     h = m["handles"]
+    handles_met = h["matched"] == h["truth"] and h["found"] == h["matched"] and h["centre_error_cm"]["worst"] < 1.0
+    fronts_met = m["fronts"]["within_target"] == m["fronts"]["truth"]
     lines += ["", "Targets of the issue on the IAS kitchen at default noise:", "",
               f"- all 22 handles found, no false handle, centre error under 1 cm: {h['matched']} of {h['truth']} found, "
-              f"{h['found'] - h['matched']} false, centre error {h['centre_error_cm']['median']:.2f} cm median, {h['centre_error_cm']['worst']:.2f} cm worst (not met)",
-              f"- every front's rectangle with IoU >= 0.9 and extents within 2 cm: {m['fronts']['within_target']} of {m['fronts']['truth']} (not met)",
+              f"{h['found'] - h['matched']} false, centre error {h['centre_error_cm']['median']:.2f} cm median, {h['centre_error_cm']['worst']:.2f} cm worst "
+              f"({'met' if handles_met else 'not met'})",
+              f"- every front's rectangle with IoU >= 0.9 and extents within 2 cm: {m['fronts']['within_target']} of {m['fronts']['truth']} "
+              f"({'met' if fronts_met else 'not met'})",
               "", "Per front (IAS kitchen), from `runs/ias_kitchen/interpretation/evaluation.md`:", ""]
     report = (ROOT / "runs/ias_kitchen/interpretation/evaluation.md").read_text()
     lines += report[report.index("| front |"):].strip().splitlines()

@@ -24,7 +24,7 @@ void write_hypotheses(H5File& file, const std::vector<Hypothesis>& hypotheses, s
     fixture_offsets.push_back(std::int64_t(fixture_list.size()));
     points.insert(points.end(), h.points.begin(), h.points.end());
     point_offsets.push_back(std::int64_t(points.size()));
-    why += (why.empty() ? "" : ";") + h.why;
+    why += (&h == &hypotheses.front() ? "" : ";") + h.why;  // one entry per hypothesis, empty ones too
   }
   const std::uint64_t n = hypotheses.size();
   file.write("/plane", plane, {n});

@@ -141,6 +141,32 @@ TEST(Fronts, ColourRegionsFollowTheColours) {
   EXPECT_NE(labels.front(), 0u);
 }
 
+TEST(Fixtures, TwoBarsSideBySideAreTwoHandles) {
+  // A double door's handles 5 cm apart form one cluster, no single line.
+  auto room = testing::synthetic_room();
+  Rng rng(4);
+  for (double y : {3.375, 3.425})
+    for (double z = 0.3; z <= 0.6001; z += 0.01)
+      for (double dy : {-0.005, 0.005}) {
+        room.cloud.points.push_back((room.world_from_room * Eigen::Vector3d(4.04 + rng.normal(0, 0.002), y + dy, z)).cast<float>());
+        room.cloud.normals.push_back(Eigen::Vector3f::UnitX());
+        room.cloud.rgb.push_back(0);
+      }
+  planes::Report pr;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  fixtures::Report fr;
+  const auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
+  int on_panel = 0;
+  for (const auto& h : found.handles) {
+    const Eigen::Vector3d centre = room.world_from_room.inverse() * h.centre();
+    if (std::abs(centre.x() - 4.04) > 0.02) continue;
+    ++on_panel;
+    EXPECT_NEAR(h.length(), 0.30, 0.02);
+    EXPECT_NEAR(centre.z(), 0.45, 0.01);
+  }
+  EXPECT_EQ(on_panel, 2);
+}
+
 TEST(Planes, AllPointsOnOnePlaneGiveOnePlaneAndNoRoom) {
   PointCloud c;
   Rng rng(2);
