@@ -38,3 +38,7 @@ if(Open3D_FOUND)
   target_link_libraries(bench_interpretation PRIVATE Open3D::Open3D)
   target_compile_definitions(bench_interpretation PRIVATE SEMAP_HAVE_OPEN3D=1)
 endif()
+
+add_executable(bench_interact bench_interact.cpp)
+target_link_libraries(bench_interact PRIVATE semap_interact benchmark::benchmark ${PCL_LIBRARIES})
+target_include_directories(bench_interact PRIVATE ${PCL_INCLUDE_DIRS})

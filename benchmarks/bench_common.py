@@ -51,3 +51,9 @@ def forced_step_timing(runner, run_dir, step, threads, repetitions):
         seconds.append(entry["wall_seconds"])
         memory.append(entry["peak_rss_mb"])
     return statistics.median(seconds), max(memory)
+
+
+def fetch_data(*targets):
+    """Makefile.data targets (real data pinned by SHA-256), fetched or copied if missing."""
+    for target in targets:
+        subprocess.run(["make", "-s", "-f", "Makefile.data", target], cwd=ROOT, check=True, stdout=subprocess.DEVNULL)

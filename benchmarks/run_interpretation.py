@@ -18,7 +18,7 @@ import statistics
 import subprocess
 from pathlib import Path
 
-from bench_common import ROOT, benchmark_rows, forced_step_timing, machine
+from bench_common import ROOT, fetch_data, benchmark_rows, forced_step_timing, machine
 
 IAS_MODEL = "data/real-ias-kitchen-model/christian-rauch/tum-ros-pkg-code/f38da8990102358c709aa39ea735f1e86236d4d4/kitchen_model/ias_kitchen_defs"
 COLOUR_SCENE = "data/real-colour-scene/PointCloudLibrary/data/5c26bdd0591ba150b91858b5c9fe5e91cb39ae86/tutorials/region_growing_rgb_tutorial.pcd"
@@ -90,8 +90,7 @@ def main():
     parser.add_argument("--repetitions", type=int, default=3)
     args = parser.parse_args()
     bin_dir = Path(args.build) / "bin"
-    for target in ("real-colour-scene", "real-pcl-test-clouds", "real-ias-kitchen-model"):
-        run(["make", "-s", "-f", "Makefile.data", target], stdout=subprocess.DEVNULL)
+    fetch_data("real-colour-scene", "real-pcl-test-clouds", "real-ias-kitchen-model")
     lines = ["# Interpretation benchmarks (planes, fixtures, fronts)", "", f"- date: {datetime.date.today().isoformat()}", f"- machine: {machine()}",
              f"- command: `/usr/bin/python3 benchmarks/run_interpretation.py --repetitions {args.repetitions}`", "- medians of the repetitions", ""]
     run(["build/bin/semap-run", "pipelines/quickstart.toml"], stderr=subprocess.DEVNULL)

@@ -3,6 +3,7 @@
 // interpretation of a registered map.
 #include <nlohmann/json.hpp>
 
+#include "articulation_metrics.hpp"
 #include "interpretation_metrics.hpp"
 #include "registration_metrics.hpp"
 #include "semap/common/error.hpp"
@@ -15,12 +16,13 @@ const semap::StageSpec& spec() {
   static const StageSpec s{
       "evaluate",
       "compare registration runs against the simulator's truth: one table, per-scan errors",
-      {{"poses", "poses", "a registration run (semap-register's poses); one per run to compare", true, true},
+      {{"poses", "poses", "a registration run (semap-register's poses); one per run to compare", false, true},
        {"dataset", "dataset", "the simulated dataset of the runs (its truth): one for all, or one per poses in the same order; "
                    "without it (real scans) the table compares the runs' fit and agreement", false, true},
        {"planes", "planes", "semap-planes' planes of the run's map: evaluates the interpretation (one poses, one dataset)", false},
        {"fixtures", "fixtures", "with planes: semap-fixtures' handles and knobs", false},
-       {"hypotheses", "hypotheses", "with fixtures: semap-fronts' door and drawer hypotheses", false}},
+       {"hypotheses", "hypotheses", "with fixtures: semap-fronts' door and drawer hypotheses", false},
+       {"articulation", "articulation", "semap-interact's articulation models of the dataset's interactions (with --in dataset=)", false}},
       {{"report", "evaluation_report", "markdown: the comparison table"},
        {"metrics", "evaluation_metrics", "JSON: the table's figures and every scan's error, per run"}},
       {real_param("handle_match", 0.05, "m", "interpretation: a handle's centre this close to the truth (in the front plane) matches", 0.0, 1.0),
@@ -33,6 +35,15 @@ const semap::StageSpec& spec() {
 
 int main(int argc, char** argv) {
   return semap::run_stage(argc, argv, spec(), [](semap::StageContext& ctx) {
+    if (ctx.has_input("articulation")) {
+      if (!ctx.has_input("dataset") || ctx.inputs("dataset").size() != 1)
+        throw semap::InputError(ctx.input("articulation").string(), "evaluating articulation needs the dataset of its interactions");
+      const auto metrics = semap::evaluate::articulation_metrics(ctx.input("articulation"), ctx.inputs("dataset").front());
+      ctx.write_bytes("report", semap::evaluate::articulation_report(metrics), "evaluation_report", 1);
+      ctx.write_bytes("metrics", metrics.dump(1) + "\n", "evaluation_metrics", 1);
+      return;
+    }
+    if (!ctx.has_input("poses")) throw semap::InputError("semap-evaluate", "give --in poses= (registration, interpretation) or --in articulation=");
     const auto& poses = ctx.inputs("poses");
     if (ctx.has_input("planes")) {
       if (poses.size() != 1 || !ctx.has_input("dataset") || ctx.inputs("dataset").size() != 1)

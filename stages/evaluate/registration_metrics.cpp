@@ -10,20 +10,13 @@
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/raw_scan.hpp"
+#include "semap/common/text.hpp"
 
 namespace semap::evaluate {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  for (std::size_t at; (at = text.find(sep, start)) != std::string::npos; start = at + 1) parts.push_back(text.substr(start, at - start));
-  parts.push_back(text.substr(start));
-  return parts;
-}
 
 std::vector<Eigen::Isometry3d> matrices(const H5File& file, const std::string& name) {
   const auto a = file.read<double>(name);

@@ -3,6 +3,7 @@
 #include "semap/common/artifacts.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
+#include "semap/common/text.hpp"
 
 namespace semap::fronts {
 
@@ -59,13 +60,9 @@ std::vector<Hypothesis> read_hypotheses(const std::filesystem::path& path) {
   const auto point_offsets = file.read<std::int64_t>("/point_offsets").data;
   const std::size_t n = plane.size();
   // One reason per hypothesis, ';'-separated (empty for clear ones).
-  std::vector<std::string> why(n);
-  if (file.has_attribute("/ambiguous", "why")) {
-    const std::string all = file.string_attribute("/ambiguous", "why");
-    std::size_t k = 0, start = 0;
-    for (std::size_t at = 0; at <= all.size() && k < n; ++at)
-      if (at == all.size() || all[at] == ';') why[k++] = all.substr(start, at - start), start = at + 1;
-  }
+  std::vector<std::string> why = file.has_attribute("/ambiguous", "why") ? split(file.string_attribute("/ambiguous", "why"), ';')
+                                                                           : std::vector<std::string>();
+  why.resize(n);
   if (fixture_offsets.size() != n + 1 || point_offsets.size() != n + 1 || fixture_offsets.back() != std::int64_t(fixture_list.size()) ||
       point_offsets.back() != std::int64_t(points.size()))
     throw InputError(path.string(), "offsets do not match the hypotheses");

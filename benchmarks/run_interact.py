@@ -1,0 +1,91 @@
+"""Articulation benchmarks, one run on this machine, into benchmarks/results/interact.md:
+1. the fit of one opening (bench_interact) beside PCL's RANSAC line and circle models;
+2. semap-interact end to end on the default dataset's 17 openings (runner's manifest);
+3. accuracy against the simulator's joints (default kitchen, IAS kitchen);
+4. the real PR2 runs of Sturm et al.: joint type of every run, the doors' radius and axis across runs.
+The temporal difference of the scans (fronts' extents and depth) is not built yet.
+Usage: /usr/bin/python3 benchmarks/run_interact.py [--build build] [--repetitions 3]"""
+import argparse
+import datetime
+import json
+import math
+import re
+import subprocess
+from pathlib import Path
+
+from bench_common import ROOT, fetch_data, benchmark_rows, forced_step_timing, machine
+
+REAL = "data/real-pr2-trajectories/tum-vision/articulation/3bb714fcde14b8d47977bd3b3da2c2cd13ebe685/articulation_tutorials/demo_fitting/data/mechanisms_iros_2010"
+IAS_MODEL = "data/real-ias-kitchen-model/christian-rauch/tum-ros-pkg-code/f38da8990102358c709aa39ea735f1e86236d4d4/kitchen_model/ias_kitchen_defs"
+EXPECTED = {"drawer": "prismatic", "left_door": "revolute", "right_door": "revolute", "dishwasher": "revolute"}
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--build", default=str(ROOT / "build"))
+    parser.add_argument("--repetitions", type=int, default=3)
+    args = parser.parse_args()
+    bin_dir = Path(args.build) / "bin"
+    fetch_data("real-pr2-trajectories", "real-ias-kitchen-model")
+    lines = ["# Articulation benchmarks (semap-interact)", "", f"- date: {datetime.date.today().isoformat()}", f"- machine: {machine()}",
+             f"- command: `/usr/bin/python3 benchmarks/run_interact.py --repetitions {args.repetitions}`", "- medians of the repetitions", ""]
+    rows = {b["run_name"].replace("/real_time", ""): b for b in benchmark_rows(bin_dir / "bench_interact", args.repetitions)}
+    lines += ["## 1. The fit of one opening", "",
+              "A simulated door (60 cm radius, 86 degrees, 91 poses) and drawer (45 cm, 45 poses), 1 cm noise per coordinate. semap: rigid,",
+              "prismatic and revolute models by RANSAC (adaptive, 99.9 %) and least squares, BIC. PCL: SACMODEL_LINE and SACMODEL_CIRCLE3D",
+              "with RandomSampleConsensus (500 iterations at most, 3 cm, refined); no model choice.", "",
+              "| trajectory | semap us | PCL us | PCL / semap | semap's choice |", "|---|---|---|---|---|"]
+    for arg, name in ((0, "drawer"), (1, "door")):
+        ours, theirs = rows[f"semap_fit/{arg}"], rows[f"pcl_fit/{arg}"]
+        lines.append(f"| {name} | {ours['real_time']:.1f} | {theirs['real_time']:.1f} | {theirs['real_time'] / ours['real_time']:.1f} | "
+                     f"{'revolute' if ours['revolute'] else 'prismatic'} |")
+    runner = ["build/bin/semap-run", "pipelines/quickstart.toml"]
+    subprocess.run(runner, cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
+    seconds, memory = forced_step_timing(runner, ROOT / "runs/quickstart", "interact", 2, args.repetitions)
+    lines += ["", "## 2. The stage end to end", "",
+              f"semap-interact on the default dataset's 17 openings (reading 17 trajectories, writing the articulation): {seconds:.2f} s, "
+              f"{memory:.0f} MB peak, 2 threads; {seconds / 17 * 1000:.0f} ms per opening with the process start shared (target: one",
+              "interaction, fit plus diff, under 0.5 s; the diff is not built yet)."]
+    subprocess.run(runner + ["--force", "evaluate_articulation"], cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
+    subprocess.run(["build/bin/semap-run", "pipelines/ias_kitchen.toml", "--dataset", IAS_MODEL], cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
+    lines += ["", "## 3. Against the simulator's joints", "",
+              "The fit put into the world through the episode's true standpoint; axis error between the fitted and the true axis; hinge",
+              "error: the fitted centre's distance from the true hinge line; range: opening distance or angle.", "",
+              "| dataset | type right | axis error deg median / worst | hinge error cm median / worst | door range error deg median / worst |",
+              "|---|---|---|---|---|"]
+    for label, path in (("default kitchen (17 openings)", "runs/quickstart/interaction/evaluation.json"),
+                        ("IAS kitchen (22 openings)", "runs/ias_kitchen/interaction/evaluation.json")):
+        m = json.loads((ROOT / path).read_text())
+        lines.append(f"| {label} | {m['type_right']} / {m['interactions']} | {m['axis_error_deg']['median']:.2f} / {m['axis_error_deg']['worst']:.2f} | "
+                     f"{m['hinge_error_cm']['median']:.2f} / {m['hinge_error_cm']['worst']:.2f} | "
+                     f"{m['door_range_error_deg']['median']:.2f} / {m['door_range_error_deg']['worst']:.2f} |")
+    lines += ["", "## 4. Real PR2 runs (Sturm et al., IROS 2010)", "",
+              "| mechanism | runs | type right | radius m min / max | axes: largest angle from their mean, deg |", "|---|---|---|---|---|"]
+    total = right_total = 0
+    for mechanism, expected in EXPECTED.items():
+        runs = sorted((ROOT / REAL / mechanism).glob("*.log"))
+        argv = [str(bin_dir / "semap-interact")]
+        for r in runs:
+            argv += ["--in", f"trajectory={r}"]
+        out = subprocess.run(argv + ["--out", f"articulation=/tmp/semap_{mechanism}.h5"], cwd=ROOT, capture_output=True, text=True, check=True).stderr
+        fits = re.findall(r"\] \S+: (\w+) \(.*?axis (\S+) (\S+) (\S+), (?:radius (\S+) m)?", out)
+        right = sum(1 for f in fits if f[0] == expected)
+        total += len(runs)
+        right_total += right
+        if expected == "revolute":
+            radii = [float(f[4]) for f in fits if f[4]]
+            axes = [[float(f[1]), float(f[2]), float(f[3])] for f in fits]
+            mean = [sum(a[k] for a in axes) for k in range(3)]
+            norm = math.sqrt(sum(v * v for v in mean))
+            mean = [v / norm for v in mean]
+            spread = max(math.degrees(math.acos(min(1.0, sum(a[k] * mean[k] for k in range(3))))) for a in axes)
+            lines.append(f"| {mechanism} | {len(runs)} | {right} / {len(runs)} | {min(radii):.3f} / {max(radii):.3f} | {spread:.1f} |")
+        else:
+            lines.append(f"| {mechanism} | {len(runs)} | {right} / {len(runs)} | - | - |")
+    lines += ["", f"Joint type right for {right_total} of {total} real runs (target: every run)."]
+    (ROOT / "benchmarks/results/interact.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,117 @@
+#include "articulation_metrics.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "semap/common/artifacts.hpp"
+#include "semap/common/error.hpp"
+#include "semap/common/hdf5.hpp"
+#include "semap/common/raw_scan.hpp"
+#include "semap/common/text.hpp"
+
+namespace semap::evaluate {
+
+using nlohmann::json;
+
+namespace {
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+double worst_of(const std::vector<double>& v) { return v.empty() ? 0 : *std::max_element(v.begin(), v.end()); }
+Eigen::Vector3d vec(const json& a) { return {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()}; }
+
+}  // namespace
+
+json articulation_metrics(const std::filesystem::path& articulation, const std::filesystem::path& dataset) {
+  const H5File file = H5File::open_read(articulation);
+  check_schema(file, "articulation");
+  const auto type = file.read<std::int32_t>("/type").data;
+  const auto axis = file.read<double>("/axis").data;
+  const auto origin = file.read<double>("/origin").data;
+  const auto range = file.read<double>("/range").data;
+  const std::vector<std::string> names = split(file.string_attribute("/", "names"), ',');
+  const auto truth_path = dataset / "truth.json";
+  std::ifstream in(truth_path);
+  if (!in) throw InputError(truth_path.string(), "cannot be read (is this a simulated dataset?)");
+  json truth;
+  try {
+    truth = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(truth_path.string(), std::string("not JSON: ") + e.what());
+  }
+  static const char* kTypes[] = {"not_articulated", "rigid", "prismatic", "revolute"};
+  json rows = json::array();
+  int right = 0, total = 0;
+  std::vector<double> axis_deg, hinge_cm, range_error;
+  for (std::size_t i = 0; i < type.size() && i < names.size(); ++i) {
+    if (names[i].rfind("interaction_", 0) != 0) continue;
+    const std::size_t episode = std::stoul(names[i].substr(12));
+    const json* record = nullptr;
+    for (const auto& r : truth.at("interactions"))
+      if (r.at("interaction").get<std::size_t>() == episode) record = &r;
+    if (!record) throw InputError(articulation.string(), names[i] + " is not an interaction of " + truth_path.string());
+    const json* joint = nullptr;
+    for (const auto& o : truth.at("objects"))
+      if (o.at("id") == record->at("front")) joint = &o.at("joint");
+    if (!joint || joint->is_null()) throw InputError(truth_path.string(), "front " + record->at("front").get<std::string>() + " has no joint");
+    const std::string true_type = joint->at("type") == "prismatic" ? "prismatic" : "revolute";
+    const std::string found = type[i] >= 0 && type[i] < 4 ? kTypes[type[i]] : "unknown";
+    ++total;
+    json row = {{"interaction", names[i]}, {"front", record->at("front")}, {"truth", true_type}, {"found", found}, {"right", found == true_type},
+                {"slipped", record->at("slipped")}};
+    right += found == true_type;
+    if (found == true_type) {
+      const auto& stand = record->at("standpoint");
+      const Eigen::Isometry3d world_from_base = planar_isometry(stand.at("x"), stand.at("y"), stand.at("yaw"));
+      const Eigen::Vector3d a = world_from_base.linear() * Eigen::Vector3d(axis[3 * i], axis[3 * i + 1], axis[3 * i + 2]);
+      const Eigen::Vector3d o = world_from_base * Eigen::Vector3d(origin[3 * i], origin[3 * i + 1], origin[3 * i + 2]);
+      const Eigen::Vector3d true_axis = vec(joint->at("axis")).normalized();
+      const double deg = std::acos(std::clamp(a.normalized().dot(true_axis), -1.0, 1.0)) * 180 / M_PI;
+      axis_deg.push_back(deg);
+      row["axis_error_deg"] = deg;
+      const double opened = record->at("opened_to").get<double>();
+      if (true_type == "revolute") {
+        const Eigen::Vector3d off = o - vec(joint->at("origin"));
+        const double cm = (off - off.dot(true_axis) * true_axis).norm() * 100;  // fitted centre to the true hinge line
+        hinge_cm.push_back(cm);
+        row["hinge_error_cm"] = cm;
+        row["range_error_deg"] = (range[i] - opened) * 180 / M_PI;
+        range_error.push_back(std::abs(range[i] - opened) * 180 / M_PI);
+      } else {
+        row["range_error_cm"] = (range[i] - opened) * 100;
+      }
+    }
+    rows.push_back(row);
+  }
+  return {{"interactions", total}, {"type_right", right}, {"axis_error_deg", {{"median", median_of(axis_deg)}, {"worst", worst_of(axis_deg)}}},
+          {"hinge_error_cm", {{"median", median_of(hinge_cm)}, {"worst", worst_of(hinge_cm)}}},
+          {"door_range_error_deg", {{"median", median_of(range_error)}, {"worst", worst_of(range_error)}}}, {"rows", rows}};
+}
+
+std::string articulation_report(const json& m) {
+  std::string out = fmt::format(
+      "# Articulation against the simulator's truth\n\nJoint type right for {} of {} interactions; axis error {:.2f} deg median, {:.2f} deg worst; "
+      "hinge position error {:.2f} cm median, {:.2f} cm worst (doors).\n\n| interaction | front | truth | found | axis error deg | hinge error cm | range error |\n"
+      "|---|---|---|---|---|---|---|\n",
+      m.at("type_right").get<int>(), m.at("interactions").get<int>(), m.at("axis_error_deg").at("median").get<double>(),
+      m.at("axis_error_deg").at("worst").get<double>(), m.at("hinge_error_cm").at("median").get<double>(), m.at("hinge_error_cm").at("worst").get<double>());
+  for (const auto& r : m.at("rows")) {
+    std::string range = "-";
+    if (r.contains("range_error_cm")) range = fmt::format("{:.1f} cm", r.at("range_error_cm").get<double>());
+    if (r.contains("range_error_deg")) range = fmt::format("{:.1f} deg", r.at("range_error_deg").get<double>());
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", r.at("interaction").get<std::string>(), r.at("front").get<std::string>(),
+                       r.at("truth").get<std::string>(), r.at("found").get<std::string>(),
+                       r.contains("axis_error_deg") ? fmt::format("{:.2f}", r.at("axis_error_deg").get<double>()) : "-",
+                       r.contains("hinge_error_cm") ? fmt::format("{:.2f}", r.at("hinge_error_cm").get<double>()) : "-", range);
+  }
+  return out;
+}
+
+}  // namespace semap::evaluate

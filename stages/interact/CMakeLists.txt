@@ -1,0 +1,1 @@
+semap_add_stage(interact articulation.cpp trajectory.cpp)

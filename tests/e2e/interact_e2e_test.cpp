@@ -1,0 +1,105 @@
+// semap-interact as a user runs it: the real PR2 opening runs of Sturm et al. (every run's joint
+// type, the doors' radius and axis across runs), a small simulated kitchen measured by
+// semap-evaluate, and bad trajectories.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "semap/common/hdf5.hpp"
+#include "test_support.hpp"
+
+namespace semap {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::bin;
+using testing::run;
+
+class InteractE2E : public testing::TempDirTest {
+ protected:
+  ProcessResult interact(const std::vector<fs::path>& trajectories, const fs::path& out) {
+    std::vector<std::string> argv = {bin("semap-interact")};
+    for (const auto& t : trajectories) argv.insert(argv.end(), {"--in", "trajectory=" + t.string()});
+    argv.insert(argv.end(), {"--out", "articulation=" + out.string()});
+    return run(argv);
+  }
+};
+
+TEST_F(InteractE2E, RealPr2RunsGetTheirJointTypeAndConsistentDoors) {
+  const std::string folder = "tum-vision/articulation/3bb714fcde14b8d47977bd3b3da2c2cd13ebe685/articulation_tutorials/demo_fitting/data/mechanisms_iros_2010/";
+  if (testing::mirror_file(folder + "drawer/001.log").empty()) GTEST_SKIP() << "real-data mirror not found";
+  const std::map<std::string, std::int32_t> expected = {{"drawer", 2}, {"left_door", 3}, {"right_door", 3}, {"dishwasher", 3}};
+  for (const auto& [mechanism, type] : expected) {
+    std::vector<fs::path> runs;
+    for (const auto& e : fs::directory_iterator(testing::mirror_file(folder + mechanism + "/001.log").parent_path())) runs.push_back(e.path());
+    std::sort(runs.begin(), runs.end());
+    const auto r = interact(runs, dir / (mechanism + ".h5"));
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const H5File file = H5File::open_read(dir / (mechanism + ".h5"));
+    const auto types = file.read<std::int32_t>("/type").data;
+    EXPECT_EQ(types, std::vector<std::int32_t>(runs.size(), type)) << mechanism;
+    if (type != 3) continue;
+    // One mechanism opened 7-8 times: the radius and the axis agree across runs (measured:
+    // radius spread at most 3.6 cm, axes within 8 degrees of their mean).
+    const auto radius = file.read<double>("/radius").data;
+    const auto axis = file.read<double>("/axis").data;
+    EXPECT_LT(*std::max_element(radius.begin(), radius.end()) - *std::min_element(radius.begin(), radius.end()), 0.05) << mechanism;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < radius.size(); ++i) mean += Eigen::Vector3d(axis[3 * i], axis[3 * i + 1], axis[3 * i + 2]);
+    mean.normalize();
+    for (std::size_t i = 0; i < radius.size(); ++i)
+      EXPECT_LT(std::acos(std::min(1.0, mean.dot(Eigen::Vector3d(axis[3 * i], axis[3 * i + 1], axis[3 * i + 2])))) * 180 / M_PI, 10.0)
+          << mechanism << " run " << i;
+  }
+}
+
+TEST_F(InteractE2E, ASimulatedKitchensFrontsAreMeasuredAgainstTheirJoints) {
+  const auto sim = run({bin("semap-simulate"), "--config", (testing::source_dir() / "configs/datasets/kitchen-small.toml").string(), "--seed", "3",
+                        "--out", "dataset=" + (dir / "ds").string()});
+  ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
+  const auto r = run({bin("semap-interact"), "--in", "dataset=" + (dir / "ds").string(), "--out", "articulation=" + (dir / "a.h5").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto e = run({bin("semap-evaluate"), "--in", "articulation=" + (dir / "a.h5").string(), "--in", "dataset=" + (dir / "ds").string(), "--out",
+                      "report=" + (dir / "r.md").string(), "--out", "metrics=" + (dir / "m.json").string()});
+  ASSERT_EQ(e.exit_code, 0) << e.stderr_text;
+  const auto metrics = nlohmann::json::parse(testing::read_text(dir / "m.json"));
+  EXPECT_GT(metrics.at("interactions").get<int>(), 0);
+  EXPECT_EQ(metrics.at("type_right"), metrics.at("interactions"));
+  EXPECT_LT(metrics.at("axis_error_deg").at("worst").get<double>(), 2.0);
+}
+
+TEST_F(InteractE2E, BadTrajectoriesAreRecordsOrOneLineErrors) {
+  testing::write_text(dir / "still.log", std::string(20 * 1, ' ') + "\n" + [] {
+    std::string s;
+    for (int i = 0; i < 20; ++i) s += "0.5 0.2 0.7\n";
+    return s;
+  }());
+  testing::write_text(dir / "one.log", "0.5 0.2 0.7\n");
+  std::string with_nan;
+  for (int i = 0; i < 30; ++i) with_nan += (i == 7 ? std::string("nan") : std::to_string(0.5 + 0.01 * i)) + " 0.2 0.7\n";
+  testing::write_text(dir / "nan.log", with_nan);
+  const auto r = interact({dir / "still.log", dir / "one.log", dir / "nan.log"}, dir / "a.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const H5File file = H5File::open_read(dir / "a.h5");
+  EXPECT_EQ(file.read<std::int32_t>("/type").data, (std::vector<std::int32_t>{0, 0, 0}));  // not articulated, each with its reason
+  const std::string why = file.string_attribute("/type", "why");
+  EXPECT_NE(why.find("nothing opened"), std::string::npos);
+  EXPECT_NE(why.find("too few"), std::string::npos);
+  EXPECT_NE(why.find("not finite"), std::string::npos);
+  // Unreadable input: exit 2 naming the file and line, nothing written.
+  testing::write_text(dir / "bad.log", "0.5 0.2 0.7\n0.5 zero 0.7\n");
+  const auto bad = interact({dir / "bad.log"}, dir / "b.h5");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.stderr_text.find("bad.log:2"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "b.h5"));
+  EXPECT_EQ(interact({dir / "missing.log"}, dir / "c.h5").exit_code, 2);
+  EXPECT_EQ(run({bin("semap-interact"), "--out", "articulation=" + (dir / "d.h5").string()}).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace semap

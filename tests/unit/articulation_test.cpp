@@ -1,0 +1,93 @@
+// Articulation models from gripper trajectories: a drawer's line and a door's arc are told
+// apart by BIC with noise and slips; bad trajectories are refused with a reason.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "articulation.hpp"
+#include "semap/common/random.hpp"
+
+namespace semap::interact {
+namespace {
+
+std::vector<Eigen::Vector3d> drawer(double length, double sigma, Rng& rng, const Eigen::Vector3d& direction) {
+  std::vector<Eigen::Vector3d> x;
+  for (double s = 0; s <= length; s += 0.01)
+    x.push_back(Eigen::Vector3d(0.6, -0.2, 0.7) + s * direction + Eigen::Vector3d(rng.normal(0, sigma), rng.normal(0, sigma), rng.normal(0, sigma)));
+  return x;
+}
+
+// A door hinged at `hinge` about +z, the handle at `radius`, opened by `angle`.
+std::vector<Eigen::Vector3d> door(double radius, double angle, double sigma, Rng& rng, const Eigen::Vector3d& hinge) {
+  std::vector<Eigen::Vector3d> x;
+  for (double a = 0; a <= angle; a += 0.01 / radius)
+    x.push_back(hinge + radius * Eigen::Vector3d(std::cos(a), std::sin(a), 0) +
+                Eigen::Vector3d(rng.normal(0, sigma), rng.normal(0, sigma), rng.normal(0, sigma)));
+  return x;
+}
+
+TEST(Articulation, ADrawerIsPrismaticAlongItsOpening) {
+  Rng rng(1);
+  const Eigen::Vector3d direction = Eigen::Vector3d(-1, 0.2, 0).normalized();
+  const auto fit = fit_articulation(drawer(0.4, 0.005, rng, direction), Params{}, 1);
+  ASSERT_EQ(fit.type, JointType::Prismatic);
+  EXPECT_LT(std::acos(fit.prismatic.axis.dot(direction)) * 180 / M_PI, 2.0);
+  EXPECT_NEAR(fit.prismatic.range, 0.4, 0.02);
+  EXPECT_LT(fit.prismatic.bic, fit.rigid.bic);
+}
+
+TEST(Articulation, ADoorIsRevoluteAboutItsHinge) {
+  Rng rng(2);
+  const Eigen::Vector3d hinge(0.8, 0.3, 0.9);
+  const auto fit = fit_articulation(door(0.55, 1.4, 0.005, rng, hinge), Params{}, 2);
+  ASSERT_EQ(fit.type, JointType::Revolute);
+  EXPECT_LT(std::acos(std::min(1.0, fit.revolute.axis.dot(Eigen::Vector3d::UnitZ()))) * 180 / M_PI, 2.0);
+  EXPECT_NEAR(fit.revolute.radius, 0.55, 0.01);
+  // The hinge line passes through `hinge`: the centre's distance from it, off the axis.
+  const Eigen::Vector3d off = fit.revolute.origin - hinge;
+  EXPECT_LT((off - off.dot(Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitZ()).norm(), 0.01);
+  EXPECT_NEAR(fit.revolute.range, 1.4, 0.03);
+}
+
+TEST(Articulation, ASmallOpeningAngleIsStillRevolute) {
+  Rng rng(3);
+  // 30 degrees of a 60 cm door: 31 cm of arc, 1 cm noise.
+  const auto fit = fit_articulation(door(0.6, 0.52, 0.01, rng, {0, 0, 0.8}), Params{}, 3);
+  EXPECT_EQ(fit.type, JointType::Revolute);
+}
+
+TEST(Articulation, SlipsAreOutliersNotAnotherModel) {
+  Rng rng(4);
+  auto x = drawer(0.35, 0.005, rng, Eigen::Vector3d::UnitX());
+  for (std::size_t i = 10; i < x.size(); i += 7) x[i] += Eigen::Vector3d(0, 0.08, -0.05);  // the grasp jumps
+  const auto fit = fit_articulation(x, Params{}, 4);
+  ASSERT_EQ(fit.type, JointType::Prismatic);
+  EXPECT_LT(std::acos(fit.prismatic.axis.dot(Eigen::Vector3d::UnitX())) * 180 / M_PI, 2.0);
+  EXPECT_LT(fit.prismatic.inliers, x.size());
+}
+
+TEST(Articulation, BadTrajectoriesAreNotArticulatedWithAReason) {
+  Rng rng(5);
+  EXPECT_EQ(fit_articulation({Eigen::Vector3d(1, 2, 3)}, Params{}, 1).type, JointType::NotArticulated);  // one pose: a slip at once
+  const auto still = fit_articulation(std::vector<Eigen::Vector3d>(20, Eigen::Vector3d(1, 2, 3)), Params{}, 1);
+  EXPECT_EQ(still.type, JointType::NotArticulated);
+  EXPECT_NE(still.why.find("nothing opened"), std::string::npos);
+  auto x = drawer(0.3, 0.005, rng, Eigen::Vector3d::UnitX());
+  x[5].y() = std::nan("");
+  const auto with_nan = fit_articulation(x, Params{}, 1);
+  EXPECT_EQ(with_nan.type, JointType::NotArticulated);
+  EXPECT_NE(with_nan.why.find("not finite"), std::string::npos);
+}
+
+TEST(Articulation, TheSameSeedGivesTheSameFit) {
+  Rng a(6), b(6);
+  const auto x = door(0.5, 1.0, 0.01, a, {0, 0, 0});
+  const auto y = door(0.5, 1.0, 0.01, b, {0, 0, 0});
+  const auto f = fit_articulation(x, Params{}, 9), g = fit_articulation(y, Params{}, 9);
+  EXPECT_EQ(f.revolute.origin, g.revolute.origin);
+  EXPECT_EQ(f.revolute.radius, g.revolute.radius);
+}
+
+}  // namespace
+}  // namespace semap::interact
