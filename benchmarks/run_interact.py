@@ -3,7 +3,7 @@
 2. semap-interact end to end on the default dataset's 17 openings (runner's manifest);
 3. accuracy against the simulator's joints (default kitchen, IAS kitchen);
 4. the real PR2 runs of Sturm et al.: joint type of every run, the doors' radius and axis across runs.
-The temporal difference of the scans (fronts' extents and depth) is not built yet.
+and the fronts' extents from the temporal difference of the scans before and after.
 Usage: /usr/bin/python3 benchmarks/run_interact.py [--build build] [--repetitions 3]"""
 import argparse
 import datetime
@@ -44,21 +44,26 @@ def main():
     seconds, memory = forced_step_timing(runner, ROOT / "runs/quickstart", "interact", 2, args.repetitions)
     lines += ["", "## 2. The stage end to end", "",
               f"semap-interact on the default dataset's 17 openings (reading 17 trajectories, writing the articulation): {seconds:.2f} s, "
-              f"{memory:.0f} MB peak, 2 threads; {seconds / 17 * 1000:.0f} ms per opening with the process start shared (target: one",
-              "interaction, fit plus diff, under 0.5 s; the diff is not built yet)."]
+              f"{memory:.0f} MB peak, 2 threads; {seconds / 17 * 1000:.0f} ms per opening (fit and difference) with the process start shared",
+              f"(target: one interaction under 0.5 s: {'met' if seconds / 17 < 0.5 else 'not met'})."]
     subprocess.run(runner + ["--force", "evaluate_articulation"], cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
     subprocess.run(["build/bin/semap-run", "pipelines/ias_kitchen.toml", "--dataset", IAS_MODEL], cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
     lines += ["", "## 3. Against the simulator's joints", "",
               "The fit put into the world through the episode's true standpoint; axis error between the fitted and the true axis; hinge",
-              "error: the fitted centre's distance from the true hinge line; range: opening distance or angle.", "",
-              "| dataset | type right | axis error deg median / worst | hinge error cm median / worst | door range error deg median / worst |",
-              "|---|---|---|---|---|"]
+              "error: the fitted centre's distance from the true hinge line; range: opening distance or angle. Fronts: width and height",
+              "of the new points seen along the opening direction against the front's box, drawer depth against the box along the axis;",
+              "measured where the scan after opening sees the front (from the standpoint the pulled drawer comes too close for the",
+              "tilting laser: what it sees is the container behind it).", "",
+              "| dataset | type right | axis error deg median / worst | hinge error cm median / worst | door range error deg median / worst | fronts measured | width / height / drawer depth error cm, median (worst) |",
+              "|---|---|---|---|---|---|---|"]
     for label, path in (("default kitchen (17 openings)", "runs/quickstart/interaction/evaluation.json"),
                         ("IAS kitchen (22 openings)", "runs/ias_kitchen/interaction/evaluation.json")):
         m = json.loads((ROOT / path).read_text())
         lines.append(f"| {label} | {m['type_right']} / {m['interactions']} | {m['axis_error_deg']['median']:.2f} / {m['axis_error_deg']['worst']:.2f} | "
                      f"{m['hinge_error_cm']['median']:.2f} / {m['hinge_error_cm']['worst']:.2f} | "
-                     f"{m['door_range_error_deg']['median']:.2f} / {m['door_range_error_deg']['worst']:.2f} |")
+                     f"{m['door_range_error_deg']['median']:.2f} / {m['door_range_error_deg']['worst']:.2f} | {m['fronts_measured']} / {m['interactions']} | "
+                     f"{m['width_error_cm']['median']:.1f} ({m['width_error_cm']['worst']:.1f}) / {m['height_error_cm']['median']:.1f} "
+                     f"({m['height_error_cm']['worst']:.1f}) / {m['drawer_depth_error_cm']['median']:.1f} ({m['drawer_depth_error_cm']['worst']:.1f}) |")
     lines += ["", "## 4. Real PR2 runs (Sturm et al., IROS 2010)", "",
               "| mechanism | runs | type right | radius m min / max | axes: largest angle from their mean, deg |", "|---|---|---|---|---|"]
     total = right_total = 0

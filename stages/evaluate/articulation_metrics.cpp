@@ -36,6 +36,12 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
   const auto axis = file.read<double>("/axis").data;
   const auto origin = file.read<double>("/origin").data;
   const auto range = file.read<double>("/range").data;
+  const bool has_front = file.exists("/front/width");
+  const auto width = has_front ? file.read<double>("/front/width").data : std::vector<double>();
+  const auto height = has_front ? file.read<double>("/front/height").data : std::vector<double>();
+  const auto depth = has_front ? file.read<double>("/front/depth").data : std::vector<double>();
+  std::vector<double> width_cm, height_cm, depth_cm;
+  int measured = 0;
   const std::vector<std::string> names = split(file.string_attribute("/", "names"), ',');
   const auto truth_path = dataset / "truth.json";
   std::ifstream in(truth_path);
@@ -58,8 +64,9 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
       if (r.at("interaction").get<std::size_t>() == episode) record = &r;
     if (!record) throw InputError(articulation.string(), names[i] + " is not an interaction of " + truth_path.string());
     const json* joint = nullptr;
+    const json* box = nullptr;
     for (const auto& o : truth.at("objects"))
-      if (o.at("id") == record->at("front")) joint = &o.at("joint");
+      if (o.at("id") == record->at("front")) joint = &o.at("joint"), box = &o.at("box");
     if (!joint || joint->is_null()) throw InputError(truth_path.string(), "front " + record->at("front").get<std::string>() + " has no joint");
     const std::string true_type = joint->at("type") == "prismatic" ? "prismatic" : "revolute";
     const std::string found = type[i] >= 0 && type[i] < 4 ? kTypes[type[i]] : "unknown";
@@ -88,28 +95,64 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
         row["range_error_cm"] = (range[i] - opened) * 100;
       }
     }
+    if (has_front && std::isfinite(width[i])) {
+      // The front's true extents: across its opening (drawer: the box axis along the joint is
+      // its depth; door: the thinnest is its thickness), height the more vertical of the others.
+      const Eigen::Vector3d ext = vec(box->at("extents"));
+      Eigen::Matrix3d rot;
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) rot(r, k) = box->at("rotation").at(r).at(k).get<double>();
+      int along = 0;
+      const Eigen::Vector3d true_axis = vec(joint->at("axis")).normalized();
+      for (int k = 1; k < 3; ++k)
+        if (true_type == "prismatic" ? std::abs(rot.col(k).dot(true_axis)) > std::abs(rot.col(along).dot(true_axis)) : ext[k] < ext[along]) along = k;
+      const int a = (along + 1) % 3, b = (along + 2) % 3;
+      const int vertical = std::abs(rot.col(a).z()) >= std::abs(rot.col(b).z()) ? a : b, across = vertical == a ? b : a;
+      ++measured;
+      row["width_error_cm"] = (width[i] - ext[across]) * 100;
+      row["height_error_cm"] = (height[i] - ext[vertical]) * 100;
+      width_cm.push_back(std::abs(width[i] - ext[across]) * 100);
+      height_cm.push_back(std::abs(height[i] - ext[vertical]) * 100);
+      if (true_type == "prismatic") {
+        row["depth_error_cm"] = (depth[i] - ext[along]) * 100;
+        depth_cm.push_back(std::abs(depth[i] - ext[along]) * 100);
+      }
+    }
     rows.push_back(row);
   }
   return {{"interactions", total}, {"type_right", right}, {"axis_error_deg", {{"median", median_of(axis_deg)}, {"worst", worst_of(axis_deg)}}},
           {"hinge_error_cm", {{"median", median_of(hinge_cm)}, {"worst", worst_of(hinge_cm)}}},
-          {"door_range_error_deg", {{"median", median_of(range_error)}, {"worst", worst_of(range_error)}}}, {"rows", rows}};
+          {"door_range_error_deg", {{"median", median_of(range_error)}, {"worst", worst_of(range_error)}}},
+          {"fronts_measured", measured},
+          {"width_error_cm", {{"median", median_of(width_cm)}, {"worst", worst_of(width_cm)}}},
+          {"height_error_cm", {{"median", median_of(height_cm)}, {"worst", worst_of(height_cm)}}},
+          {"drawer_depth_error_cm", {{"median", median_of(depth_cm)}, {"worst", worst_of(depth_cm)}}}, {"rows", rows}};
 }
 
 std::string articulation_report(const json& m) {
   std::string out = fmt::format(
       "# Articulation against the simulator's truth\n\nJoint type right for {} of {} interactions; axis error {:.2f} deg median, {:.2f} deg worst; "
-      "hinge position error {:.2f} cm median, {:.2f} cm worst (doors).\n\n| interaction | front | truth | found | axis error deg | hinge error cm | range error |\n"
-      "|---|---|---|---|---|---|---|\n",
+      "hinge position error {:.2f} cm median, {:.2f} cm worst (doors). Fronts measured from the scans before and after: {} of {}; "
+      "width error {:.1f} cm median, {:.1f} cm worst; height {:.1f} / {:.1f} cm; drawer depth {:.1f} / {:.1f} cm (absolute).\n\n"
+      "| interaction | front | truth | found | axis error deg | hinge error cm | range error | width / height / depth error cm |\n"
+      "|---|---|---|---|---|---|---|---|\n",
       m.at("type_right").get<int>(), m.at("interactions").get<int>(), m.at("axis_error_deg").at("median").get<double>(),
-      m.at("axis_error_deg").at("worst").get<double>(), m.at("hinge_error_cm").at("median").get<double>(), m.at("hinge_error_cm").at("worst").get<double>());
+      m.at("axis_error_deg").at("worst").get<double>(), m.at("hinge_error_cm").at("median").get<double>(), m.at("hinge_error_cm").at("worst").get<double>(),
+      m.at("fronts_measured").get<int>(), m.at("interactions").get<int>(), m.at("width_error_cm").at("median").get<double>(),
+      m.at("width_error_cm").at("worst").get<double>(), m.at("height_error_cm").at("median").get<double>(), m.at("height_error_cm").at("worst").get<double>(),
+      m.at("drawer_depth_error_cm").at("median").get<double>(), m.at("drawer_depth_error_cm").at("worst").get<double>());
   for (const auto& r : m.at("rows")) {
     std::string range = "-";
     if (r.contains("range_error_cm")) range = fmt::format("{:.1f} cm", r.at("range_error_cm").get<double>());
     if (r.contains("range_error_deg")) range = fmt::format("{:.1f} deg", r.at("range_error_deg").get<double>());
-    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", r.at("interaction").get<std::string>(), r.at("front").get<std::string>(),
+    std::string extents = "not measured";
+    if (r.contains("width_error_cm"))
+      extents = fmt::format("{:.1f} / {:.1f} / {}", r.at("width_error_cm").get<double>(), r.at("height_error_cm").get<double>(),
+                            r.contains("depth_error_cm") ? fmt::format("{:.1f}", r.at("depth_error_cm").get<double>()) : std::string("-"));
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", r.at("interaction").get<std::string>(), r.at("front").get<std::string>(),
                        r.at("truth").get<std::string>(), r.at("found").get<std::string>(),
                        r.contains("axis_error_deg") ? fmt::format("{:.2f}", r.at("axis_error_deg").get<double>()) : "-",
-                       r.contains("hinge_error_cm") ? fmt::format("{:.2f}", r.at("hinge_error_cm").get<double>()) : "-", range);
+                       r.contains("hinge_error_cm") ? fmt::format("{:.2f}", r.at("hinge_error_cm").get<double>()) : "-", range, extents);
   }
   return out;
 }

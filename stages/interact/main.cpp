@@ -6,6 +6,11 @@
 #include <limits>
 
 #include "articulation.hpp"
+#include "semap/common/atomic_file.hpp"
+#include "semap/common/pcd_io.hpp"
+#include "semap/common/pointcloud.hpp"
+#include "semap/common/raw_scan.hpp"
+#include "temporal_difference.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/log.hpp"
@@ -23,11 +28,20 @@ const semap::StageSpec& spec() {
       "articulation models (rigid, prismatic, revolute; chosen by BIC) from the gripper trajectories of opening fronts",
       {{"dataset", "dataset", "a simulated dataset: every interactions/NNN/trajectory.h5", false},
        {"trajectory", "gripper_trajectory", "a trajectory: gripper_trajectory HDF5 or a text log of x y z per line", false, true}},
-      {{"articulation", "articulation", "HDF5: per interaction the joint type, axis, origin, radius, range, residual, BIC of each model"}},
+      {{"articulation", "articulation", "HDF5: per interaction the joint type, axis, origin, radius, range, residual, BIC of each model; the front's "
+                                        "width, height and depth from the scans before and after (dataset episodes)"},
+       {"diffs", "interaction_diffs", "folder: per episode the points only the scan after opening has (PCD; label 1: the front that moved)", false}},
       {real_param("sigma", 0.01, "m", "position noise of the gripper (Sturm et al.: about 1 cm)", 1e-5, 1.0),
        real_param("outlier_sigmas", 3.0, "sigma", "residuals beyond this many sigma are outliers (a slipping grasp)", 0.5, 100.0),
        integer_param("iterations", 500, "samples", "RANSAC samples per model", 1, 1000000),
        real_param("min_motion", 0.02, "m", "a trajectory that moves less did not articulate", 0.0, 10.0),
+       real_param("diff_radius", 0.03, "m", "a point of the scan after with a point of the scan before this close did not move", 0.001, 1.0),
+       real_param("outlier_radius", 0.05, "m", "radius outlier removal of the difference: neighbourhood...", 0.001, 1.0),
+       integer_param("outlier_neighbours", 3, "points", "...and the neighbours a point needs in it", 0, 1000),
+       real_param("diff_cluster_tolerance", 0.10, "m", "clusters of the difference", 0.001, 1.0),
+       integer_param("diff_min_cluster", 30, "points", "points per cluster of the difference", 1, 1000000),
+       real_param("front_reach", 0.5, "m", "the front's cluster (the nearest) comes this close to the gripper's final position", 0.001, 5.0),
+       real_param("door_thickness", 0.04, "m", "a door's points lie this close to its opened plane", 0.001, 1.0),
        real_param("max_radius", 2.0, "m", "a circle larger than this is a line (no kitchen handle is 2 m from its hinge)", 0.01, 1000.0)}};
   return s;
 }
@@ -44,7 +58,15 @@ int main(int argc, char** argv) {
     params.iterations = int(c.integer("iterations"));
     params.min_motion = c.real("min_motion");
     params.max_radius = c.real("max_radius");
-    std::vector<std::pair<std::string, fs::path>> runs;  // name, file
+    in::DiffParams diff;
+    diff.diff_radius = c.real("diff_radius");
+    diff.outlier_radius = c.real("outlier_radius");
+    diff.outlier_neighbours = std::size_t(c.integer("outlier_neighbours"));
+    diff.cluster_tolerance = c.real("diff_cluster_tolerance");
+    diff.min_cluster = std::size_t(c.integer("diff_min_cluster"));
+    diff.front_reach = c.real("front_reach");
+    diff.door_thickness = c.real("door_thickness");
+    std::vector<std::pair<std::string, fs::path>> runs;  // name, trajectory file (an episode's scans beside it)
     if (ctx.has_input("dataset")) {
       const fs::path folder = ctx.input("dataset") / "interactions";
       if (!fs::is_directory(folder)) throw semap::InputError(ctx.input("dataset").string(), "has no interactions/ folder");
@@ -58,13 +80,35 @@ int main(int argc, char** argv) {
       for (const auto& t : ctx.inputs("trajectory")) runs.emplace_back((t.parent_path().filename() / t.stem()).string(), t);
     if (runs.empty()) throw semap::InputError(ctx.has_input("dataset") ? ctx.input("dataset").string() : "semap-interact", "no trajectories to fit (give --in dataset= or --in trajectory=)");
     std::vector<in::Articulation> fits;
+    std::vector<in::FrontMeasure> fronts;
     std::vector<std::size_t> samples;
+    // All sweeps of a raw scan in its scan frame.
+    auto scan_points = [](const fs::path& path) {
+      const semap::RawScan scan = semap::read_raw_scan(path);
+      std::vector<Eigen::Vector3f> points;
+      for (const auto& sweep : scan.sweeps)
+        for (const auto& p : sweep.points) points.push_back((sweep.base_from_sweep * p.cast<double>()).cast<float>());
+      return points;
+    };
     auto& log = semap::log();
     for (std::size_t r = 0; r < runs.size(); ++r) {
       const auto positions = in::read_trajectory(runs[r].second);
       samples.push_back(positions.size());
       fits.push_back(in::fit_articulation(positions, params, ctx.seed() + r));
       const auto& f = fits.back();
+      const fs::path episode = runs[r].second.parent_path();
+      fronts.emplace_back();
+      if (runs[r].second.filename() == "trajectory.h5" && fs::is_regular_file(episode / "before.h5") && fs::is_regular_file(episode / "after.h5")) {
+        fronts.back() = in::measure_front(scan_points(episode / "before.h5"), scan_points(episode / "after.h5"), f, positions, diff);
+        const auto& m = fronts.back();
+        if (m.valid)
+          log.info("{}: front {:.3f} x {:.3f} m, depth {:.3f} m ({} of {} points that appeared)", runs[r].first, m.width, m.height, m.depth,
+                   m.front.size(), m.difference.size());
+        else
+          log.warn("{}: front not measured: {}", runs[r].first, m.why);
+      } else {
+        fronts.back().why = "no scans before and after";
+      }
       if (f.type == in::JointType::NotArticulated) {
         log.warn("{}: not articulated: {}", runs[r].first, f.why);
         continue;
@@ -130,6 +174,31 @@ int main(int argc, char** argv) {
       file.set_attribute("/", "names", names);
       file.set_attribute("/type", "names", std::string("not_articulated,rigid,prismatic,revolute"));
       file.set_attribute("/type", "why", why);
+      std::vector<double> width, height, depth;
+      std::string front_why;
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& m = fronts[i];
+        width.push_back(m.valid ? m.width : nan);
+        height.push_back(m.valid ? m.height : nan);
+        depth.push_back(m.valid ? m.depth : nan);
+        front_why += (i ? ";" : "") + m.why;
+      }
+      file.write("/front/width", width, {n});
+      file.write("/front/height", height, {n});
+      file.write("/front/depth", depth, {n});
+      file.set_attribute("/front/width", "why", front_why);
     });
+    if (ctx.has_output("diffs"))
+      ctx.write_directory("diffs", "interaction_diffs", 1, [&](const fs::path& folder) {
+        for (std::size_t i = 0; i < fronts.size(); ++i) {
+          semap::PointCloud cloud;
+          cloud.points = fronts[i].difference;
+          cloud.labels.assign(cloud.points.size(), 0);
+          for (auto k : fronts[i].front) cloud.labels[k] = 1;
+          cloud.width = std::uint32_t(cloud.size());
+          semap::write_file_atomically(folder / (runs[i].first.substr(runs[i].first.find_last_of('/') + 1) + ".pcd"),
+                                       semap::encode_pcd(cloud, semap::PcdFormat::BinaryCompressed));
+        }
+      });
   });
 }

@@ -1,0 +1,38 @@
+#pragma once
+// The front that moved (Blodow et al. V-C): the points of the scan after opening with no point
+// of the scan before within a radius, cleaned of isolated points, clustered; the cluster at the
+// gripper's final position is the front. Seen along its opening direction (a drawer's axis, an
+// opened door's normal) its extent gives width and height; the depth comes from what opening
+// uncovered.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "articulation.hpp"
+
+namespace semap::interact {
+
+struct DiffParams {
+  double diff_radius = 0.03;       // m: an after-point with a before-point this close did not move
+  double outlier_radius = 0.05;    // m: radius outlier removal of the difference ...
+  std::size_t outlier_neighbours = 3;  // ... keeps points with this many neighbours
+  double cluster_tolerance = 0.10;  // m
+  std::size_t min_cluster = 30;     // points
+  double front_reach = 0.5;         // m: the front's cluster has a point this close to the gripper's final position
+  double door_thickness = 0.04;     // m: a door's points lie this close to its opened plane
+};
+
+struct FrontMeasure {
+  bool valid = false;
+  std::string why;                          // when not valid
+  std::vector<Eigen::Vector3f> difference;  // after-only points, isolated ones removed
+  std::vector<std::uint32_t> front;         // indices into difference: the front that moved
+  double width = 0, height = 0;             // m, seen along the opening direction
+  double depth = 0;                         // m: drawer: the container uncovered along the axis; door: the cupboard behind it
+  Eigen::Vector3d view = Eigen::Vector3d::Zero();  // the direction the front was seen along
+};
+
+FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after, const Articulation& joint,
+                           const std::vector<Eigen::Vector3d>& trajectory, const DiffParams& params);
+
+}  // namespace semap::interact
