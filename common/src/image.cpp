@@ -3,6 +3,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
+
 #include "semap/common/error.hpp"
 
 namespace semap {
@@ -15,6 +17,38 @@ std::vector<std::uint8_t> encode_png(const Image& image) {
   std::vector<std::uint8_t> png;
   if (!cv::imencode(".png", bgr, png)) throw InternalError("PNG encoding failed");
   return png;
+}
+
+namespace {
+
+cv::Mat view_of(Image& image) { return cv::Mat(image.height, image.width, CV_8UC3, image.rgb.data()); }
+cv::Scalar colour(std::uint32_t rgb) { return cv::Scalar((rgb >> 16) & 255, (rgb >> 8) & 255, rgb & 255); }  // the buffer is RGB
+cv::Point at(double u, double v) { return cv::Point(int(std::lround(u)), int(std::lround(v))); }
+
+}  // namespace
+
+Image blank_image(int width, int height, std::uint32_t rgb) {
+  Image image{width, height, {}};
+  image.rgb.resize(std::size_t(width) * height * 3);
+  for (std::size_t i = 0; i < image.rgb.size(); i += 3)
+    image.rgb[i] = std::uint8_t(rgb >> 16), image.rgb[i + 1] = std::uint8_t(rgb >> 8), image.rgb[i + 2] = std::uint8_t(rgb);
+  return image;
+}
+
+void draw_dot(Image& image, double u, double v, int size, std::uint32_t rgb) {
+  cv::Mat m = view_of(image);
+  const cv::Point c = at(u, v);
+  cv::rectangle(m, cv::Point(c.x - size / 2, c.y - size / 2), cv::Point(c.x - size / 2 + size - 1, c.y - size / 2 + size - 1), colour(rgb), cv::FILLED);
+}
+
+void draw_line(Image& image, double u0, double v0, double u1, double v1, std::uint32_t rgb, int thickness) {
+  cv::Mat m = view_of(image);
+  cv::line(m, at(u0, v0), at(u1, v1), colour(rgb), thickness);
+}
+
+void draw_circle(Image& image, double u, double v, double radius, std::uint32_t rgb, int thickness) {
+  cv::Mat m = view_of(image);
+  cv::circle(m, at(u, v), int(std::lround(radius)), colour(rgb), thickness);
 }
 
 Image decode_png(const std::vector<std::uint8_t>& png, const std::string& origin) {

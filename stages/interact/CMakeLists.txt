@@ -1,1 +1,1 @@
-semap_add_stage(interact articulation.cpp temporal_difference.cpp trajectory.cpp)
+semap_add_stage(interact articulation.cpp picture.cpp temporal_difference.cpp trajectory.cpp)

@@ -10,6 +10,7 @@
 #include "semap/common/pcd_io.hpp"
 #include "semap/common/pointcloud.hpp"
 #include "semap/common/raw_scan.hpp"
+#include "picture.hpp"
 #include "temporal_difference.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
@@ -30,7 +31,8 @@ const semap::StageSpec& spec() {
        {"trajectory", "gripper_trajectory", "a trajectory: gripper_trajectory HDF5 or a text log of x y z per line", false, true}},
       {{"articulation", "articulation", "HDF5: per interaction the joint type, axis, origin, radius, range, residual, BIC of each model; the front's "
                                         "width, height and depth from the scans before and after (dataset episodes)"},
-       {"diffs", "interaction_diffs", "folder: per episode the points only the scan after opening has (PCD; label 1: the front that moved)", false}},
+       {"diffs", "interaction_diffs", "folder: per episode the points only the scan after opening has (PCD; label 1: the front that moved)", false},
+       {"pictures", "interaction_pictures", "folder: per interaction a PNG of the trajectory with both fitted models and of the front that moved", false}},
       {real_param("sigma", 0.01, "m", "position noise of the gripper (Sturm et al.: about 1 cm)", 1e-5, 1.0),
        real_param("outlier_sigmas", 3.0, "sigma", "residuals beyond this many sigma are outliers (a slipping grasp)", 0.5, 100.0),
        integer_param("iterations", 500, "samples", "RANSAC samples per model", 1, 1000000),
@@ -82,6 +84,7 @@ int main(int argc, char** argv) {
     std::vector<in::Articulation> fits;
     std::vector<in::FrontMeasure> fronts;
     std::vector<std::size_t> samples;
+    std::vector<std::vector<Eigen::Vector3d>> trajectories;
     // All sweeps of a raw scan in its scan frame.
     auto scan_points = [](const fs::path& path) {
       const semap::RawScan scan = semap::read_raw_scan(path);
@@ -94,6 +97,7 @@ int main(int argc, char** argv) {
     for (std::size_t r = 0; r < runs.size(); ++r) {
       const auto positions = in::read_trajectory(runs[r].second);
       samples.push_back(positions.size());
+      if (ctx.has_output("pictures")) trajectories.push_back(positions);
       fits.push_back(in::fit_articulation(positions, params, ctx.seed() + r));
       const auto& f = fits.back();
       const fs::path episode = runs[r].second.parent_path();
@@ -188,6 +192,14 @@ int main(int argc, char** argv) {
       file.write("/front/depth", depth, {n});
       file.set_attribute("/front/width", "why", front_why);
     });
+    auto file_stem = [&](std::size_t i) { return runs[i].first.substr(runs[i].first.find_last_of('/') + 1); };
+    if (ctx.has_output("pictures"))
+      ctx.write_directory("pictures", "interaction_pictures", 1, [&](const fs::path& folder) {
+        for (std::size_t i = 0; i < fits.size(); ++i) {
+          const auto png = semap::encode_png(in::interaction_picture(trajectories[i], fits[i], fronts[i]));
+          semap::write_file_atomically(folder / (file_stem(i) + ".png"), std::string(png.begin(), png.end()));
+        }
+      });
     if (ctx.has_output("diffs"))
       ctx.write_directory("diffs", "interaction_diffs", 1, [&](const fs::path& folder) {
         for (std::size_t i = 0; i < fronts.size(); ++i) {
@@ -196,7 +208,7 @@ int main(int argc, char** argv) {
           cloud.labels.assign(cloud.points.size(), 0);
           for (auto k : fronts[i].front) cloud.labels[k] = 1;
           cloud.width = std::uint32_t(cloud.size());
-          semap::write_file_atomically(folder / (runs[i].first.substr(runs[i].first.find_last_of('/') + 1) + ".pcd"),
+          semap::write_file_atomically(folder / (file_stem(i) + ".pcd"),
                                        semap::encode_pcd(cloud, semap::PcdFormat::BinaryCompressed));
         }
       });

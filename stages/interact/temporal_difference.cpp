@@ -105,6 +105,8 @@ FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std
   out.width = uhi - ulo;
   out.height = vhi - vlo;
   out.view = view;
+  out.across = u;
+  out.upright = v;
   if (joint.type == JointType::Prismatic) {
     // The container uncovered behind the pulled front: the front's cluster along the axis.
     std::vector<double> along;

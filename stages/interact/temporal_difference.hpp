@@ -29,7 +29,9 @@ struct FrontMeasure {
   std::vector<std::uint32_t> front;         // indices into difference: the front that moved
   double width = 0, height = 0;             // m, seen along the opening direction
   double depth = 0;                         // m: drawer: the container uncovered along the axis; door: the cupboard behind it
-  Eigen::Vector3d view = Eigen::Vector3d::Zero();  // the direction the front was seen along
+  Eigen::Vector3d view = Eigen::Vector3d::Zero();    // the direction the front was seen along
+  Eigen::Vector3d across = Eigen::Vector3d::Zero();  // width is measured along this, height along upright
+  Eigen::Vector3d upright = Eigen::Vector3d::Zero();
 };
 
 FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after, const Articulation& joint,

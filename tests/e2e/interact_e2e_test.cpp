@@ -62,8 +62,11 @@ TEST_F(InteractE2E, ASimulatedKitchensFrontsAreMeasuredAgainstTheirJoints) {
   const auto sim = run({bin("semap-simulate"), "--config", (testing::source_dir() / "configs/datasets/kitchen-small.toml").string(), "--seed", "3",
                         "--out", "dataset=" + (dir / "ds").string()});
   ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
-  const auto r = run({bin("semap-interact"), "--in", "dataset=" + (dir / "ds").string(), "--out", "articulation=" + (dir / "a.h5").string()});
+  const auto r = run({bin("semap-interact"), "--in", "dataset=" + (dir / "ds").string(), "--out", "articulation=" + (dir / "a.h5").string(),
+                      "--out", "diffs=" + (dir / "diffs").string(), "--out", "pictures=" + (dir / "pictures").string()});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_TRUE(fs::is_regular_file(dir / "diffs/interaction_000.pcd"));
+  EXPECT_GT(fs::file_size(dir / "pictures/interaction_000.png"), 1000u);
   const auto e = run({bin("semap-evaluate"), "--in", "articulation=" + (dir / "a.h5").string(), "--in", "dataset=" + (dir / "ds").string(), "--out",
                       "report=" + (dir / "r.md").string(), "--out", "metrics=" + (dir / "m.json").string()});
   ASSERT_EQ(e.exit_code, 0) << e.stderr_text;
