@@ -64,6 +64,17 @@ def main():
                      f"{m['door_range_error_deg']['median']:.2f} / {m['door_range_error_deg']['worst']:.2f} | {m['fronts_measured']} / {m['interactions']} | "
                      f"{m['width_error_cm']['median']:.1f} ({m['width_error_cm']['worst']:.1f}) / {m['height_error_cm']['median']:.1f} "
                      f"({m['height_error_cm']['worst']:.1f}) / {m['drawer_depth_error_cm']['median']:.1f} ({m['drawer_depth_error_cm']['worst']:.1f}) |")
+    subprocess.run(["build/bin/semap-run", "pipelines/interaction_sweep.toml", "--dataset", IAS_MODEL], cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
+    lines += ["", "### Gripper noise and grasp slips (`pipelines/interaction_sweep.toml`)", "",
+              "Refused: a grasp that slipped before the front moved 10 cm gives a not-articulated record (too little to tell a door from a",
+              "drawer), not a guess.", "",
+              "| setting | type right | wrong | refused | axis error deg median / worst | hinge error cm median / worst |", "|---|---|---|---|---|---|"]
+    for variant, label in (("gripper-0.2cm", "default kitchen, gripper noise 0.2 cm (default)"), ("gripper-1cm", "default kitchen, 1 cm"),
+                           ("gripper-2cm", "default kitchen, 2 cm"), ("slip-2pct", "default kitchen, slips 2 % per step"),
+                           ("slip-5pct", "default kitchen, slips 5 % per step"), ("ias-gripper-1cm", "IAS kitchen, gripper noise 1 cm")):
+        m = json.loads((ROOT / "runs/interaction_sweep" / variant / "evaluation.json").read_text())
+        lines.append(f"| {label} | {m['type_right']} / {m['interactions']} | {m['type_wrong']} | {m['not_articulated']} | "
+                     f"{m['axis_error_deg']['median']:.2f} / {m['axis_error_deg']['worst']:.2f} | {m['hinge_error_cm']['median']:.2f} / {m['hinge_error_cm']['worst']:.2f} |")
     lines += ["", "## 4. Real PR2 runs (Sturm et al., IROS 2010)", "",
               "| mechanism | runs | type right | radius m min / max | axes: largest angle from their mean, deg |", "|---|---|---|---|---|"]
     total = right_total = 0

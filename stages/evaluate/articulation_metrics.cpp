@@ -54,7 +54,7 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
   }
   static const char* kTypes[] = {"not_articulated", "rigid", "prismatic", "revolute"};
   json rows = json::array();
-  int right = 0, total = 0;
+  int right = 0, total = 0, refused = 0;
   std::vector<double> axis_deg, hinge_cm, range_error;
   for (std::size_t i = 0; i < type.size() && i < names.size(); ++i) {
     if (names[i].rfind("interaction_", 0) != 0) continue;
@@ -74,6 +74,7 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
     json row = {{"interaction", names[i]}, {"front", record->at("front")}, {"truth", true_type}, {"found", found}, {"right", found == true_type},
                 {"slipped", record->at("slipped")}};
     right += found == true_type;
+    refused += found == "not_articulated";
     if (found == true_type) {
       const auto& stand = record->at("standpoint");
       const Eigen::Isometry3d world_from_base = planar_isometry(stand.at("x"), stand.at("y"), stand.at("yaw"));
@@ -120,7 +121,7 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
     }
     rows.push_back(row);
   }
-  return {{"interactions", total}, {"type_right", right}, {"axis_error_deg", {{"median", median_of(axis_deg)}, {"worst", worst_of(axis_deg)}}},
+  return {{"interactions", total}, {"type_right", right}, {"not_articulated", refused}, {"type_wrong", total - right - refused}, {"axis_error_deg", {{"median", median_of(axis_deg)}, {"worst", worst_of(axis_deg)}}},
           {"hinge_error_cm", {{"median", median_of(hinge_cm)}, {"worst", worst_of(hinge_cm)}}},
           {"door_range_error_deg", {{"median", median_of(range_error)}, {"worst", worst_of(range_error)}}},
           {"fronts_measured", measured},
@@ -131,12 +132,13 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
 
 std::string articulation_report(const json& m) {
   std::string out = fmt::format(
-      "# Articulation against the simulator's truth\n\nJoint type right for {} of {} interactions; axis error {:.2f} deg median, {:.2f} deg worst; "
+      "# Articulation against the simulator's truth\n\nJoint type right for {} of {} interactions ({} wrong, {} refused as not articulated); axis error {:.2f} deg median, {:.2f} deg worst; "
       "hinge position error {:.2f} cm median, {:.2f} cm worst (doors). Fronts measured from the scans before and after: {} of {}; "
       "width error {:.1f} cm median, {:.1f} cm worst; height {:.1f} / {:.1f} cm; drawer depth {:.1f} / {:.1f} cm (absolute).\n\n"
       "| interaction | front | truth | found | axis error deg | hinge error cm | range error | width / height / depth error cm |\n"
       "|---|---|---|---|---|---|---|---|\n",
-      m.at("type_right").get<int>(), m.at("interactions").get<int>(), m.at("axis_error_deg").at("median").get<double>(),
+      m.at("type_right").get<int>(), m.at("interactions").get<int>(), m.at("type_wrong").get<int>(), m.at("not_articulated").get<int>(),
+      m.at("axis_error_deg").at("median").get<double>(),
       m.at("axis_error_deg").at("worst").get<double>(), m.at("hinge_error_cm").at("median").get<double>(), m.at("hinge_error_cm").at("worst").get<double>(),
       m.at("fronts_measured").get<int>(), m.at("interactions").get<int>(), m.at("width_error_cm").at("median").get<double>(),
       m.at("width_error_cm").at("worst").get<double>(), m.at("height_error_cm").at("median").get<double>(), m.at("height_error_cm").at("worst").get<double>(),

@@ -270,6 +270,10 @@ Articulation fit_articulation(const std::vector<Eigen::Vector3d>& positions, con
     out.why = "the gripper moved " + std::to_string(moved * 100).substr(0, 4) + " cm at most: nothing opened";
     return out;
   }
+  if (moved < params.min_decisive_motion) {
+    out.why = "the gripper moved " + std::to_string(moved * 100).substr(0, 4) + " cm: too little to tell a door's arc from a drawer's line";
+    return out;
+  }
   Rng rng(seed);
   out.rigid = fit_rigid(positions, params);
   out.prismatic = fit_prismatic(positions, params, rng);

@@ -35,6 +35,7 @@ struct Params {
   double outlier_sigmas = 3.0;   // residuals beyond this many sigma are outliers (slips)
   int iterations = 500;          // RANSAC samples per model
   double min_motion = 0.02;      // m: a trajectory moving less than this did not articulate
+  double min_decisive_motion = 0.10;  // m: shorter, a door's arc cannot be told from a drawer's line
   double max_radius = 2.0;       // m: larger circles are lines (no kitchen handle is 2 m from its hinge)
 };
 

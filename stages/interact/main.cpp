@@ -37,6 +37,7 @@ const semap::StageSpec& spec() {
        real_param("outlier_sigmas", 3.0, "sigma", "residuals beyond this many sigma are outliers (a slipping grasp)", 0.5, 100.0),
        integer_param("iterations", 500, "samples", "RANSAC samples per model", 1, 1000000),
        real_param("min_motion", 0.02, "m", "a trajectory that moves less did not articulate", 0.0, 10.0),
+       real_param("min_decisive_motion", 0.10, "m", "a shorter trajectory cannot tell a door from a drawer: not articulated", 0.0, 10.0),
        real_param("diff_radius", 0.03, "m", "a point of the scan after with a point of the scan before this close did not move", 0.001, 1.0),
        real_param("outlier_radius", 0.05, "m", "radius outlier removal of the difference: neighbourhood...", 0.001, 1.0),
        integer_param("outlier_neighbours", 3, "points", "...and the neighbours a point needs in it", 0, 1000),
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
     params.iterations = int(c.integer("iterations"));
     params.min_motion = c.real("min_motion");
     params.max_radius = c.real("max_radius");
+    params.min_decisive_motion = c.real("min_decisive_motion");
     in::DiffParams diff;
     diff.diff_radius = c.real("diff_radius");
     diff.outlier_radius = c.real("outlier_radius");

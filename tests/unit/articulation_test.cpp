@@ -80,6 +80,14 @@ TEST(Articulation, BadTrajectoriesAreNotArticulatedWithAReason) {
   EXPECT_NE(with_nan.why.find("not finite"), std::string::npos);
 }
 
+TEST(Articulation, AnOpeningTooShortToTellIsRefusedNotGuessed) {
+  Rng rng(7);
+  // A grasp that slipped after 6 cm of a door's arc: as straight as a drawer within the noise.
+  const auto fit = fit_articulation(door(0.55, 0.06 / 0.55, 0.002, rng, {0, 0, 0.9}), Params{}, 7);
+  EXPECT_EQ(fit.type, JointType::NotArticulated);
+  EXPECT_NE(fit.why.find("too little to tell"), std::string::npos);
+}
+
 TEST(Articulation, TheSameSeedGivesTheSameFit) {
   Rng a(6), b(6);
   const auto x = door(0.5, 1.0, 0.01, a, {0, 0, 0});
