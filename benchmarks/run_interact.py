@@ -52,8 +52,9 @@ def main():
               "The fit put into the world through the episode's true standpoint; axis error between the fitted and the true axis; hinge",
               "error: the fitted centre's distance from the true hinge line; range: opening distance or angle. Fronts: width and height",
               "of the new points seen along the opening direction against the front's box, drawer depth against the box along the axis;",
-              "measured where the scan after opening sees the front (from the standpoint the pulled drawer comes too close for the",
-              "tilting laser: what it sees is the container behind it).", "",
+              "measured where the scans (from 1.3 m in front of the handle) see the front. Out of their view: the lower half of the",
+              "lowest drawers, the bottom-hinged doors lying open near the floor; a drawer's depth as the paper measures it (its front",
+              "planes' distance) is its opening, 45 cm against boxes of 52.5 cm ([docs/interaction.md](../../docs/interaction.md)).", "",
               "| dataset | type right | axis error deg median / worst | hinge error cm median / worst | door range error deg median / worst | fronts measured | width / height / drawer depth error cm, median (worst) |",
               "|---|---|---|---|---|---|---|"]
     for label, path in (("default kitchen (17 openings)", "runs/quickstart/interaction/evaluation.json"),

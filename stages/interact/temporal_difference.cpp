@@ -83,7 +83,7 @@ FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std
     std::vector<std::uint32_t> on_door;
     for (auto i : out.front) {
       const Eigen::Vector3d d = out.difference[i].cast<double>() - joint.revolute.origin;
-      if (std::abs(view.dot(d)) <= params.door_thickness && radial.dot(d) >= -params.door_thickness) on_door.push_back(i);
+      if (std::abs(view.dot(d)) <= params.door_thickness && radial.dot(d) >= 0) on_door.push_back(i);
     }
     if (on_door.size() < params.min_cluster) {
       out.why = "too few new points on the opened door's plane";
@@ -108,10 +108,25 @@ FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std
   out.across = u;
   out.upright = v;
   if (joint.type == JointType::Prismatic) {
-    // The container uncovered behind the pulled front: the front's cluster along the axis.
-    std::vector<double> along;
-    for (auto i : out.front) along.push_back(view.dot(out.difference[i].cast<double>()));
-    out.depth = percentile(along, 0.98) - percentile(along, 0.02);
+    // As the paper: the distance between the front planes before and after. Before: the points
+    // the scan after no longer has, within the front's outline seen along the axis.
+    const KdTree after_tree(after);
+    std::vector<double> old_front, new_front;
+    std::vector<std::uint32_t> index;
+    std::vector<float> d2;
+    for (const auto& p : before) {
+      const Eigen::Vector3d q = p.cast<double>();
+      const double pu = u.dot(q), pv = v.dot(q);
+      if (pu < ulo || pu > uhi || pv < vlo || pv > vhi) continue;
+      if (after_tree.knn(p, 1, index, d2) == 1 && d2[0] <= params.diff_radius * params.diff_radius) continue;
+      old_front.push_back(view.dot(q));
+    }
+    for (auto i : out.front) new_front.push_back(view.dot(out.difference[i].cast<double>()));
+    if (old_front.size() < params.outlier_neighbours + 1) {
+      out.why = "the front's place before opening is not in the scan before";
+      return out;
+    }
+    out.depth = std::abs(percentile(new_front, 0.5) - percentile(old_front, 0.5));
   } else {
     // The cupboard behind the closed door: new points behind the door's closed plane, within
     // its footprint (seen from the front before opening).

@@ -28,7 +28,7 @@ struct FrontMeasure {
   std::vector<Eigen::Vector3f> difference;  // after-only points, isolated ones removed
   std::vector<std::uint32_t> front;         // indices into difference: the front that moved
   double width = 0, height = 0;             // m, seen along the opening direction
-  double depth = 0;                         // m: drawer: the container uncovered along the axis; door: the cupboard behind it
+  double depth = 0;                         // m: drawer: the distance between its front planes before and after (the paper's depth); door: the cupboard behind it
   Eigen::Vector3d view = Eigen::Vector3d::Zero();    // the direction the front was seen along
   Eigen::Vector3d across = Eigen::Vector3d::Zero();  // width is measured along this, height along upright
   Eigen::Vector3d upright = Eigen::Vector3d::Zero();

@@ -102,7 +102,7 @@ void write_trajectory(const std::filesystem::path& path, const Episode& episode,
   for (const auto& p : episode.trajectory) positions.insert(positions.end(), {p.x(), p.y(), p.z()});
   file.write<double>("/positions", positions, {episode.trajectory.size(), 3});
   file.write<double>("/grasp", {episode.trajectory.front().x(), episode.trajectory.front().y(), episode.trajectory.front().z()}, {3});
-  file.set_attribute("/positions", "frame", std::string("base of the standpoint (the robot does not move while it pulls)"));
+  file.set_attribute("/positions", "frame", std::string("base of the standpoint the scans before and after were taken from"));
   write_provenance(file, provenance);
   file.close();
 }

@@ -50,6 +50,9 @@ const semap::StageSpec& spec() {
        real_param("calibration_error_px", 3.0, "px", "re-projection error of the camera extrinsics the pipeline gets", 0.0, 100.0),
        integer_param("interactions", -1, "fronts", "interaction episodes: every front with a handle (-1), none (0) or at most this many", -1, 10000),
        real_param("standoff", 0.75, "m", "distance of the robot from the handle it pulls", 0.3, 3.0),
+       real_param("view_distance", 1.3, "m", "distance from the handle of the pose the scans before and after are taken from (the robot steps "
+                  "forward to pull and back to look: at the standoff a pulled drawer is below the tilting laser's view); <= standoff: scan from the standoff",
+                  0.0, 5.0),
        real_param("gripper_sigma", 0.002, "m", "noise of the recorded gripper positions", 0.0, 0.1),
        real_param("slip_probability", 0.0, "", "chance per pull step that the grasp slips", 0.0, 1.0),
        real_param("pull_error_threshold", 0.03, "m", "Cartesian error that ends a pull (Algorithm 1)", 0.001, 1.0),
@@ -73,7 +76,7 @@ std::string scan_name(int i) {
 std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene& scene, const std::vector<semap::simulate::TruthObject>& objects,
                                                     const semap::simulate::ScanParams& params, const semap::simulate::PullParams& pull,
                                                     const Eigen::Isometry3d& calibration, std::int64_t limit, double standoff,
-                                                    std::uint64_t seed) {
+                                                    double view_distance, std::uint64_t seed) {
   namespace sim = semap::simulate;
   std::vector<sim::Episode> episodes;
   if (limit == 0) return episodes;
@@ -94,25 +97,31 @@ std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene
     const Eigen::Vector3d grasp = handle.pose.translation();
     const Eigen::Vector3d direction = sim::opening_direction(scene, joint, scene.joints[joint].child, grasp);
     const sim::Pose2 stand = sim::standpoint_for(grasp, direction, standoff);
-    const int ix = int((stand.x - grid.origin.x()) / grid.resolution), iy = int((stand.y - grid.origin.y()) / grid.resolution);
-    if (grid.is_blocked(ix, iy)) {
+    // The scans are taken from further back when there is room (the robot returns there exactly:
+    // its own short steps, odometry error left out).
+    const sim::Pose2 further = sim::standpoint_for(grasp, direction, std::max(view_distance, standoff));
+    auto blocked = [&](const sim::Pose2& p) {
+      return grid.is_blocked(int((p.x - grid.origin.x()) / grid.resolution), int((p.y - grid.origin.y()) / grid.resolution));
+    };
+    if (blocked(stand)) {
       semap::log().info("no room to stand in front of {}: no episode", front.id);
       continue;
     }
+    const sim::Pose2 view = blocked(further) ? stand : further;
     done[handle.parent] = true;
     sim::Episode e;
     e.front = handle.parent;
     e.handle = int(h);
     e.joint = front.joint->name;
-    e.standpoint = stand;
+    e.standpoint = view;
     const int index = int(episodes.size());
-    e.before = sim::simulate_scan(closed, stand, one_sweep, calibration, sim::stream_seed(seed, 0xe9, std::uint64_t(index), 0), 0);
+    e.before = sim::simulate_scan(closed, view, one_sweep, calibration, sim::stream_seed(seed, 0xe9, std::uint64_t(index), 0), 0);
     sim::Scene opened = scene;
     const auto result = sim::pull_with_algorithm1(opened, joint, grasp, direction, pull, sim::stream_seed(seed, 0xe9, std::uint64_t(index), 1));
     const sim::RayCaster open_caster(opened);
-    e.after = sim::simulate_scan(open_caster, stand, one_sweep, calibration, sim::stream_seed(seed, 0xe9, std::uint64_t(index), 2), 0);
+    e.after = sim::simulate_scan(open_caster, view, one_sweep, calibration, sim::stream_seed(seed, 0xe9, std::uint64_t(index), 2), 0);
     e.after.odometry = e.before.odometry;  // the robot has not moved: one pose estimate for both scans
-    const Eigen::Isometry3d base_from_world = sim::to_isometry(stand).inverse();
+    const Eigen::Isometry3d base_from_world = sim::to_isometry(view).inverse();
     for (const auto& p : result.trajectory) e.trajectory.push_back(base_from_world * p);
     e.opened_to = result.final_value;
     e.slipped = result.slipped;
@@ -210,7 +219,8 @@ int main(int argc, char** argv) {
       drive = sim::drive_through(scene, caster, poses, path_params, sim::stream_seed(ctx.seed(), 0xd71e));
       semap::log().info("drove through the scan poses: {} base-laser scans", drive.samples.size());
     }
-    const auto episodes = make_episodes(scene, info.objects, params, pull, calibration, c.integer("interactions"), c.real("standoff"), ctx.seed());
+    const auto episodes = make_episodes(scene, info.objects, params, pull, calibration, c.integer("interactions"), c.real("standoff"),
+                                        c.real("view_distance"), ctx.seed());
     ctx.write_directory("dataset", "dataset", 1, [&](const std::filesystem::path& dir) {
       std::filesystem::create_directories(dir / "scans");
       std::filesystem::create_directories(dir / "truth");
