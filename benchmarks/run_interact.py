@@ -65,6 +65,15 @@ def main():
                      f"{m['door_range_error_deg']['median']:.2f} / {m['door_range_error_deg']['worst']:.2f} | {m['fronts_measured']} / {m['interactions']} | "
                      f"{m['width_error_cm']['median']:.1f} ({m['width_error_cm']['worst']:.1f}) / {m['height_error_cm']['median']:.1f} "
                      f"({m['height_error_cm']['worst']:.1f}) / {m['drawer_depth_error_cm']['median']:.1f} ({m['drawer_depth_error_cm']['worst']:.1f}) |")
+    lines += ["", "### Fronts resolved by opening", "",
+              "semap-fronts' hypotheses (colour regions: fronts of one colour side by side are one ambiguous region) against the same",
+              "hypotheses after semap-interact replaced every opened front's by the measured one (the scan before registered to the map,",
+              "the motion undone, the rectangle in the front plane), both measured by semap-evaluate against the truth's doors and drawers.", "",
+              "| dataset | hypotheses | ambiguous | median best IoU | IoU >= 0.9 and extents within 2 cm |", "|---|---|---|---|---|"]
+    for label, run in (("default kitchen", "runs/quickstart"), ("IAS kitchen", "runs/ias_kitchen")):
+        for stage, path in (("semap-fronts", "interpretation/evaluation.json"), ("after opening", "interaction/fronts_evaluation.json")):
+            f = json.loads((ROOT / run / path).read_text())["fronts"]
+            lines.append(f"| {label}, {stage} | {f['hypotheses']} | {f['ambiguous']} | {f['iou_median']:.2f} | {f['within_target']} / {f['truth']} |")
     subprocess.run(["build/bin/semap-run", "pipelines/interaction_sweep.toml", "--dataset", IAS_MODEL], cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
     lines += ["", "### Gripper noise and grasp slips (`pipelines/interaction_sweep.toml`)", "",
               "Refused: a grasp that slipped before the front moved 10 cm gives a not-articulated record (too little to tell a door from a",

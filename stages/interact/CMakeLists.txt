@@ -1,1 +1,2 @@
-semap_add_stage(interact articulation.cpp picture.cpp temporal_difference.cpp trajectory.cpp)
+semap_add_stage(interact articulation.cpp picture.cpp resolve_fronts.cpp temporal_difference.cpp trajectory.cpp)
+target_link_libraries(semap_interact PUBLIC semap_fronts semap_register semap_preprocess)

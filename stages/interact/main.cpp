@@ -11,6 +11,7 @@
 #include "semap/common/pointcloud.hpp"
 #include "semap/common/raw_scan.hpp"
 #include "picture.hpp"
+#include "resolve_fronts.hpp"
 #include "temporal_difference.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
@@ -28,10 +29,15 @@ const semap::StageSpec& spec() {
       "interact",
       "articulation models (rigid, prismatic, revolute; chosen by BIC) from the gripper trajectories of opening fronts",
       {{"dataset", "dataset", "a simulated dataset: every interactions/NNN/trajectory.h5", false},
-       {"trajectory", "gripper_trajectory", "a trajectory: gripper_trajectory HDF5 or a text log of x y z per line", false, true}},
+       {"trajectory", "gripper_trajectory", "a trajectory: gripper_trajectory HDF5 or a text log of x y z per line", false, true},
+       {"cloud", "registered_cloud", "with the dataset: the registered map the fronts were found in (resolves them)", false},
+       {"planes", "planes", "its planes", false},
+       {"fixtures", "fixtures", "its fixtures", false},
+       {"hypotheses", "hypotheses", "its front hypotheses (semap-fronts), resolved by the openings", false}},
       {{"articulation", "articulation", "HDF5: per interaction the joint type, axis, origin, radius, range, residual, BIC of each model; the front's "
                                         "width, height and depth from the scans before and after (dataset episodes)"},
        {"diffs", "interaction_diffs", "folder: per episode the points only the scan after opening has (PCD; label 1: the front that moved)", false},
+       {"fronts", "hypotheses", "with cloud, planes, fixtures, hypotheses: the hypotheses with every opened front measured, not ambiguous", false},
        {"pictures", "interaction_pictures", "folder: per interaction a PNG of the trajectory with both fitted models and of the front that moved", false}},
       {real_param("sigma", 0.01, "m", "position noise of the gripper (Sturm et al.: about 1 cm)", 1e-5, 1.0),
        real_param("outlier_sigmas", 3.0, "sigma", "residuals beyond this many sigma are outliers (a slipping grasp)", 0.5, 100.0),
@@ -87,6 +93,12 @@ int main(int argc, char** argv) {
     std::vector<in::FrontMeasure> fronts;
     std::vector<std::size_t> samples;
     std::vector<std::vector<Eigen::Vector3d>> trajectories;
+    const bool resolve = ctx.has_input("hypotheses");
+    if (resolve != ctx.has_output("fronts") || (resolve && (!ctx.has_input("cloud") || !ctx.has_input("planes") || !ctx.has_input("fixtures") ||
+                                                           !ctx.has_input("dataset"))))
+      throw semap::InputError(resolve ? ctx.input("hypotheses").string() : "semap-interact",
+                              "resolving fronts needs --in dataset, cloud, planes, fixtures, hypotheses and --out fronts together");
+    std::vector<in::Opening> openings;
     // All sweeps of a raw scan in its scan frame.
     auto scan_points = [](const fs::path& path) {
       const semap::RawScan scan = semap::read_raw_scan(path);
@@ -105,7 +117,13 @@ int main(int argc, char** argv) {
       const fs::path episode = runs[r].second.parent_path();
       fronts.emplace_back();
       if (runs[r].second.filename() == "trajectory.h5" && fs::is_regular_file(episode / "before.h5") && fs::is_regular_file(episode / "after.h5")) {
-        fronts.back() = in::measure_front(scan_points(episode / "before.h5"), scan_points(episode / "after.h5"), f, positions, diff);
+        const auto before = scan_points(episode / "before.h5");
+        fronts.back() = in::measure_front(before, scan_points(episode / "after.h5"), f, positions, diff);
+        if (resolve) {
+          const semap::RawScan raw = semap::read_raw_scan(episode / "before.h5");
+          openings.push_back({runs[r].first, f, fronts.back(), positions, before,
+                              semap::planar_isometry(raw.odometry_x, raw.odometry_y, raw.odometry_yaw)});
+        }
         const auto& m = fronts.back();
         if (m.valid)
           log.info("{}: front {:.3f} x {:.3f} m, depth {:.3f} m ({} of {} points that appeared)", runs[r].first, m.width, m.height, m.depth,
@@ -194,6 +212,21 @@ int main(int argc, char** argv) {
       file.write("/front/depth", depth, {n});
       file.set_attribute("/front/width", "why", front_why);
     });
+    if (resolve) {
+      const semap::PointCloud map = semap::read_pcd(ctx.input("cloud"));
+      const auto planes = semap::planes::read_plane_set(ctx.input("planes"));
+      const auto fixtures = semap::fixtures::read_fixture_set(ctx.input("fixtures"));
+      const auto hypotheses = semap::fronts::read_hypotheses(ctx.input("hypotheses"));
+      if (planes.cloud_points != map.size() || fixtures.cloud_points != map.size())
+        throw semap::InputError(ctx.input("cloud").string(), "the planes and fixtures were found in another cloud");
+      in::ResolveReport report;
+      const auto resolved = in::resolve_fronts(map, planes, fixtures, hypotheses, openings, report);
+      for (const auto& note : report.notes) log.warn("{}", note);
+      std::size_t ambiguous = 0;
+      for (const auto& h : resolved) ambiguous += h.ambiguous;
+      log.info("{} of {} openings resolved their front; {} hypotheses, {} still ambiguous", report.resolved, openings.size(), resolved.size(), ambiguous);
+      ctx.write_hdf5("fronts", "hypotheses", 1, [&](semap::H5File& file) { semap::fronts::write_hypotheses(file, resolved, map.size(), map.has_rgb()); });
+    }
     auto file_stem = [&](std::size_t i) { return runs[i].first.substr(runs[i].first.find_last_of('/') + 1); };
     if (ctx.has_output("pictures"))
       ctx.write_directory("pictures", "interaction_pictures", 1, [&](const fs::path& folder) {

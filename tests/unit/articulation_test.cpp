@@ -1,11 +1,16 @@
 // Articulation models from gripper trajectories: a drawer's line and a door's arc are told
-// apart by BIC with noise and slips; bad trajectories are refused with a reason.
+// apart by BIC with noise and slips; bad trajectories are refused with a reason; an opened
+// front resolves an ambiguous hypothesis.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 
 #include "articulation.hpp"
+#include "fixtures.hpp"
+#include "planes.hpp"
+#include "resolve_fronts.hpp"
+#include "synthetic_room.hpp"
 #include "semap/common/random.hpp"
 
 namespace semap::interact {
@@ -95,6 +100,51 @@ TEST(Articulation, TheSameSeedGivesTheSameFit) {
   const auto f = fit_articulation(x, Params{}, 9), g = fit_articulation(y, Params{}, 9);
   EXPECT_EQ(f.revolute.origin, g.revolute.origin);
   EXPECT_EQ(f.revolute.radius, g.revolute.radius);
+}
+
+}  // namespace
+}  // namespace semap::interact
+
+// Resolving: two fronts of one colour are one ambiguous hypothesis until one is opened.
+
+namespace semap::interact {
+namespace {
+
+TEST(ResolveFronts, AnOpenedFrontReplacesTheAmbiguousRegion) {
+  auto room = testing::synthetic_room();
+  for (auto& rgb : room.cloud.rgb)
+    if (rgb == pack_rgb(40, 60, 170)) rgb = pack_rgb(190, 50, 40);  // both fronts red
+  planes::Report pr;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  fixtures::Report fr;
+  const auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
+  fronts::Report report;
+  const auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
+  ASSERT_EQ(hypotheses.size(), 1u);
+  ASSERT_TRUE(hypotheses[0].ambiguous);
+  // The first front (x 0.5-1.5) pulled 0.4 m out along +y, as a drawer: its points after.
+  Opening o;
+  o.name = "interaction_000";
+  o.joint.type = JointType::Prismatic;
+  o.joint.prismatic.valid = true;
+  o.joint.prismatic.axis = room.world_from_room.linear() * Eigen::Vector3d::UnitY();
+  o.joint.prismatic.range = 0.4;
+  o.front.valid = true;
+  Rng rng(8);
+  PointCloud moved;
+  testing::add_rectangle(moved, {0.5, 0.6 + 0.4, 0.1}, {1.0, 0, 0}, {0, 0, 0.76}, {0, 1, 0}, 0.02, 0, rng, 0.002);
+  for (const auto& p : moved.points) o.front.difference.push_back((room.world_from_room * p.cast<double>()).cast<float>());
+  for (std::uint32_t i = 0; i < o.front.difference.size(); ++i) o.front.front.push_back(i);
+  o.trajectory = {room.world_from_room * room.handle_centre[0], room.world_from_room * (room.handle_centre[0] + Eigen::Vector3d(0, 0.4, 0))};
+  o.before = room.cloud.points;  // the standpoint is the map's frame here
+  ResolveReport rr;
+  const auto resolved = resolve_fronts(room.cloud, set, found, hypotheses, {o}, rr);
+  EXPECT_EQ(rr.resolved, 1u);
+  ASSERT_EQ(resolved.size(), 1u);  // the ambiguous region (it held the pulled handle) is replaced
+  EXPECT_FALSE(resolved[0].ambiguous);
+  EXPECT_NEAR(resolved[0].width(), 1.0, 0.02);
+  EXPECT_NEAR(resolved[0].height(), 0.76, 0.02);
+  EXPECT_EQ(resolved[0].fixtures.size(), 1u);  // the pulled handle, not the other front's
 }
 
 }  // namespace

@@ -1,0 +1,111 @@
+#include "resolve_fronts.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pairwise.hpp"
+#include "preprocess.hpp"
+#include "semap/common/kdtree.hpp"
+
+namespace semap::interact {
+namespace {
+
+// The front's points as they were before opening: the joint's motion undone.
+std::vector<Eigen::Vector3d> closed_front(const Opening& o) {
+  std::vector<Eigen::Vector3d> out;
+  Eigen::Isometry3d undo = Eigen::Isometry3d::Identity();
+  if (o.joint.type == JointType::Prismatic) {
+    undo = Eigen::Translation3d(-o.joint.prismatic.range * o.joint.prismatic.axis);
+  } else {
+    undo = Eigen::Translation3d(o.joint.revolute.origin) * Eigen::AngleAxisd(-o.joint.revolute.range, o.joint.revolute.axis) *
+           Eigen::Translation3d(-o.joint.revolute.origin);
+  }
+  for (auto i : o.front.front) out.push_back(undo * o.front.difference[i].cast<double>());
+  return out;
+}
+
+}  // namespace
+
+std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const planes::PlaneSet& planes, const fixtures::FixtureSet& fixtures,
+                                               const std::vector<fronts::Hypothesis>& hypotheses, const std::vector<Opening>& openings,
+                                               ResolveReport& report) {
+  std::vector<fronts::Hypothesis> out = hypotheses;
+  const KdTree map_tree(map.points);
+  const Eigen::Vector3d up = planes.up();
+  register_scans::PairwiseParams align;
+  align.icp.start_distance = 0.3;
+  align.icp.height_band = 0.05;
+  align.icp.curvature_band = 1.0;
+  for (const auto& o : openings) {
+    if (!o.front.valid) {
+      report.notes.push_back(o.name + ": " + o.front.why);
+      continue;
+    }
+    // The scan before, registered to the map from its odometry guess.
+    PointCloud before;
+    before.points = o.before;
+    preprocess::estimate_normals(before, preprocess::NormalSearch::Knn, 20, 0.05);
+    const auto pair = register_scans::align_pair(map, before, o.map_from_standpoint_guess, align, &map_tree);
+    if (!pair.converged) {
+      report.notes.push_back(o.name + ": the scan before did not register to the map (fitness " + std::to_string(pair.fitness).substr(0, 4) + ")");
+      continue;
+    }
+    const Eigen::Isometry3d& map_from_stand = pair.target_from_source;
+    // The fixture pulled: the handle nearest the grasp.
+    const Eigen::Vector3d grasp = map_from_stand * o.trajectory.front();
+    int handle = -1;
+    double nearest = 0.10;
+    for (std::size_t h = 0; h < fixtures.handles.size(); ++h) {
+      const auto& bar = fixtures.handles[h];
+      const Eigen::Vector3d d = bar.b - bar.a;
+      const double t = d.squaredNorm() > 0 ? std::clamp((grasp - bar.a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+      const double dist = (grasp - (bar.a + t * d)).norm();
+      if (dist < nearest) nearest = dist, handle = int(h);
+    }
+    if (handle < 0) {
+      report.notes.push_back(o.name + ": no handle of the map within 10 cm of the grasp");
+      continue;
+    }
+    const int plane_index = fixtures.handles[std::size_t(handle)].front;
+    const PlaneFrame frame = planes.planes[std::size_t(plane_index)].frame(up);
+    fronts::Hypothesis h;
+    h.plane = plane_index;
+    h.low = Eigen::Vector2d::Constant(1e9);
+    h.high = Eigen::Vector2d::Constant(-1e9);
+    for (const auto& p : closed_front(o)) {
+      const Eigen::Vector2d q = frame.to_plane(map_from_stand * p);
+      h.low = h.low.cwiseMin(q), h.high = h.high.cwiseMax(q);
+    }
+    h.corners = {frame.from_plane(h.low), frame.from_plane({h.high.x(), h.low.y()}), frame.from_plane(h.high), frame.from_plane({h.low.x(), h.high.y()})};
+    // Its fixtures: every handle and knob of that plane inside the rectangle; its points: the
+    // plane's inside it.
+    auto inside = [&](const Eigen::Vector3d& p) {
+      const Eigen::Vector2d q = frame.to_plane(p);
+      return q.x() >= h.low.x() && q.x() <= h.high.x() && q.y() >= h.low.y() && q.y() <= h.high.y();
+    };
+    for (std::size_t k = 0; k < fixtures.handles.size(); ++k)
+      if (fixtures.handles[k].front == plane_index && inside(fixtures.handles[k].centre())) h.fixtures.push_back(int(k));
+    for (std::size_t k = 0; k < fixtures.knobs.size(); ++k)
+      if (fixtures.knobs[k].front == plane_index && inside(fixtures.knobs[k].centre)) h.fixtures.push_back(int(fixtures.handles.size() + k));
+    if (std::find(h.fixtures.begin(), h.fixtures.end(), handle) == h.fixtures.end()) h.fixtures.insert(h.fixtures.begin(), handle);
+    std::vector<double> grey;
+    const auto intensity = fronts::intensities(map);
+    for (auto i : planes.planes[std::size_t(plane_index)].inliers)
+      if (inside(map.points[i].cast<double>())) h.points.push_back(i), grey.push_back(intensity[i]);
+    const auto model = median_and_mad(grey);
+    h.median = model.median;
+    h.mad = model.mad;
+    h.why = "opened (" + o.name + ")";
+    // It replaces every hypothesis grown from the handle pulled.
+    out.erase(std::remove_if(out.begin(), out.end(),
+                             [&](const fronts::Hypothesis& x) {
+                               return x.why.rfind("opened", 0) != 0 && std::find(x.fixtures.begin(), x.fixtures.end(), handle) != x.fixtures.end();
+                             }),
+              out.end());
+    out.push_back(std::move(h));
+    ++report.resolved;
+  }
+  return out;
+}
+
+}  // namespace semap::interact
