@@ -45,6 +45,7 @@ const semap::StageSpec& spec() {
        real_param("min_motion", 0.02, "m", "a trajectory that moves less did not articulate", 0.0, 10.0),
        real_param("min_decisive_motion", 0.10, "m", "a shorter trajectory cannot tell a door from a drawer: not articulated", 0.0, 10.0),
        real_param("diff_radius", 0.03, "m", "a point of the scan after with a point of the scan before this close did not move", 0.001, 1.0),
+       real_param("min_common", 0.5, "share", "scans before and after sharing fewer of their points are not of one standpoint", 0.0, 1.0),
        real_param("outlier_radius", 0.05, "m", "radius outlier removal of the difference: neighbourhood...", 0.001, 1.0),
        integer_param("outlier_neighbours", 3, "points", "...and the neighbours a point needs in it", 0, 1000),
        real_param("diff_cluster_tolerance", 0.10, "m", "clusters of the difference", 0.001, 1.0),
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
     in::DiffParams diff;
     diff.diff_radius = c.real("diff_radius");
     diff.outlier_radius = c.real("outlier_radius");
+    diff.min_common = c.real("min_common");
     diff.outlier_neighbours = std::size_t(c.integer("outlier_neighbours"));
     diff.cluster_tolerance = c.real("diff_cluster_tolerance");
     diff.min_cluster = std::size_t(c.integer("diff_min_cluster"));

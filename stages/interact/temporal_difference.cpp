@@ -44,6 +44,13 @@ FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std
   std::vector<Eigen::Vector3f> candidates;
   for (std::size_t i = 0; i < after.size(); ++i)
     if (moved[i]) candidates.push_back(after[i]);
+  // Scans from one standpoint share nearly everything but the front; scans that do not are not
+  // before and after of one opening.
+  const double common = 1.0 - double(candidates.size()) / double(after.size());
+  if (common < params.min_common) {
+    out.why = "the scans before and after do not overlap (" + std::to_string(int(common * 100)) + " % of the points in common)";
+    return out;
+  }
   if (candidates.empty()) {
     out.why = "the scans before and after do not differ: nothing opened in view";
     return out;

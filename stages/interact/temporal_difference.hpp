@@ -14,6 +14,7 @@ namespace semap::interact {
 
 struct DiffParams {
   double diff_radius = 0.03;       // m: an after-point with a before-point this close did not move
+  double min_common = 0.5;         // share of the after-points unmoved: less, the scans are not of one standpoint
   double outlier_radius = 0.05;    // m: radius outlier removal of the difference ...
   std::size_t outlier_neighbours = 3;  // ... keeps points with this many neighbours
   double cluster_tolerance = 0.10;  // m

@@ -66,6 +66,13 @@ TEST_F(InteractE2E, ASimulatedKitchensFrontsAreMeasuredAgainstTheirJoints) {
                       "--out", "diffs=" + (dir / "diffs").string(), "--out", "pictures=" + (dir / "pictures").string()});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   EXPECT_TRUE(fs::is_regular_file(dir / "diffs/interaction_000.pcd"));
+  // Scans that do not overlap (episode 0's scan after replaced by a scan from elsewhere): that
+  // front is a failed record with the reason, the rest as before.
+  fs::copy_file(dir / "ds/scans/scan_001.h5", dir / "ds/interactions/000/after.h5", fs::copy_options::overwrite_existing);
+  const auto mixed = run({bin("semap-interact"), "--in", "dataset=" + (dir / "ds").string(), "--out", "articulation=" + (dir / "b.h5").string()});
+  ASSERT_EQ(mixed.exit_code, 0) << mixed.stderr_text;
+  EXPECT_NE(mixed.stderr_text.find("do not overlap"), std::string::npos);
+  EXPECT_TRUE(std::isnan(H5File::open_read(dir / "b.h5").read<double>("/front/width").data[0]));
   EXPECT_GT(fs::file_size(dir / "pictures/interaction_000.png"), 1000u);
   const auto e = run({bin("semap-evaluate"), "--in", "articulation=" + (dir / "a.h5").string(), "--in", "dataset=" + (dir / "ds").string(), "--out",
                       "report=" + (dir / "r.md").string(), "--out", "metrics=" + (dir / "m.json").string()});
