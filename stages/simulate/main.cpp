@@ -53,6 +53,8 @@ const semap::StageSpec& spec() {
        real_param("view_distance", 1.3, "m", "distance from the handle of the pose the scans before and after are taken from (the robot steps "
                   "forward to pull and back to look: at the standoff a pulled drawer is below the tilting laser's view); <= standoff: scan from the standoff",
                   0.0, 5.0),
+       real_param("episode_tilt_min_deg", -65.0, "deg", "interaction scans: the laser's lowest tilt (negative looks down; looking at a front it tilts over the furniture, not the ceiling)", -89.0, 89.0),
+       real_param("episode_tilt_max_deg", 25.0, "deg", "interaction scans: its highest tilt", -89.0, 89.0),
        real_param("gripper_sigma", 0.002, "m", "noise of the recorded gripper positions", 0.0, 0.1),
        real_param("slip_probability", 0.0, "", "chance per pull step that the grasp slips", 0.0, 1.0),
        real_param("pull_error_threshold", 0.03, "m", "Cartesian error that ends a pull (Algorithm 1)", 0.001, 1.0),
@@ -76,12 +78,16 @@ std::string scan_name(int i) {
 std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene& scene, const std::vector<semap::simulate::TruthObject>& objects,
                                                     const semap::simulate::ScanParams& params, const semap::simulate::PullParams& pull,
                                                     const Eigen::Isometry3d& calibration, std::int64_t limit, double standoff,
-                                                    double view_distance, std::uint64_t seed) {
+                                                    double view_distance, double episode_tilt_min_deg, double episode_tilt_max_deg,
+                                                    std::uint64_t seed) {
   namespace sim = semap::simulate;
   std::vector<sim::Episode> episodes;
   if (limit == 0) return episodes;
   sim::ScanParams one_sweep = params;
   one_sweep.laser.sweeps = 1;
+  // Looking at a front, the robot tilts the laser over the furniture, not the ceiling.
+  one_sweep.laser.tilt_min_deg = episode_tilt_min_deg;
+  one_sweep.laser.tilt_max_deg = episode_tilt_max_deg;
   const sim::FloorGrid grid = sim::floor_grid(scene, 0.1);
   std::vector<bool> done(objects.size(), false);
   const sim::RayCaster closed(scene);
@@ -220,7 +226,7 @@ int main(int argc, char** argv) {
       semap::log().info("drove through the scan poses: {} base-laser scans", drive.samples.size());
     }
     const auto episodes = make_episodes(scene, info.objects, params, pull, calibration, c.integer("interactions"), c.real("standoff"),
-                                        c.real("view_distance"), ctx.seed());
+                                        c.real("view_distance"), c.real("episode_tilt_min_deg"), c.real("episode_tilt_max_deg"), ctx.seed());
     ctx.write_directory("dataset", "dataset", 1, [&](const std::filesystem::path& dir) {
       std::filesystem::create_directories(dir / "scans");
       std::filesystem::create_directories(dir / "truth");
