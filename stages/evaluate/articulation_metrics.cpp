@@ -1,11 +1,11 @@
 #include "articulation_metrics.hpp"
+#include "evaluate_common.hpp"
 
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 #include "semap/common/artifacts.hpp"
 #include "semap/common/error.hpp"
@@ -19,12 +19,6 @@ using nlohmann::json;
 
 namespace {
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-double worst_of(const std::vector<double>& v) { return v.empty() ? 0 : *std::max_element(v.begin(), v.end()); }
 Eigen::Vector3d vec(const json& a) { return {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()}; }
 
 }  // namespace
@@ -44,14 +38,7 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
   int measured = 0;
   const std::vector<std::string> names = split(file.string_attribute("/", "names"), ',');
   const auto truth_path = dataset / "truth.json";
-  std::ifstream in(truth_path);
-  if (!in) throw InputError(truth_path.string(), "cannot be read (is this a simulated dataset?)");
-  json truth;
-  try {
-    truth = json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(truth_path.string(), std::string("not JSON: ") + e.what());
-  }
+  const json truth = truth_json(dataset);
   static const char* kTypes[] = {"not_articulated", "rigid", "prismatic", "revolute"};
   json rows = json::array();
   int right = 0, total = 0, refused = 0;
@@ -121,13 +108,13 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
     }
     rows.push_back(row);
   }
-  return {{"interactions", total}, {"type_right", right}, {"not_articulated", refused}, {"type_wrong", total - right - refused}, {"axis_error_deg", {{"median", median_of(axis_deg)}, {"worst", worst_of(axis_deg)}}},
-          {"hinge_error_cm", {{"median", median_of(hinge_cm)}, {"worst", worst_of(hinge_cm)}}},
-          {"door_range_error_deg", {{"median", median_of(range_error)}, {"worst", worst_of(range_error)}}},
+  return {{"interactions", total}, {"type_right", right}, {"not_articulated", refused}, {"type_wrong", total - right - refused}, {"axis_error_deg", {{"median", median(axis_deg)}, {"worst", worst(axis_deg)}}},
+          {"hinge_error_cm", {{"median", median(hinge_cm)}, {"worst", worst(hinge_cm)}}},
+          {"door_range_error_deg", {{"median", median(range_error)}, {"worst", worst(range_error)}}},
           {"fronts_measured", measured},
-          {"width_error_cm", {{"median", median_of(width_cm)}, {"worst", worst_of(width_cm)}}},
-          {"height_error_cm", {{"median", median_of(height_cm)}, {"worst", worst_of(height_cm)}}},
-          {"drawer_depth_error_cm", {{"median", median_of(depth_cm)}, {"worst", worst_of(depth_cm)}}}, {"rows", rows}};
+          {"width_error_cm", {{"median", median(width_cm)}, {"worst", worst(width_cm)}}},
+          {"height_error_cm", {{"median", median(height_cm)}, {"worst", worst(height_cm)}}},
+          {"drawer_depth_error_cm", {{"median", median(depth_cm)}, {"worst", worst(depth_cm)}}}, {"rows", rows}};
 }
 
 std::string articulation_report(const json& m) {

@@ -5,12 +5,12 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 #include "fixtures.hpp"
 #include "fronts.hpp"
 #include "plane_set.hpp"
 #include "registration_metrics.hpp"
+#include "evaluate_common.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/raw_scan.hpp"
@@ -40,14 +40,7 @@ struct TruthBox {
 
 std::vector<TruthBox> read_truth(const fs::path& dataset) {
   const fs::path path = dataset / "truth.json";
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "cannot be read (is this a simulated dataset?)");
-  json truth;
-  try {
-    truth = json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(path.string(), std::string("not JSON: ") + e.what());
-  }
+  const json truth = truth_json(dataset);
   std::vector<TruthBox> boxes;
   try {
     for (const auto& o : truth.at("objects")) {
@@ -77,12 +70,6 @@ Eigen::Isometry3d world_from_map(const fs::path& poses, const fs::path& dataset)
   return planar_isometry(pose[0], pose[1], pose[2]) * r.map_from_scan.front().inverse();
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-double worst(const std::vector<double>& v) { return v.empty() ? 0 : *std::max_element(v.begin(), v.end()); }
 
 // Detections matched one to one to truth objects, nearest pairs first: a detection whose centre
 // is within `radius` of the true bar (or knob centre) in the front plane and within

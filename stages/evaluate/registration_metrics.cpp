@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "semap/common/artifacts.hpp"
+#include "evaluate_common.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/raw_scan.hpp"
@@ -24,13 +25,6 @@ std::vector<Eigen::Isometry3d> matrices(const H5File& file, const std::string& n
   for (std::size_t i = 0; i + 16 <= a.data.size(); i += 16)
     out.push_back(rigid_from_row_major(std::vector<double>(a.data.begin() + long(i), a.data.begin() + long(i + 16)), file.path().string() + name));
   return out;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // Errors of scans 1..n-1 relative to scan 0, against the true relative poses.
