@@ -51,11 +51,12 @@ def main():
     lines += ["", "## 3. Against the simulator's joints", "",
               "The fit put into the world through the episode's true standpoint; axis error between the fitted and the true axis; hinge",
               "error: the fitted centre's distance from the true hinge line; range: opening distance or angle. Fronts: width and height",
-              "of the new points seen along the opening direction against the front's box, drawer depth against the box along the axis;",
-              "measured where the scans (from 1.3 m in front of the handle) see the front. Out of their view: the lower half of the",
-              "lowest drawers, the bottom-hinged doors lying open near the floor; a drawer's depth as the paper measures it (its front",
-              "planes' distance) is its opening, 45 cm against boxes of 52.5 cm ([docs/interaction.md](../../docs/interaction.md)).", "",
-              "| dataset | type right | axis error deg median / worst | hinge error cm median / worst | door range error deg median / worst | fronts measured | width / height / drawer depth error cm, median (worst) |",
+              "of the front's face (its points moved along their beams onto its plane, extents trimmed by 0.5 %; a door from its fitted",
+              "hinge) against the front's box; a drawer's depth as the paper measures it (its front planes' distance) against the box",
+              "along the axis and against the drawer's true travel: the box is deeper (52.5 cm) than the drawer comes out (45 cm), the",
+              "rest stays unseen in the carcass ([docs/interaction.md](../../docs/interaction.md)). The default kitchen's fridge door",
+              "reaches above the laser's highest line.", "",
+              "| dataset | type right | axis error deg median / worst | hinge error cm median / worst | door range error deg median / worst | fronts measured | width / height / drawer depth (box) / plane distance (travel) error cm, median (worst) |",
               "|---|---|---|---|---|---|---|"]
     for label, path in (("default kitchen (17 openings)", "runs/quickstart/interaction/evaluation.json"),
                         ("IAS kitchen (22 openings)", "runs/ias_kitchen/interaction/evaluation.json")):
@@ -64,7 +65,8 @@ def main():
                      f"{m['hinge_error_cm']['median']:.2f} / {m['hinge_error_cm']['worst']:.2f} | "
                      f"{m['door_range_error_deg']['median']:.2f} / {m['door_range_error_deg']['worst']:.2f} | {m['fronts_measured']} / {m['interactions']} | "
                      f"{m['width_error_cm']['median']:.1f} ({m['width_error_cm']['worst']:.1f}) / {m['height_error_cm']['median']:.1f} "
-                     f"({m['height_error_cm']['worst']:.1f}) / {m['drawer_depth_error_cm']['median']:.1f} ({m['drawer_depth_error_cm']['worst']:.1f}) |")
+                     f"({m['height_error_cm']['worst']:.1f}) / {m['drawer_depth_error_cm']['median']:.1f} ({m['drawer_depth_error_cm']['worst']:.1f}) / "
+                     f"{m['drawer_plane_distance_error_cm']['median']:.1f} ({m['drawer_plane_distance_error_cm']['worst']:.1f}) |")
     lines += ["", "### Fronts resolved by opening", "",
               "semap-fronts' hypotheses (colour regions: fronts of one colour side by side are one ambiguous region) against the same",
               "hypotheses after semap-interact replaced every opened front's by the measured one (the scan before registered to the map,",

@@ -34,7 +34,7 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
   const auto width = has_front ? file.read<double>("/front/width").data : std::vector<double>();
   const auto height = has_front ? file.read<double>("/front/height").data : std::vector<double>();
   const auto depth = has_front ? file.read<double>("/front/depth").data : std::vector<double>();
-  std::vector<double> width_cm, height_cm, depth_cm;
+  std::vector<double> width_cm, height_cm, depth_cm, travel_cm;
   int measured = 0;
   const std::vector<std::string> names = split(file.string_attribute("/", "names"), ',');
   const auto truth_path = dataset / "truth.json";
@@ -104,6 +104,11 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
       if (true_type == "prismatic") {
         row["depth_error_cm"] = (depth[i] - ext[along]) * 100;
         depth_cm.push_back(std::abs(depth[i] - ext[along]) * 100);
+        // The front planes' distance is how far the drawer came out: against that, the scans'
+        // measurement itself; a box deeper than its travel stays unseen in the carcass.
+        const double travel = record->at("opened_to").get<double>();
+        row["travel_error_cm"] = (depth[i] - travel) * 100;
+        travel_cm.push_back(std::abs(depth[i] - travel) * 100);
       }
     }
     rows.push_back(row);
@@ -114,14 +119,15 @@ json articulation_metrics(const std::filesystem::path& articulation, const std::
           {"fronts_measured", measured},
           {"width_error_cm", {{"median", median(width_cm)}, {"worst", worst(width_cm)}}},
           {"height_error_cm", {{"median", median(height_cm)}, {"worst", worst(height_cm)}}},
-          {"drawer_depth_error_cm", {{"median", median(depth_cm)}, {"worst", worst(depth_cm)}}}, {"rows", rows}};
+          {"drawer_depth_error_cm", {{"median", median(depth_cm)}, {"worst", worst(depth_cm)}}},
+          {"drawer_plane_distance_error_cm", {{"median", median(travel_cm)}, {"worst", worst(travel_cm)}}}, {"rows", rows}};
 }
 
 std::string articulation_report(const json& m) {
   std::string out = fmt::format(
       "# Articulation against the simulator's truth\n\nJoint type right for {} of {} interactions ({} wrong, {} refused as not articulated); axis error {:.2f} deg median, {:.2f} deg worst; "
       "hinge position error {:.2f} cm median, {:.2f} cm worst (doors). Fronts measured from the scans before and after: {} of {}; "
-      "width error {:.1f} cm median, {:.1f} cm worst; height {:.1f} / {:.1f} cm; drawer depth {:.1f} / {:.1f} cm (absolute).\n\n"
+      "width error {:.1f} cm median, {:.1f} cm worst; height {:.1f} / {:.1f} cm; drawer depth {:.1f} / {:.1f} cm (absolute; the front planes' distance against the drawer's travel {:.1f} / {:.1f} cm).\n\n"
       "| interaction | front | truth | found | axis error deg | hinge error cm | range error | width / height / depth error cm |\n"
       "|---|---|---|---|---|---|---|---|\n",
       m.at("type_right").get<int>(), m.at("interactions").get<int>(), m.at("type_wrong").get<int>(), m.at("not_articulated").get<int>(),
@@ -129,7 +135,8 @@ std::string articulation_report(const json& m) {
       m.at("axis_error_deg").at("worst").get<double>(), m.at("hinge_error_cm").at("median").get<double>(), m.at("hinge_error_cm").at("worst").get<double>(),
       m.at("fronts_measured").get<int>(), m.at("interactions").get<int>(), m.at("width_error_cm").at("median").get<double>(),
       m.at("width_error_cm").at("worst").get<double>(), m.at("height_error_cm").at("median").get<double>(), m.at("height_error_cm").at("worst").get<double>(),
-      m.at("drawer_depth_error_cm").at("median").get<double>(), m.at("drawer_depth_error_cm").at("worst").get<double>());
+      m.at("drawer_depth_error_cm").at("median").get<double>(), m.at("drawer_depth_error_cm").at("worst").get<double>(),
+      m.at("drawer_plane_distance_error_cm").at("median").get<double>(), m.at("drawer_plane_distance_error_cm").at("worst").get<double>());
   for (const auto& r : m.at("rows")) {
     std::string range = "-";
     if (r.contains("range_error_cm")) range = fmt::format("{:.1f} cm", r.at("range_error_cm").get<double>());

@@ -36,7 +36,7 @@ const semap::StageSpec& spec() {
        {"hypotheses", "hypotheses", "its front hypotheses (semap-fronts), resolved by the openings", false}},
       {{"articulation", "articulation", "HDF5: per interaction the joint type, axis, origin, radius, range, residual, BIC of each model; the front's "
                                         "width, height and depth from the scans before and after (dataset episodes)"},
-       {"diffs", "interaction_diffs", "folder: per episode the points only the scan after opening has (PCD; label 1: the front that moved)", false},
+       {"diffs", "interaction_diffs", "folder: per episode the points only the scan after opening has (PCD; label 1: the front that moved, 2: its face, measured)", false},
        {"fronts", "hypotheses", "with cloud, planes, fixtures, hypotheses: the hypotheses with every opened front measured, not ambiguous", false},
        {"pictures", "interaction_pictures", "folder: per interaction a PNG of the trajectory with both fitted models and of the front that moved", false}},
       {real_param("sigma", 0.01, "m", "position noise of the gripper (Sturm et al.: about 1 cm)", 1e-5, 1.0),
@@ -120,7 +120,10 @@ int main(int argc, char** argv) {
       fronts.emplace_back();
       if (runs[r].second.filename() == "trajectory.h5" && fs::is_regular_file(episode / "before.h5") && fs::is_regular_file(episode / "after.h5")) {
         const auto before = scan_points(episode / "before.h5");
-        fronts.back() = in::measure_front(before, scan_points(episode / "after.h5"), f, positions, diff);
+        const semap::RawScan after = semap::read_raw_scan(episode / "after.h5");
+        std::optional<Eigen::Vector3d> sensor;
+        if (after.sweeps.size() == 1) sensor = after.sweeps[0].base_from_sweep * after.sweeps[0].sensor_origin.cast<double>();
+        fronts.back() = in::measure_front(before, scan_points(episode / "after.h5"), f, positions, diff, sensor);
         if (resolve) {
           const semap::RawScan raw = semap::read_raw_scan(episode / "before.h5");
           openings.push_back({runs[r].first, f, fronts.back(), positions, before,
@@ -145,6 +148,27 @@ int main(int argc, char** argv) {
                f.type == in::JointType::Revolute ? "radius " + std::to_string(m.radius).substr(0, 5) + " m, range " : "range ",
                f.type == in::JointType::Revolute ? m.range * 180 / M_PI : m.range, f.type == in::JointType::Revolute ? "deg" : "m", m.rms * 100,
                f.rigid.bic, f.prismatic.valid ? std::to_string(long(f.prismatic.bic)) : "-", f.revolute.valid ? std::to_string(long(f.revolute.bic)) : "-");
+    }
+    // Per run: the map from its standpoint and the map's handle it pulled, when it was resolved.
+    std::vector<std::optional<Eigen::Isometry3d>> map_from_standpoint(runs.size());
+    std::vector<int> handle_pulled(runs.size(), -1);
+    if (resolve) {
+      const semap::PointCloud map = semap::read_pcd(ctx.input("cloud"));
+      const auto planes = semap::planes::read_plane_set(ctx.input("planes"));
+      const auto fixtures = semap::fixtures::read_fixture_set(ctx.input("fixtures"));
+      const auto hypotheses = semap::fronts::read_hypotheses(ctx.input("hypotheses"));
+      if (planes.cloud_points != map.size() || fixtures.cloud_points != map.size())
+        throw semap::InputError(ctx.input("cloud").string(), "the planes and fixtures were found in another cloud");
+      in::ResolveReport report;
+      const auto resolved = in::resolve_fronts(map, planes, fixtures, hypotheses, openings, report);
+      for (const auto& note : report.notes) log.warn("{}", note);
+      for (std::size_t k = 0; k < openings.size(); ++k)
+        for (std::size_t r = 0; r < runs.size(); ++r)
+          if (runs[r].first == openings[k].name) map_from_standpoint[r] = report.map_from_standpoint[k], handle_pulled[r] = report.handle[k];
+      std::size_t ambiguous = 0;
+      for (const auto& h : resolved) ambiguous += h.ambiguous;
+      log.info("{} of {} openings resolved their front; {} hypotheses, {} still ambiguous", report.resolved, openings.size(), resolved.size(), ambiguous);
+      ctx.write_hdf5("fronts", "hypotheses", 1, [&](semap::H5File& file) { semap::fronts::write_hypotheses(file, resolved, map.size(), map.has_rgb()); });
     }
     ctx.write_hdf5("articulation", "articulation", 1, [&](semap::H5File& file) {
       const std::uint64_t n = fits.size();
@@ -213,22 +237,20 @@ int main(int argc, char** argv) {
       file.write("/front/height", height, {n});
       file.write("/front/depth", depth, {n});
       file.set_attribute("/front/width", "why", front_why);
+      if (resolve) {
+        // The joint into the map: map_from_standpoint (row-major 4x4, NaN where the scan before
+        // did not register) and the map's handle pulled (-1: none within reach of the grasp).
+        std::vector<double> transforms;
+        std::vector<std::int32_t> handles;
+        for (std::size_t i = 0; i < n; ++i) {
+          const auto rows = map_from_standpoint[i] ? semap::matrix_row_major(*map_from_standpoint[i]) : std::vector<double>(16, nan);
+          transforms.insert(transforms.end(), rows.begin(), rows.end());
+          handles.push_back(handle_pulled[i]);
+        }
+        file.write("/in_map/map_from_standpoint", transforms, {n, 4, 4});
+        file.write("/in_map/handle", handles, {n});
+      }
     });
-    if (resolve) {
-      const semap::PointCloud map = semap::read_pcd(ctx.input("cloud"));
-      const auto planes = semap::planes::read_plane_set(ctx.input("planes"));
-      const auto fixtures = semap::fixtures::read_fixture_set(ctx.input("fixtures"));
-      const auto hypotheses = semap::fronts::read_hypotheses(ctx.input("hypotheses"));
-      if (planes.cloud_points != map.size() || fixtures.cloud_points != map.size())
-        throw semap::InputError(ctx.input("cloud").string(), "the planes and fixtures were found in another cloud");
-      in::ResolveReport report;
-      const auto resolved = in::resolve_fronts(map, planes, fixtures, hypotheses, openings, report);
-      for (const auto& note : report.notes) log.warn("{}", note);
-      std::size_t ambiguous = 0;
-      for (const auto& h : resolved) ambiguous += h.ambiguous;
-      log.info("{} of {} openings resolved their front; {} hypotheses, {} still ambiguous", report.resolved, openings.size(), resolved.size(), ambiguous);
-      ctx.write_hdf5("fronts", "hypotheses", 1, [&](semap::H5File& file) { semap::fronts::write_hypotheses(file, resolved, map.size(), map.has_rgb()); });
-    }
     auto file_stem = [&](std::size_t i) { return runs[i].first.substr(runs[i].first.find_last_of('/') + 1); };
     if (ctx.has_output("pictures"))
       ctx.write_directory("pictures", "interaction_pictures", 1, [&](const fs::path& folder) {
@@ -244,6 +266,7 @@ int main(int argc, char** argv) {
           cloud.points = fronts[i].difference;
           cloud.labels.assign(cloud.points.size(), 0);
           for (auto k : fronts[i].front) cloud.labels[k] = 1;
+          for (auto k : fronts[i].face_index) cloud.labels[k] = 2;
           cloud.width = std::uint32_t(cloud.size());
           semap::write_file_atomically(folder / (file_stem(i) + ".pcd"),
                                        semap::encode_pcd(cloud, semap::PcdFormat::BinaryCompressed));

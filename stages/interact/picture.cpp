@@ -1,6 +1,7 @@
 // The picture of one interaction: left, the gripper trajectory in its own plane with the
 // fitted line (blue) and circle (red), the chosen one drawn thick; right, the points that
-// appeared, seen along the opening direction (grey), the front that moved (green) and its hull.
+// appeared, seen along the opening direction (grey), the front's face on its plane (green) and
+// the outline measured from it.
 #include "picture.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -73,21 +74,25 @@ Image interaction_picture(const std::vector<Eigen::Vector3d>& trajectory, const 
   }
   if (front.valid) {
     auto flat = [&](const Eigen::Vector3f& p) { return Eigen::Vector2d(front.across.dot(p.cast<double>()), front.upright.dot(p.cast<double>())); };
-    std::vector<Eigen::Vector2d> all, moved;
+    std::vector<Eigen::Vector2d> all, face;
     for (const auto& p : front.difference) all.push_back(flat(p));
-    for (auto i : front.front) moved.push_back(flat(front.difference[i]));
-    const Fit2d map(all, kPanel);
+    for (const auto& p : front.face) face.push_back(flat(p));
+    std::vector<Eigen::Vector2d> outline;
+    for (const auto& c : front.outline) outline.emplace_back(front.across.dot(c), front.upright.dot(c));
+    std::vector<Eigen::Vector2d> extent = all;
+    extent.insert(extent.end(), outline.begin(), outline.end());
+    const Fit2d map(extent, kPanel);
     for (const auto& p : all) {
       const Eigen::Vector2d px = map(p);
       draw_dot(image, px.x(), px.y(), 2, 0xA0A0A0u);
     }
-    for (const auto& p : moved) {
+    // The face as measured (on its plane), and the outline it gave.
+    for (const auto& p : face) {
       const Eigen::Vector2d px = map(p);
       draw_dot(image, px.x(), px.y(), 3, 0x00A000u);
     }
-    const auto hull = convex_hull(moved);
-    for (std::size_t k = 0; k < hull.size(); ++k) {
-      const Eigen::Vector2d a = map(hull[k]), b = map(hull[(k + 1) % hull.size()]);
+    for (std::size_t k = 0; k < outline.size(); ++k) {
+      const Eigen::Vector2d a = map(outline[k]), b = map(outline[(k + 1) % outline.size()]);
       draw_line(image, a.x(), a.y(), b.x(), b.y(), 0x00A000u, 2);
     }
   }

@@ -10,8 +10,8 @@
 namespace semap::interact {
 namespace {
 
-// The front's points as they were before opening: the joint's motion undone.
-std::vector<Eigen::Vector3d> closed_front(const Opening& o) {
+// The front's measured outline as it was before opening: the joint's motion undone.
+std::vector<Eigen::Vector3d> closed_outline(const Opening& o) {
   std::vector<Eigen::Vector3d> out;
   Eigen::Isometry3d undo = Eigen::Isometry3d::Identity();
   if (o.joint.type == JointType::Prismatic) {
@@ -20,7 +20,7 @@ std::vector<Eigen::Vector3d> closed_front(const Opening& o) {
     undo = Eigen::Translation3d(o.joint.revolute.origin) * Eigen::AngleAxisd(-o.joint.revolute.range, o.joint.revolute.axis) *
            Eigen::Translation3d(-o.joint.revolute.origin);
   }
-  for (auto i : o.front.front) out.push_back(undo * o.front.difference[i].cast<double>());
+  for (const auto& corner : o.front.outline) out.push_back(undo * corner);
   return out;
 }
 
@@ -31,19 +31,25 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
                                                ResolveReport& report) {
   std::vector<fronts::Hypothesis> out = hypotheses;
   const KdTree map_tree(map.points);
+  const auto intensity = fronts::intensities(map);
   const Eigen::Vector3d up = planes.up();
   register_scans::PairwiseParams align;
   align.icp.start_distance = 0.3;
   align.icp.height_band = 0.05;
   align.icp.curvature_band = 1.0;
-  for (const auto& o : openings) {
+  report.map_from_standpoint.assign(openings.size(), std::nullopt);
+  report.handle.assign(openings.size(), -1);
+  for (std::size_t index = 0; index < openings.size(); ++index) {
+    const Opening& o = openings[index];
     if (!o.front.valid) {
       report.notes.push_back(o.name + ": " + o.front.why);
       continue;
     }
-    // The scan before, registered to the map from its odometry guess.
-    PointCloud before;
-    before.points = o.before;
+    // The scan before, registered to the map from its odometry guess; a 4 cm grid keeps its
+    // shape at a fraction of the points (an interaction's scan is tilted slowly and dense).
+    PointCloud dense;
+    dense.points = o.before;
+    PointCloud before = preprocess::voxel_grid(dense, 0.04);
     preprocess::estimate_normals(before, preprocess::NormalSearch::Knn, 20, 0.05);
     const auto pair = register_scans::align_pair(map, before, o.map_from_standpoint_guess, align, &map_tree);
     if (!pair.converged) {
@@ -51,6 +57,7 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
       continue;
     }
     const Eigen::Isometry3d& map_from_stand = pair.target_from_source;
+    report.map_from_standpoint[index] = map_from_stand;
     // The fixture pulled: the handle nearest the grasp.
     const Eigen::Vector3d grasp = map_from_stand * o.trajectory.front();
     int handle = -1;
@@ -66,13 +73,14 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
       report.notes.push_back(o.name + ": no handle of the map within 10 cm of the grasp");
       continue;
     }
+    report.handle[index] = handle;
     const int plane_index = fixtures.handles[std::size_t(handle)].front;
     const PlaneFrame frame = planes.planes[std::size_t(plane_index)].frame(up);
     fronts::Hypothesis h;
     h.plane = plane_index;
     h.low = Eigen::Vector2d::Constant(1e9);
     h.high = Eigen::Vector2d::Constant(-1e9);
-    for (const auto& p : closed_front(o)) {
+    for (const auto& p : closed_outline(o)) {
       const Eigen::Vector2d q = frame.to_plane(map_from_stand * p);
       h.low = h.low.cwiseMin(q), h.high = h.high.cwiseMax(q);
     }
@@ -89,7 +97,6 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
       if (fixtures.knobs[k].front == plane_index && inside(fixtures.knobs[k].centre)) h.fixtures.push_back(int(fixtures.handles.size() + k));
     if (std::find(h.fixtures.begin(), h.fixtures.end(), handle) == h.fixtures.end()) h.fixtures.insert(h.fixtures.begin(), handle);
     std::vector<double> grey;
-    const auto intensity = fronts::intensities(map);
     for (auto i : planes.planes[std::size_t(plane_index)].inliers)
       if (inside(map.points[i].cast<double>())) h.points.push_back(i), grey.push_back(intensity[i]);
     const auto model = median_and_mad(grey);

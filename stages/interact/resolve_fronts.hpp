@@ -4,6 +4,7 @@
 // registered to it), is the hypothesis of the fixture that was pulled: its rectangle in its
 // front plane, no longer ambiguous.
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,10 @@ struct Opening {
 struct ResolveReport {
   std::size_t resolved = 0;
   std::vector<std::string> notes;  // per opening that resolved nothing: why
+  // Per opening, in order: the scan before registered to the map (map from standpoint), and
+  // the map's handle that was pulled (-1: none); what puts the joint into the map.
+  std::vector<std::optional<Eigen::Isometry3d>> map_from_standpoint;
+  std::vector<int> handle;
 };
 
 // `hypotheses` as semap-fronts made them; returns them with every opened front's replaced by

@@ -1,5 +1,6 @@
 #include "temporal_difference.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -22,7 +23,8 @@ double percentile(std::vector<double> v, double q) {
 }  // namespace
 
 FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after, const Articulation& joint,
-                           const std::vector<Eigen::Vector3d>& trajectory, const DiffParams& params) {
+                           const std::vector<Eigen::Vector3d>& trajectory, const DiffParams& params,
+                           const std::optional<Eigen::Vector3d>& after_sensor) {
   FrontMeasure out;
   if (joint.type != JointType::Prismatic && joint.type != JointType::Revolute) {
     out.why = "no joint to measure a front of";
@@ -97,28 +99,115 @@ FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std
       return out;
     }
     out.front.swap(on_door);
+    // The handle stands off the leaf, so the leaf's own direction comes from its points: their
+    // principal direction across the hinge axis.
+    const Eigen::Vector3d axis = joint.revolute.axis.normalized();
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Vector3d> flat;
+    for (auto i : out.front) {
+      const Eigen::Vector3d d = out.difference[i].cast<double>() - joint.revolute.origin;
+      flat.push_back(d - d.dot(axis) * axis);
+      mean += flat.back();
+    }
+    mean /= double(flat.size());
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+    for (const auto& f : flat) covariance += (f - mean) * (f - mean).transpose();
+    Eigen::Vector3d leaf = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvectors().col(2);
+    if (leaf.dot(radial) < 0) leaf = -leaf;
+    view = axis.cross(leaf).normalized();
   }
   v = up - up.dot(view) * view;
   if (v.norm() < 0.3) v = joint.type == JointType::Revolute ? (grasp_end - joint.revolute.origin).normalized() : Eigen::Vector3d::UnitX();
   v = (v - v.dot(view) * view).normalized();
   const Eigen::Vector3d u = v.cross(view);
-  double ulo = 1e9, uhi = -1e9, vlo = 1e9, vhi = -1e9;
-  std::vector<Eigen::Vector2d> projected;
-  for (auto i : out.front) {
-    const Eigen::Vector3d p = out.difference[i].cast<double>();
-    projected.emplace_back(u.dot(p), v.dot(p));
+  // The face: the densest layer across the view within 10 cm of the front's outermost points (a
+  // drawer's box lies behind its panel, a handle stands out of it; an opened door is all face);
+  // its plane's offset along the view is the median of that layer.
+  std::vector<double> along;
+  for (auto i : out.front) along.push_back(view.dot(out.difference[i].cast<double>()));
+  const double outermost = percentile(along, 0.98);
+  std::vector<int> layer(10, 0);
+  for (double a : along)
+    if (a > outermost - 0.1 && a <= outermost) ++layer[std::min(9, int((outermost - a) / 0.01))];
+  double face_offset = outermost - 0.01 * (double(std::max_element(layer.begin(), layer.end()) - layer.begin()) + 0.5);
+  for (int round = 0; round < 2; ++round) {
+    std::vector<double> near;
+    for (double a : along)
+      if (std::abs(a - face_offset) <= 0.5 * params.door_thickness) near.push_back(a);
+    face_offset = percentile(near, 0.5);
   }
-  for (const auto& q : convex_hull(projected)) ulo = std::min(ulo, q.x()), uhi = std::max(uhi, q.x()), vlo = std::min(vlo, q.y()), vhi = std::max(vhi, q.y());
+  out.face.clear();
+  out.face_index.clear();
+  // With the sensor known, the face's points on its side of the plane only: the strip of the
+  // front's edge lies behind the face, and moved along its beams onto the face's plane it would
+  // widen the outline by the front's thickness.
+  const double towards_sensor = after_sensor ? (view.dot(*after_sensor) >= face_offset ? 1.0 : -1.0) : 0.0;
+  for (std::size_t k = 0; k < out.front.size(); ++k) {
+    if (std::abs(along[k] - face_offset) > params.door_thickness) continue;
+    if (after_sensor && towards_sensor * (along[k] - face_offset) < -0.003) continue;
+    Eigen::Vector3d p = out.difference[out.front[k]].cast<double>();
+    if (after_sensor) {
+      // Along the beam onto the plane; beams more than 60 degrees off the plane's normal stay where
+      // they were measured: the plane's own error would move them more than their noise.
+      const Eigen::Vector3d beam = p - *after_sensor;
+      const double reach = view.dot(beam);
+      if (std::abs(reach) > 0.5 * beam.norm()) {
+        const double t = (face_offset - view.dot(*after_sensor)) / reach;
+        if (t > 0.8 && t < 1.25) p = *after_sensor + t * beam;
+      }
+    }
+    out.face.push_back(p.cast<float>());
+    out.face_index.push_back(out.front[k]);
+  }
+  if (out.face.size() < params.min_cluster) {
+    out.why = "too few new points on the front's face";
+    return out;
+  }
+  // The outline from trimmed extents: the outermost share of the points on each side is dropped
+  // and the length it covered added back (at the density of the whole face). A few points of
+  // the front's edge strip or of a handle's end survive any cut; the hull would follow them.
+  std::vector<double> across_face, up_face;
+  for (const auto& f : out.face) across_face.push_back(u.dot(f.cast<double>())), up_face.push_back(v.dot(f.cast<double>()));
+  constexpr double kTrim = 0.005;
+  auto trimmed = [&](const std::vector<double>& values, double& lo, double& hi) {
+    const double a = percentile(values, kTrim), b = percentile(values, 1 - kTrim), pad = kTrim * (b - a) / (1 - 2 * kTrim);
+    lo = a - pad, hi = b + pad;
+  };
+  double ulo, uhi, vlo, vhi;
+  trimmed(across_face, ulo, uhi);
+  trimmed(up_face, vlo, vhi);
+  if (joint.type == JointType::Revolute) {
+    // A door reaches from its hinge to its free edge; near the hinge the opened leaf stays within
+    // the difference radius of where it was closed, so it is measured from the fitted hinge line.
+    const Eigen::Vector3d axis = joint.revolute.axis.normalized(), radial = (grasp_end - joint.revolute.origin).normalized();
+    // Untrimmed: seen edge-on from where the robot stood, the free edge has few points.
+    double reach = 0;
+    for (const auto& f : out.face) {
+      const Eigen::Vector3d d = f.cast<double>() - joint.revolute.origin;
+      reach = std::max(reach, (d - d.dot(axis) * axis).norm());
+    }
+    const bool radial_across = std::abs(u.dot(radial)) > std::abs(v.dot(radial));
+    const Eigen::Vector3d& direction = radial_across ? u : v;
+    const double hinge = direction.dot(joint.revolute.origin);
+    double& lo = radial_across ? ulo : vlo;
+    double& hi = radial_across ? uhi : vhi;
+    if (direction.dot(radial) > 0)
+      lo = hinge, hi = hinge + reach;
+    else
+      lo = hinge - reach, hi = hinge;
+  }
   out.width = uhi - ulo;
   out.height = vhi - vlo;
+  for (const auto& [a, b] : {std::pair{ulo, vlo}, std::pair{uhi, vlo}, std::pair{uhi, vhi}, std::pair{ulo, vhi}})
+    out.outline.push_back(a * u + b * v + face_offset * view);
   out.view = view;
   out.across = u;
   out.upright = v;
   if (joint.type == JointType::Prismatic) {
-    // As the paper: the distance between the front planes before and after. Before: the points
+    // As the paper: the distance between the front planes before and after (after: the face's). Before: the points
     // the scan after no longer has, within the front's outline seen along the axis.
     const KdTree after_tree(after);
-    std::vector<double> old_front, new_front;
+    std::vector<double> old_front;
     std::vector<std::uint32_t> index;
     std::vector<float> d2;
     for (const auto& p : before) {
@@ -128,12 +217,11 @@ FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std
       if (after_tree.knn(p, 1, index, d2) == 1 && d2[0] <= params.diff_radius * params.diff_radius) continue;
       old_front.push_back(view.dot(q));
     }
-    for (auto i : out.front) new_front.push_back(view.dot(out.difference[i].cast<double>()));
     if (old_front.size() < params.outlier_neighbours + 1) {
       out.why = "the front's place before opening is not in the scan before";
       return out;
     }
-    out.depth = std::abs(percentile(new_front, 0.5) - percentile(old_front, 0.5));
+    out.depth = std::abs(face_offset - percentile(old_front, 0.5));
   } else {
     // The cupboard behind the closed door: new points behind the door's closed plane, within
     // its footprint (seen from the front before opening).

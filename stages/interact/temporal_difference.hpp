@@ -5,6 +5,7 @@
 // opened door's normal) its extent gives width and height; the depth comes from what opening
 // uncovered.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,14 +29,21 @@ struct FrontMeasure {
   std::string why;                          // when not valid
   std::vector<Eigen::Vector3f> difference;  // after-only points, isolated ones removed
   std::vector<std::uint32_t> front;         // indices into difference: the front that moved
+  std::vector<std::uint32_t> face_index;    // indices into difference: the front's face, whose outline gives width and height
+  std::vector<Eigen::Vector3f> face;        // those points, moved along their beams onto the face's plane when the sensor is known
   double width = 0, height = 0;             // m, seen along the opening direction
+  std::vector<Eigen::Vector3d> outline;     // the measured rectangle's corners on the face's plane (frame of the scans)
   double depth = 0;                         // m: drawer: the distance between its front planes before and after (the paper's depth); door: the cupboard behind it
   Eigen::Vector3d view = Eigen::Vector3d::Zero();    // the direction the front was seen along
   Eigen::Vector3d across = Eigen::Vector3d::Zero();  // width is measured along this, height along upright
   Eigen::Vector3d upright = Eigen::Vector3d::Zero();
 };
 
+// `after_sensor`: where the laser of the scan after was (its frame); given, the front's face
+// points are moved along their beams onto the face's plane before its outline is taken (range
+// noise runs along the beam, and the outline of noisy points grows with their number).
 FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after, const Articulation& joint,
-                           const std::vector<Eigen::Vector3d>& trajectory, const DiffParams& params);
+                           const std::vector<Eigen::Vector3d>& trajectory, const DiffParams& params,
+                           const std::optional<Eigen::Vector3d>& after_sensor = std::nullopt);
 
 }  // namespace semap::interact

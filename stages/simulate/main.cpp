@@ -55,6 +55,8 @@ const semap::StageSpec& spec() {
                   0.0, 5.0),
        real_param("episode_tilt_min_deg", -65.0, "deg", "interaction scans: the laser's lowest tilt (negative looks down; looking at a front it tilts over the furniture, not the ceiling)", -89.0, 89.0),
        real_param("episode_tilt_max_deg", 25.0, "deg", "interaction scans: its highest tilt", -89.0, 89.0),
+       integer_param("episode_laser_lines", 90, "lines", "interaction scans: fans over the tilt range (the robot tilts slowly when it looks at one front: "
+                     "at the default map's 3 degrees a pulled-out front is sampled every 10 cm)", 1, 10000),
        real_param("gripper_sigma", 0.002, "m", "noise of the recorded gripper positions", 0.0, 0.1),
        real_param("slip_probability", 0.0, "", "chance per pull step that the grasp slips", 0.0, 1.0),
        real_param("pull_error_threshold", 0.03, "m", "Cartesian error that ends a pull (Algorithm 1)", 0.001, 1.0),
@@ -78,7 +80,7 @@ std::string scan_name(int i) {
 std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene& scene, const std::vector<semap::simulate::TruthObject>& objects,
                                                     const semap::simulate::ScanParams& params, const semap::simulate::PullParams& pull,
                                                     const Eigen::Isometry3d& calibration, std::int64_t limit, double standoff,
-                                                    double view_distance, double episode_tilt_min_deg, double episode_tilt_max_deg,
+                                                    double view_distance, double episode_tilt_min_deg, double episode_tilt_max_deg, int episode_laser_lines,
                                                     std::uint64_t seed) {
   namespace sim = semap::simulate;
   std::vector<sim::Episode> episodes;
@@ -88,6 +90,7 @@ std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene
   // Looking at a front, the robot tilts the laser over the furniture, not the ceiling.
   one_sweep.laser.tilt_min_deg = episode_tilt_min_deg;
   one_sweep.laser.tilt_max_deg = episode_tilt_max_deg;
+  one_sweep.laser.tilt_lines = episode_laser_lines;
   const sim::FloorGrid grid = sim::floor_grid(scene, 0.1);
   std::vector<bool> done(objects.size(), false);
   const sim::RayCaster closed(scene);
@@ -226,7 +229,8 @@ int main(int argc, char** argv) {
       semap::log().info("drove through the scan poses: {} base-laser scans", drive.samples.size());
     }
     const auto episodes = make_episodes(scene, info.objects, params, pull, calibration, c.integer("interactions"), c.real("standoff"),
-                                        c.real("view_distance"), c.real("episode_tilt_min_deg"), c.real("episode_tilt_max_deg"), ctx.seed());
+                                        c.real("view_distance"), c.real("episode_tilt_min_deg"), c.real("episode_tilt_max_deg"),
+                                        int(c.integer("episode_laser_lines")), ctx.seed());
     ctx.write_directory("dataset", "dataset", 1, [&](const std::filesystem::path& dir) {
       std::filesystem::create_directories(dir / "scans");
       std::filesystem::create_directories(dir / "truth");

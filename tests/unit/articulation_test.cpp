@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "articulation.hpp"
+#include "temporal_difference.hpp"
 #include "fixtures.hpp"
 #include "planes.hpp"
 #include "resolve_fronts.hpp"
@@ -122,7 +123,7 @@ TEST(ResolveFronts, AnOpenedFrontReplacesTheAmbiguousRegion) {
   const auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
   ASSERT_EQ(hypotheses.size(), 1u);
   ASSERT_TRUE(hypotheses[0].ambiguous);
-  // The first front (x 0.5-1.5) pulled 0.4 m out along +y, as a drawer: its points after.
+  // The first front (x 0.5-1.5) pulled 0.4 m out along +y, as a drawer: its points and outline after.
   Opening o;
   o.name = "interaction_000";
   o.joint.type = JointType::Prismatic;
@@ -135,6 +136,8 @@ TEST(ResolveFronts, AnOpenedFrontReplacesTheAmbiguousRegion) {
   testing::add_rectangle(moved, {0.5, 0.6 + 0.4, 0.1}, {1.0, 0, 0}, {0, 0, 0.76}, {0, 1, 0}, 0.02, 0, rng, 0.002);
   for (const auto& p : moved.points) o.front.difference.push_back((room.world_from_room * p.cast<double>()).cast<float>());
   for (std::uint32_t i = 0; i < o.front.difference.size(); ++i) o.front.front.push_back(i);
+  for (const auto& corner : {Eigen::Vector3d(0.5, 1.0, 0.1), Eigen::Vector3d(1.5, 1.0, 0.1), Eigen::Vector3d(1.5, 1.0, 0.86), Eigen::Vector3d(0.5, 1.0, 0.86)})
+    o.front.outline.push_back(room.world_from_room * corner);  // as measure_front gives it
   o.trajectory = {room.world_from_room * room.handle_centre[0], room.world_from_room * (room.handle_centre[0] + Eigen::Vector3d(0, 0.4, 0))};
   o.before = room.cloud.points;  // the standpoint is the map's frame here
   ResolveReport rr;
@@ -145,6 +148,59 @@ TEST(ResolveFronts, AnOpenedFrontReplacesTheAmbiguousRegion) {
   EXPECT_NEAR(resolved[0].width(), 1.0, 0.02);
   EXPECT_NEAR(resolved[0].height(), 0.76, 0.02);
   EXPECT_EQ(resolved[0].fixtures.size(), 1u);  // the pulled handle, not the other front's
+}
+
+}  // namespace
+}  // namespace semap::interact
+
+// Measuring the front that moved: a drawer panel 40 x 20 cm with a 2 cm thick top edge, pulled
+// (its box 3 cm lower behind it) 40 cm out of a wall 1.3 m in front of a tilting laser with 1 cm range noise along its beams.
+
+namespace semap::interact {
+namespace {
+
+std::vector<Eigen::Vector3f> scan_of_drawer(double travel, Rng& rng) {
+  const Eigen::Vector3d sensor(0, 0, 1.2);
+  const double wall = 1.3, face = wall - travel, top = 0.5, bottom = 0.3, half_width = 0.2;
+  std::vector<Eigen::Vector3f> points;
+  for (double tilt = -60; tilt <= 10; tilt += 0.5)
+    for (double azimuth = -30; azimuth <= 30; azimuth += 0.25) {
+      const double t = tilt * M_PI / 180, a = azimuth * M_PI / 180;
+      const Eigen::Vector3d ray(std::cos(t) * std::cos(a), std::cos(t) * std::sin(a), std::sin(t));
+      double range = (wall - sensor.x()) / ray.x();  // the wall, unless the drawer is in the way
+      const Eigen::Vector3d on_face = sensor + (face - sensor.x()) / ray.x() * ray;
+      if (std::abs(on_face.y()) <= half_width && on_face.z() >= bottom && on_face.z() <= top) {
+        range = (face - sensor.x()) / ray.x();
+      } else if (ray.z() < 0) {
+        // Over the panel: its top edge, then the drawer's box 3 cm lower back to the wall.
+        const double to_top = (top - sensor.z()) / ray.z(), to_box = (top - 0.03 - sensor.z()) / ray.z();
+        const Eigen::Vector3d on_top = sensor + to_top * ray, on_box = sensor + to_box * ray;
+        if (on_top.x() >= face && on_top.x() <= face + 0.02 && std::abs(on_top.y()) <= half_width)
+          range = to_top;
+        else if (on_box.x() >= face + 0.02 && on_box.x() <= wall && std::abs(on_box.y()) <= half_width)
+          range = to_box;
+      }
+      points.push_back((sensor + (range + rng.normal(0, 0.01)) * ray).cast<float>());
+    }
+  return points;
+}
+
+TEST(MeasureFront, ADrawersOutlineAndTravelFromNoisyScans) {
+  Rng rng(4);
+  const auto before = scan_of_drawer(0.0, rng), after = scan_of_drawer(0.4, rng);
+  std::vector<Eigen::Vector3d> trajectory;
+  for (double s = 0; s <= 0.4; s += 0.01) trajectory.emplace_back(1.26 - s + rng.normal(0, 0.002), rng.normal(0, 0.002), 0.45);
+  const Articulation joint = fit_articulation(trajectory, Params{}, 1);
+  ASSERT_EQ(joint.type, JointType::Prismatic);
+  const FrontMeasure with_beams = measure_front(before, after, joint, trajectory, DiffParams{}, Eigen::Vector3d(0, 0, 1.2));
+  ASSERT_TRUE(with_beams.valid) << with_beams.why;
+  EXPECT_NEAR(with_beams.width, 0.4, 0.01);
+  EXPECT_NEAR(with_beams.height, 0.2, 0.01);
+  EXPECT_NEAR(with_beams.depth, 0.4, 0.01);  // the front planes' distance: how far it came out
+  // Without the sensor the noisy points' outline is wider than the panel.
+  const FrontMeasure without = measure_front(before, after, joint, trajectory, DiffParams{});
+  ASSERT_TRUE(without.valid) << without.why;
+  EXPECT_GT(without.height - 0.2, with_beams.height - 0.2);
 }
 
 }  // namespace
