@@ -20,24 +20,6 @@ namespace semap::evaluate {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
-
-struct TruthBox {
-  std::string id, type;
-  Eigen::Vector3d centre, extents;
-  Eigen::Matrix3d rotation;
-  bool contains(const Eigen::Vector3d& p, double margin) const {
-    return ((rotation.transpose() * (p - centre)).cwiseAbs() - extents / 2).maxCoeff() <= margin;
-  }
-  std::array<Eigen::Vector3d, 8> corners() const {
-    std::array<Eigen::Vector3d, 8> c;
-    for (int k = 0; k < 8; ++k)
-      c[std::size_t(k)] = centre + rotation * Eigen::Vector3d((k & 1 ? 0.5 : -0.5) * extents.x(), (k & 2 ? 0.5 : -0.5) * extents.y(),
-                                                              (k & 4 ? 0.5 : -0.5) * extents.z());
-    return c;
-  }
-};
-
 std::vector<TruthBox> read_truth(const fs::path& dataset) {
   const fs::path path = dataset / "truth.json";
   const json truth = truth_json(dataset);
@@ -47,6 +29,7 @@ std::vector<TruthBox> read_truth(const fs::path& dataset) {
       TruthBox b;
       b.id = o.at("id").get<std::string>();
       b.type = o.at("type").get<std::string>();
+      b.parent = o.at("parent").is_null() ? std::string() : o.at("parent").get<std::string>();
       const auto& box = o.at("box");
       for (int i = 0; i < 3; ++i) {
         b.centre[i] = box.at("centre").at(i).get<double>();
@@ -70,6 +53,8 @@ Eigen::Isometry3d world_from_map(const fs::path& poses, const fs::path& dataset)
   return planar_isometry(pose[0], pose[1], pose[2]) * r.map_from_scan.front().inverse();
 }
 
+
+namespace {
 
 // Detections matched one to one to truth objects, nearest pairs first: a detection whose centre
 // is within `radius` of the true bar (or knob centre) in the front plane and within

@@ -5,6 +5,7 @@
 
 #include "articulation_metrics.hpp"
 #include "interpretation_metrics.hpp"
+#include "map_metrics.hpp"
 #include "registration_metrics.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/stage.hpp"
@@ -22,7 +23,8 @@ const semap::StageSpec& spec() {
        {"planes", "planes", "semap-planes' planes of the run's map: evaluates the interpretation (one poses, one dataset)", false},
        {"fixtures", "fixtures", "with planes: semap-fixtures' handles and knobs", false},
        {"hypotheses", "hypotheses", "with fixtures: semap-fronts' door and drawer hypotheses", false},
-       {"articulation", "articulation", "semap-interact's articulation models of the dataset's interactions (with --in dataset=)", false}},
+       {"articulation", "articulation", "semap-interact's articulation models of the dataset's interactions (with --in dataset=)", false},
+       {"map", "map", "semap-map's map of the run (with one poses and its dataset): objects, extents, parts, the paper's queries", false}},
       {{"report", "evaluation_report", "markdown: the comparison table"},
        {"metrics", "evaluation_metrics", "JSON: the table's figures and every scan's error, per run"}},
       {real_param("handle_match", 0.05, "m", "interpretation: a handle's centre this close to the truth (in the front plane) matches", 0.0, 1.0),
@@ -40,6 +42,14 @@ int main(int argc, char** argv) {
         throw semap::InputError(ctx.input("articulation").string(), "evaluating articulation needs the dataset of its interactions");
       const auto metrics = semap::evaluate::articulation_metrics(ctx.input("articulation"), ctx.inputs("dataset").front());
       ctx.write_bytes("report", semap::evaluate::articulation_report(metrics), "evaluation_report", 1);
+      ctx.write_bytes("metrics", metrics.dump(1) + "\n", "evaluation_metrics", 1);
+      return;
+    }
+    if (ctx.has_input("map")) {
+      if (!ctx.has_input("poses") || ctx.inputs("poses").size() != 1 || !ctx.has_input("dataset") || ctx.inputs("dataset").size() != 1)
+        throw semap::InputError(ctx.input("map").string(), "evaluating a map needs the run's poses and its dataset");
+      const auto metrics = semap::evaluate::map_metrics({ctx.input("map"), ctx.input("poses"), ctx.inputs("dataset").front()});
+      ctx.write_bytes("report", semap::evaluate::map_report(metrics), "evaluation_report", 1);
       ctx.write_bytes("metrics", metrics.dump(1) + "\n", "evaluation_metrics", 1);
       return;
     }

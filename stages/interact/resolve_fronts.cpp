@@ -103,12 +103,16 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
     h.median = model.median;
     h.mad = model.mad;
     h.why = "opened (" + o.name + ")";
-    // It replaces every hypothesis grown from the handle pulled.
-    out.erase(std::remove_if(out.begin(), out.end(),
-                             [&](const fronts::Hypothesis& x) {
-                               return x.why.rfind("opened", 0) != 0 && std::find(x.fixtures.begin(), x.fixtures.end(), handle) != x.fixtures.end();
-                             }),
-              out.end());
+    // It replaces every hypothesis grown from the handle pulled, and those whose fixtures all
+    // moved with it (a wide drawer's second handle grew a region of its own).
+    auto moved_with_it = [&](const fronts::Hypothesis& x) {
+      if (x.why.rfind("opened", 0) == 0) return false;
+      if (std::find(x.fixtures.begin(), x.fixtures.end(), handle) != x.fixtures.end()) return true;
+      return !x.fixtures.empty() && std::all_of(x.fixtures.begin(), x.fixtures.end(), [&](int f) {
+        return std::find(h.fixtures.begin(), h.fixtures.end(), f) != h.fixtures.end();
+      });
+    };
+    out.erase(std::remove_if(out.begin(), out.end(), moved_with_it), out.end());
     out.push_back(std::move(h));
     ++report.resolved;
   }

@@ -1,0 +1,284 @@
+#include "map_metrics.hpp"
+
+#include <fmt/format.h>
+
+#include <map>
+#include <set>
+
+#include "evaluate_common.hpp"
+#include "query.hpp"
+#include "semantic_map.hpp"
+
+namespace semap::evaluate {
+namespace fs = std::filesystem;
+namespace sm = semantic_map;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kFrontMatch = 0.05;  // m: a map front's centre this close to a truth front's box is on that front
+
+// The container a truth front opens: a drawer is one; a door's by its id (the simulator names
+// appliances' doors after them).
+sm::ObjectType truth_kind(const TruthBox& front) {
+  if (front.type == "drawer") return sm::ObjectType::Drawer;
+  if (front.id.find("oven") != std::string::npos) return sm::ObjectType::Oven;
+  if (front.id.find("dishwasher") != std::string::npos) return sm::ObjectType::Dishwasher;
+  if (front.id.find("fridge") != std::string::npos) return sm::ObjectType::Refrigerator;
+  return sm::ObjectType::Cupboard;
+}
+
+bool is_front(const TruthBox& b) { return b.type == "drawer" || b.type == "door"; }
+
+Eigen::Isometry3d box_pose(const TruthBox& b) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = b.rotation;
+  pose.translation() = b.centre;
+  return pose;
+}
+
+// A front's extents across its face: width (the more horizontal) and height (the more vertical)
+// of the two axes that are not its depth: the box axis along `outward` (a drawer's box runs
+// back along its opening; a door's is its thickness).
+Eigen::Vector2d face_extents(const TruthBox& b, const Eigen::Vector3d& outward) {
+  int thin = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(b.rotation.col(k).dot(outward)) > std::abs(b.rotation.col(thin).dot(outward))) thin = k;
+  const int a = (thin + 1) % 3, c = (thin + 2) % 3;
+  const int vertical = std::abs(b.rotation.col(a).z()) >= std::abs(b.rotation.col(c).z()) ? a : c, across = vertical == a ? c : a;
+  return {b.extents[across], b.extents[vertical]};
+}
+
+// The truth's own objects as a semantic map: per front its container and the front as its Door,
+// handles and knobs on their fronts (knobs of an appliance on its door's container), counter
+// tops and tables. Names are the truth's ids; a container is named after its front.
+sm::SemanticMap truth_map(const std::vector<TruthBox>& truth, std::map<std::string, std::string>& container_front) {
+  sm::SemanticMap map;
+  std::map<std::string, int> door_of, container_of;
+  auto add = [&](const std::string& name, sm::ObjectType type, const TruthBox& b, int parent) {
+    sm::MapObject o;
+    o.name = name;
+    o.type = type;
+    o.pose = box_pose(b);
+    o.extents = b.extents;
+    o.parent = parent;
+    map.objects.push_back(o);
+    return int(map.objects.size()) - 1;
+  };
+  for (const auto& b : truth) {
+    if (!is_front(b)) continue;
+    const int c = add("container of " + b.id, truth_kind(b), b, -1);
+    container_front[map.objects[std::size_t(c)].name] = b.id;
+    container_of[b.id] = c;
+    door_of[b.id] = add(b.id, sm::ObjectType::Door, b, c);
+  }
+  for (const auto& b : truth) {
+    if (b.type == "counter_top") add(b.id, sm::ObjectType::CounterTop, b, -1);
+    if (b.type == "table") add(b.id, sm::ObjectType::Table, b, -1);
+    if (b.type != "handle" && b.type != "knob") continue;
+    int parent = door_of.count(b.parent) ? door_of[b.parent] : -1;
+    if (parent < 0 && !b.parent.empty())
+      for (const auto& [front, c] : container_of)
+        if (front.rfind(b.parent, 0) == 0) parent = c;  // an appliance's knob: its door's container
+    add(b.id, b.type == "handle" ? sm::ObjectType::Handle : sm::ObjectType::ControlKnob, b, parent);
+  }
+  return map;
+}
+
+json summary(const std::vector<double>& v) { return {{"median", median(v)}, {"worst", worst(v)}}; }
+
+std::vector<std::string> sorted(std::vector<std::string> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+}  // namespace
+
+json map_metrics(const MapInputs& in) {
+  sm::SemanticMap map = sm::read_semantic_map(in.map);
+  const Eigen::Isometry3d world = world_from_map(in.poses, in.dataset);
+  for (auto& o : map.objects) {
+    o.pose = world * o.pose;
+    o.joint.axis = world.linear() * o.joint.axis;
+    o.joint.origin = world * o.joint.origin;
+  }
+  const auto truth = read_truth(in.dataset);
+  std::map<std::string, std::string> container_front;
+  const sm::SemanticMap truth_objects = truth_map(truth, container_front);
+
+  // Counts per type: the map's against the truth's.
+  std::map<std::string, std::pair<int, int>> counts;
+  for (const auto& o : map.objects) ++counts[sm::to_string(o.type)].first;
+  for (const auto& o : truth_objects.objects) ++counts[sm::to_string(o.type)].second;
+  json count_rows = json::object();
+  for (const auto& [type, c] : counts) count_rows[type] = {{"map", c.first}, {"truth", c.second}};
+
+  // Map fronts (Door objects) to truth fronts, nearest first.
+  std::map<int, const TruthBox*> front_match;  // map object -> truth front
+  {
+    std::vector<std::tuple<double, int, const TruthBox*>> pairs;
+    for (std::size_t i = 0; i < map.objects.size(); ++i) {
+      if (map.objects[i].type != sm::ObjectType::Door) continue;
+      const Eigen::Vector3d centre = map.objects[i].pose.translation();
+      for (const auto& b : truth)
+        if (is_front(b) && b.contains(centre, kFrontMatch)) pairs.emplace_back((centre - b.centre).norm(), int(i), &b);
+    }
+    std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+    std::set<const TruthBox*> used;
+    for (const auto& [d, i, b] : pairs)
+      if (!front_match.count(i) && !used.count(b)) front_match[i] = b, used.insert(b);
+  }
+  // Containers through their front.
+  json rows = json::array();
+  int matched = 0, type_right = 0, within = 0;
+  std::vector<double> centre_cm, width_cm, height_cm;
+  std::map<int, const TruthBox*> container_match;
+  std::size_t truth_fronts = 0;
+  for (const auto& b : truth) truth_fronts += is_front(b);
+  for (std::size_t i = 0; i < map.objects.size(); ++i) {
+    const auto& c = map.objects[i];
+    if (!sm::is_container(c.type)) continue;
+    int front = -1;
+    for (int p : map.parts(int(i)))
+      if (map.objects[std::size_t(p)].type == sm::ObjectType::Door) front = p;
+    if (front < 0 || !front_match.count(front)) {
+      rows.push_back({{"object", c.name}, {"type", sm::to_string(c.type)}, {"truth", nullptr}});
+      continue;
+    }
+    const TruthBox& t = *front_match[front];
+    container_match[int(i)] = &t;
+    const auto& f = map.objects[std::size_t(front)];
+    const Eigen::Vector2d true_face = face_extents(t, f.pose.linear().col(0));
+    const double w = (f.extents.y() - true_face.x()) * 100, h = (f.extents.z() - true_face.y()) * 100;
+    // The front's centre against the truth front's face centre: its box centre moved to its face.
+    const Eigen::Vector3d face_centre = f.pose * Eigen::Vector3d(f.extents.x() / 2, 0, 0);
+    const Eigen::Vector3d n = f.pose.linear().col(0);
+    const Eigen::Vector3d off = face_centre - t.centre;
+    const double in_plane = (off - off.dot(n) * n).norm() * 100;
+    ++matched;
+    type_right += truth_kind(t) == c.type;
+    within += std::abs(w) <= 2 && std::abs(h) <= 2;
+    centre_cm.push_back(in_plane);
+    width_cm.push_back(std::abs(w));
+    height_cm.push_back(std::abs(h));
+    rows.push_back({{"object", c.name}, {"type", sm::to_string(c.type)}, {"truth", t.id}, {"truth_type", sm::to_string(truth_kind(t))},
+                    {"centre_error_cm", in_plane}, {"width_error_cm", w}, {"height_error_cm", h}, {"depth_m", c.extents.x()}});
+  }
+  // Handles on the right front.
+  int handles_in_map = 0, handles_right = 0, handles_truth = 0, handles_false = 0;
+  for (const auto& b : truth) handles_truth += b.type == "handle";
+  for (const auto& o : map.objects) {
+    if (o.type != sm::ObjectType::Handle) continue;
+    // On a truth handle: its centre inside the bar's box (a piece of a long bar counts).
+    const TruthBox* nearest = nullptr;
+    for (const auto& b : truth)
+      if (b.type == "handle" && b.contains(o.pose.translation(), 0.03)) nearest = &b;
+    if (!nearest) {
+      ++handles_false;
+      continue;
+    }
+    ++handles_in_map;
+    if (o.parent >= 0 && front_match.count(o.parent) && front_match[o.parent]->id == nearest->parent) ++handles_right;
+  }
+  // Horizontal surfaces: each truth counter top and table, the map's surface whose centre lies
+  // in its footprint.
+  const auto map_answers = query::answer(map, "", query::Params{});
+  const auto truth_answers = query::answer(truth_objects, "", query::Params{});
+  json surfaces = json::array();
+  bool surfaces_equal = true;
+  for (const auto& ts : truth_answers.surfaces) {
+    const auto& t = truth_objects.objects[std::size_t(ts.object)];
+    json row = {{"truth", t.name}, {"truth_type", sm::to_string(t.type)}, {"truth_answer", ts.storage_below ? "CounterTop" : "Table"}};
+    for (const auto& ms : map_answers.surfaces) {
+      const auto& m = map.objects[std::size_t(ms.object)];
+      const Eigen::Vector3d q = t.pose.inverse() * m.pose.translation();
+      if (std::abs(q.x()) > t.extents.x() / 2 || std::abs(q.y()) > t.extents.y() / 2) continue;
+      Eigen::Vector2d true_size(t.extents.x(), t.extents.y()), size(m.extents.x(), m.extents.y());
+      if (true_size.x() > true_size.y()) std::swap(true_size.x(), true_size.y());
+      if (size.x() > size.y()) std::swap(size.x(), size.y());
+      row["map"] = m.name;
+      row["map_answer"] = ms.storage_below ? "CounterTop" : "Table";
+      row["depth_error_cm"] = (size.x() - true_size.x()) * 100;
+      row["width_error_cm"] = (size.y() - true_size.y()) * 100;
+      row["height_error_cm"] = ((m.pose * Eigen::Vector3d(0, 0, m.extents.z() / 2)).z() - (t.pose * Eigen::Vector3d(0, 0, t.extents.z() / 2)).z()) * 100;
+    }
+    surfaces_equal &= row.contains("map_answer") && row["map_answer"] == row["truth_answer"];
+    surfaces.push_back(row);
+  }
+  // The other two queries, answers as truth fronts.
+  auto as_fronts = [&](const std::vector<int>& objects, bool containers) {
+    std::vector<std::string> out;
+    for (int i : objects) {
+      int front = i;
+      if (containers)
+        for (int p : map.parts(i))
+          if (map.objects[std::size_t(p)].type == sm::ObjectType::Door) front = p;
+      out.push_back(front_match.count(front) ? front_match[front]->id : "(" + map.objects[std::size_t(i)].name + ", no truth front)");
+    }
+    return sorted(out);
+  };
+  std::vector<std::string> truth_several, truth_knob;
+  for (int i : truth_answers.doors_with_several_handles) truth_several.push_back(truth_objects.objects[std::size_t(i)].name);
+  for (int i : truth_answers.containers_with_handle_and_knob) truth_knob.push_back(container_front[truth_objects.objects[std::size_t(i)].name]);
+  const auto map_several = as_fronts(map_answers.doors_with_several_handles, false), map_knob = as_fronts(map_answers.containers_with_handle_and_knob, true);
+  truth_several = sorted(truth_several);
+  truth_knob = sorted(truth_knob);
+  return {{"counts", count_rows},
+          {"containers", {{"truth_fronts", truth_fronts}, {"matched", matched}, {"type_right", type_right}, {"extents_within_2cm", within},
+                          {"centre_error_cm", summary(centre_cm)}, {"width_error_cm", summary(width_cm)}, {"height_error_cm", summary(height_cm)},
+                          {"rows", rows}}},
+          {"handles", {{"truth", handles_truth}, {"in_map", handles_in_map}, {"on_the_right_front", handles_right}, {"on_no_truth_handle", handles_false}}},
+          {"surfaces", surfaces},
+          {"queries",
+           {{"doors_with_two_or_more_handles", {{"map", map_several}, {"truth", truth_several}, {"equal", map_several == truth_several}}},
+            {"containers_with_handle_and_knob", {{"map", map_knob}, {"truth", truth_knob}, {"equal", map_knob == truth_knob}}},
+            {"counter_tops_and_tables", {{"equal", surfaces_equal}}}}},
+          {"missing", map.missing}};
+}
+
+std::string map_report(const json& m) {
+  const auto& c = m.at("containers");
+  std::string out = fmt::format(
+      "# The semantic map against the simulator's truth\n\n{} of {} truth fronts have their container in the map, {} of the right type; "
+      "front centre {:.1f} cm median, {:.1f} worst; width {:.1f} / {:.1f} cm, height {:.1f} / {:.1f} cm; {} with width and height within 2 cm. "
+      "Handle objects on a truth handle: {} (truth: {} handles), {} of them on the right front, {} on none.\n\n",
+      c.at("matched").get<int>(), c.at("truth_fronts").get<int>(), c.at("type_right").get<int>(), c.at("centre_error_cm").at("median").get<double>(),
+      c.at("centre_error_cm").at("worst").get<double>(), c.at("width_error_cm").at("median").get<double>(), c.at("width_error_cm").at("worst").get<double>(),
+      c.at("height_error_cm").at("median").get<double>(), c.at("height_error_cm").at("worst").get<double>(), c.at("extents_within_2cm").get<int>(),
+      m.at("handles").at("in_map").get<int>(), m.at("handles").at("truth").get<int>(), m.at("handles").at("on_the_right_front").get<int>(),
+      m.at("handles").at("on_no_truth_handle").get<int>());
+  out += "## Objects per type\n\n| type | map | truth |\n|---|---|---|\n";
+  for (const auto& [type, n] : m.at("counts").items()) out += fmt::format("| {} | {} | {} |\n", type, n.at("map").get<int>(), n.at("truth").get<int>());
+  out += "\n## The paper's queries, on the map and on the truth's objects\n\n| query | map | truth | equal |\n|---|---|---|---|\n";
+  for (const char* q : {"doors_with_two_or_more_handles", "containers_with_handle_and_knob"}) {
+    const auto& a = m.at("queries").at(q);
+    auto join = [](const json& v) {
+      std::string s;
+      for (const auto& x : v) s += (s.empty() ? "" : ", ") + x.get<std::string>();
+      return s.empty() ? std::string("none") : s;
+    };
+    out += fmt::format("| {} | {} | {} | {} |\n", q, join(a.at("map")), join(a.at("truth")), a.at("equal").get<bool>() ? "yes" : "no");
+  }
+  out += "\n| truth surface | its answer | map surface | map's answer | depth / width / height error cm |\n|---|---|---|---|---|\n";
+  for (const auto& s : m.at("surfaces"))
+    out += fmt::format("| {} | {} | {} | {} | {} |\n", s.at("truth").get<std::string>(), s.at("truth_answer").get<std::string>(),
+                       s.contains("map") ? s.at("map").get<std::string>() : "not found", s.contains("map_answer") ? s.at("map_answer").get<std::string>() : "-",
+                       s.contains("depth_error_cm") ? fmt::format("{:.1f} / {:.1f} / {:.1f}", s.at("depth_error_cm").get<double>(),
+                                                                  s.at("width_error_cm").get<double>(), s.at("height_error_cm").get<double>())
+                                                    : "-");
+  out += "\n## Containers\n\n| object | type | truth front | truth type | centre error cm | width / height error cm | depth m |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& r : m.at("containers").at("rows")) {
+    if (r.at("truth").is_null()) {
+      out += fmt::format("| {} | {} | none | - | - | - | - |\n", r.at("object").get<std::string>(), r.at("type").get<std::string>());
+      continue;
+    }
+    out += fmt::format("| {} | {} | {} | {} | {:.1f} | {:.1f} / {:.1f} | {:.3f} |\n", r.at("object").get<std::string>(), r.at("type").get<std::string>(),
+                       r.at("truth").get<std::string>(), r.at("truth_type").get<std::string>(), r.at("centre_error_cm").get<double>(),
+                       r.at("width_error_cm").get<double>(), r.at("height_error_cm").get<double>(), r.at("depth_m").get<double>());
+  }
+  out += "\n## Missing from the map\n\n";
+  for (const auto& line : m.at("missing")) out += "- " + line.get<std::string>() + "\n";
+  return out;
+}
+
+}  // namespace semap::evaluate
