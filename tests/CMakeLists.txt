@@ -31,7 +31,8 @@ semap_add_test(unit_tests
   unit/pose_graph_test.cpp
   unit/interpretation_test.cpp
   unit/articulation_test.cpp
-  LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate semap_colorize semap_register semap_fronts semap_interact)
+  unit/map_test.cpp
+  LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate semap_colorize semap_register semap_fronts semap_interact semap_export semap_query)
 
 # PCL reads what semap writes and semap reads what PCL writes (PCL only in this file).
 semap_find_pcl()
@@ -49,6 +50,7 @@ semap_add_test(e2e_tests
   e2e/register_e2e_test.cpp
   e2e/interpretation_e2e_test.cpp
   e2e/interact_e2e_test.cpp
+  e2e/map_e2e_test.cpp
   LIBS semap_fronts nlohmann_json::nlohmann_json)
 add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-simulate semap-colorize semap-register semap-run semap-inspect
   semap-planes semap-fixtures semap-fronts semap-evaluate semap-interact)

@@ -1,0 +1,221 @@
+// The semantic map as a user makes it: the small generated kitchen through the whole job
+// (tests/pipelines/small_map.toml), its exports read by real clients (rapper, SWI-Prolog's
+// semweb, check_urdf, semap-simulate loading the URDF back as a scene), and bad inputs.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Core>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+#include "semap/common/hdf5.hpp"
+#include "test_support.hpp"
+
+namespace semap {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::bin;
+using testing::run;
+
+fs::path small_run_dir() { return fs::temp_directory_path() / ("semap_map_e2e_" + std::to_string(::getpid())); }
+void remove_small_run() {
+  std::error_code ignored;
+  fs::remove_all(small_run_dir(), ignored);
+}
+
+// One run of the small job, shared by the tests of this file (7 s), removed at exit.
+const fs::path& small_run() {
+  static const fs::path out = [] {
+    const fs::path d = small_run_dir();
+    const auto r = run({bin("semap-run"), (testing::source_dir() / "tests/pipelines/small_map.toml").string(), "--out", d.string()});
+    EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+    std::atexit(remove_small_run);
+    return d;
+  }();
+  return out;
+}
+
+std::set<std::string> names(const json& list) {
+  std::set<std::string> out;
+  for (const auto& x : list) out.insert(x.get<std::string>());
+  return out;
+}
+
+class MapE2E : public testing::TempDirTest {};
+
+TEST_F(MapE2E, OpenedFrontsBecomeContainersWithTheirJoints) {
+  const json map = json::parse(testing::read_text(small_run() / "map/map.json"));
+  std::map<std::string, json> by_name;
+  for (const auto& o : map.at("objects")) by_name[o.at("name")] = o;
+  int containers = 0;
+  for (const auto& [name, o] : by_name) {
+    const std::string type = o.at("type");
+    if (type != "Drawer" && type != "Cupboard" && type != "Oven" && type != "Dishwasher" && type != "Refrigerator") continue;
+    ++containers;
+    // Every container has its front as a part, the front its handle; a drawer slides out with
+    // its front, a door turns on its cupboard.
+    std::string front;
+    for (const auto& p : o.at("parts"))
+      if (by_name.at(p.get<std::string>()).at("type") == "Door") front = p;
+    ASSERT_FALSE(front.empty()) << name;
+    bool handle = false;
+    for (const auto& p : by_name.at(front).at("parts")) handle |= by_name.at(p.get<std::string>()).at("type") == "Handle";
+    EXPECT_TRUE(handle) << front;
+    const json& joint = type == "Drawer" ? o.at("joint") : by_name.at(front).at("joint");
+    EXPECT_EQ(joint.at("type"), type == "Drawer" ? "prismatic" : "revolute") << name;
+    EXPECT_GT(joint.at("upper").get<double>(), type == "Drawer" ? 0.2 : 1.0) << name;
+  }
+  EXPECT_GE(containers, 3);
+  // Fronts not opened are in the map without an invented container, and listed as missing.
+  EXPECT_FALSE(map.at("missing").empty());
+  // The map against the truth: every container on its truth front, of the right type, front
+  // extents near it (measured on this sparse preset: width 0.3 cm median, 1.3 worst).
+  const json m = json::parse(testing::read_text(small_run() / "map/evaluation.json"));
+  EXPECT_EQ(m.at("containers").at("matched").get<int>(), containers);
+  EXPECT_EQ(m.at("containers").at("type_right"), m.at("containers").at("matched"));
+  EXPECT_LT(m.at("containers").at("width_error_cm").at("median").get<double>(), 2.0);
+  EXPECT_EQ(m.at("handles").at("on_the_right_front"), m.at("handles").at("in_map"));
+}
+
+TEST_F(MapE2E, TheOwlExportParsesWithRapperAndPrologAnswersAsSemapQuery) {
+  const fs::path owl = small_run() / "map/map.owl";
+  const auto rapper = run({"rapper", "-i", "rdfxml", "-c", owl.string()});
+  ASSERT_EQ(rapper.exit_code, 0) << rapper.stderr_text;
+  EXPECT_NE(rapper.stderr_text.find("triples"), std::string::npos);
+  const std::string text = testing::read_text(owl);
+  for (const char* expected : {"&knowrob;Drawer", "&knowrob;Handle", "&knowrob;PrismaticJoint", "&knowrob;SemanticEnvironmentMap", "knowrob:m03",
+                               "knowrob:properPhysicalParts", "timepoint_0", "&knowrob;SemanticMapPerception", "knowrob:widthOfObject"})
+    EXPECT_NE(text.find(expected), std::string::npos) << expected;
+  // The paper's three queries written in Prolog over the loaded triples (tools/prolog).
+  const auto prolog = run({"swipl", (testing::source_dir() / "tools/prolog/map_queries.pl").string(), owl.string()});
+  ASSERT_EQ(prolog.exit_code, 0) << prolog.stderr_text;
+  std::set<std::string> several, knob;
+  std::map<std::string, std::string> surface;
+  std::istringstream lines(prolog.stdout_text);
+  for (std::string kind, name; lines >> kind >> name;) {
+    if (kind == "doors_with_two_or_more_handles") several.insert(name);
+    if (kind == "containers_with_handle_and_knob") knob.insert(name);
+    if (kind == "surface") lines >> surface[name];
+  }
+  const json answers = json::parse(testing::read_text(small_run() / "map/queries.json"));
+  EXPECT_EQ(several, names(answers.at("doors_with_two_or_more_handles")));
+  EXPECT_EQ(knob, names(answers.at("containers_with_handle_and_knob")));
+  for (const auto& s : answers.at("horizontal_surfaces")) EXPECT_EQ(surface[s.at("surface")], s.at("answer")) << s.at("surface");
+}
+
+TEST_F(MapE2E, TheUrdfPassesCheckUrdfAndLoadsBackIntoTheSimulatorWithTheMapsBoxes) {
+  const fs::path urdf = small_run() / "map/map.urdf";
+  const auto check = run({"check_urdf", urdf.string()});
+  ASSERT_EQ(check.exit_code, 0) << check.stdout_text << check.stderr_text;
+  EXPECT_NE(check.stdout_text.find("root Link: map"), std::string::npos);
+  // Scanned as a scene: every object the simulator keeps has a truth box holding the map's box
+  // (a link's fixed parts it does not keep, such as a drawer's handle, join its box), and every
+  // drawer and door of the map is a drawer or door there with the same joint.
+  const auto sim = run({bin("semap-simulate"), "--in", "scene=" + urdf.string(), "--set", "simulate.scan_poses=2", "--set", "simulate.interactions=0",
+                        "--set", "simulate.images=false", "--set", "simulate.drive=false", "--out", "dataset=" + (dir / "rt").string()});
+  ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
+  const json truth = json::parse(testing::read_text(dir / "rt/truth.json"));
+  const json map = json::parse(testing::read_text(small_run() / "map/map.json"));
+  std::size_t kept = 0, moving = 0;
+  for (const auto& o : map.at("objects")) {
+    const json* t = nullptr;
+    for (const auto& x : truth.at("objects"))
+      if (x.at("id") == o.at("name")) t = &x;
+    const bool joint = !o.at("joint").is_null() && (o.at("joint").at("type") == "prismatic" || o.at("joint").at("type") == "revolute");
+    if (joint) {
+      ++moving;
+      ASSERT_NE(t, nullptr) << o.at("name");
+      ASSERT_FALSE(t->at("joint").is_null()) << o.at("name");
+      EXPECT_EQ(t->at("joint").at("type"), o.at("joint").at("type")) << o.at("name");
+    }
+    if (!t) continue;
+    ++kept;
+    Eigen::Matrix3d r, tr;
+    Eigen::Vector3d c, tc, e, te;
+    for (int i = 0; i < 3; ++i) {
+      c[i] = o.at("position").at(i);
+      tc[i] = t->at("box").at("centre").at(i);
+      te[i] = t->at("box").at("extents").at(i);
+      for (int j = 0; j < 3; ++j) r(i, j) = o.at("rotation").at(i).at(j), tr(i, j) = t->at("box").at("rotation").at(i).at(j);
+    }
+    e << o.at("depth").get<double>(), o.at("width").get<double>(), o.at("height").get<double>();
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d corner = c + r * Eigen::Vector3d((k & 1 ? 0.5 : -0.5) * e.x(), (k & 2 ? 0.5 : -0.5) * e.y(), (k & 4 ? 0.5 : -0.5) * e.z());
+      EXPECT_LE(((tr.transpose() * (corner - tc)).cwiseAbs() - te / 2).maxCoeff(), 0.002) << o.at("name") << " corner " << k;
+    }
+  }
+  EXPECT_GT(moving, 2u);
+  EXPECT_GT(kept, moving);
+  EXPECT_GT(fs::file_size(dir / "rt/scans/scan_000.h5"), 10000u);
+}
+
+TEST_F(MapE2E, TheSameInputsGiveTheSameBytes) {
+  const fs::path run_dir = small_run();
+  for (const char* out : {"a", "b"}) {
+    const auto r = run({bin("semap-map"), "--in", "planes=" + (run_dir / "interpretation/planes.h5").string(), "--in",
+                        "fixtures=" + (run_dir / "interpretation/fixtures.h5").string(), "--in", "fronts=" + (run_dir / "interaction/fronts.h5").string(),
+                        "--in", "articulation=" + (run_dir / "interaction/articulation.h5").string(), "--out", "map=" + (dir / (std::string(out) + ".h5")).string()});
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const auto e = run({bin("semap-export"), "--in", "map=" + (dir / (std::string(out) + ".h5")).string(), "--out", "owl=" + (dir / (std::string(out) + ".owl")).string(),
+                        "--out", "urdf=" + (dir / (std::string(out) + ".urdf")).string()});
+    ASSERT_EQ(e.exit_code, 0) << e.stderr_text;
+  }
+  EXPECT_EQ(testing::read_text(dir / "a.h5"), testing::read_text(dir / "b.h5"));
+  EXPECT_EQ(testing::read_text(dir / "a.owl"), testing::read_text(dir / "b.owl"));
+  EXPECT_EQ(testing::read_text(dir / "a.urdf"), testing::read_text(dir / "b.urdf"));
+}
+
+TEST_F(MapE2E, MissingInputsGiveAMapOfWhatIsKnownAndBadOnesOneLine) {
+  const fs::path run_dir = small_run();
+  // Planes alone: walls, floor and surfaces, and the list of what is not known.
+  const auto planes_only = run({bin("semap-map"), "--in", "planes=" + (run_dir / "interpretation/planes.h5").string(), "--out", "map=" + (dir / "p.h5").string()});
+  ASSERT_EQ(planes_only.exit_code, 0) << planes_only.stderr_text;
+  const auto e = run({bin("semap-export"), "--in", "map=" + (dir / "p.h5").string(), "--out", "json=" + (dir / "p.json").string()});
+  ASSERT_EQ(e.exit_code, 0) << e.stderr_text;
+  const json p = json::parse(testing::read_text(dir / "p.json"));
+  bool said = false;
+  for (const auto& line : p.at("missing")) said |= line.get<std::string>().find("no front hypotheses") != std::string::npos;
+  EXPECT_TRUE(said);
+  for (const auto& o : p.at("objects")) EXPECT_NE(o.at("type"), "Drawer");
+  // Bad inputs: exit 2, one line naming the file, nothing written.
+  auto bad = [&](const std::vector<std::string>& argv, const std::string& names_file, const fs::path& output) {
+    const auto r = run(argv);
+    EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
+    EXPECT_NE(r.stderr_text.find(names_file), std::string::npos) << r.stderr_text;
+    EXPECT_FALSE(fs::exists(output));
+  };
+  bad({bin("semap-map"), "--out", "map=" + (dir / "none.h5").string()}, "nothing to make a map of", dir / "none.h5");
+  // An articulation file without the map's datasets (semap-interact run without the map).
+  const auto plain = run({bin("semap-interact"), "--in", "dataset=" + (run_dir / "kitchen-small").string(), "--out", "articulation=" + (dir / "plain.h5").string()});
+  ASSERT_EQ(plain.exit_code, 0) << plain.stderr_text;
+  bad({bin("semap-map"), "--in", "articulation=" + (dir / "plain.h5").string(), "--out", "map=" + (dir / "m.h5").string()}, "plain.h5", dir / "m.h5");
+  // Planes handed in as the map; an unknown class; an ontology name that is no name.
+  bad({bin("semap-export"), "--in", "map=" + (run_dir / "interpretation/planes.h5").string(), "--out", "owl=" + (dir / "x.owl").string()}, "planes.h5",
+      dir / "x.owl");
+  bad({bin("semap-query"), "--in", "map=" + (run_dir / "map/map.h5").string(), "--set", "query.class=Spaceship", "--out", "table=" + (dir / "q.md").string()},
+      "Spaceship", dir / "q.md");
+  bad({bin("semap-export"), "--in", "map=" + (run_dir / "map/map.h5").string(), "--set", "export.name=my map", "--out", "owl=" + (dir / "y.owl").string()},
+      "export.name", dir / "y.owl");
+  // A class query walks the subclasses: StorageConstruct gives every drawer and cupboard.
+  const auto q = run({bin("semap-query"), "--in", "map=" + (run_dir / "map/map.h5").string(), "--set", "query.class=StorageConstruct", "--out",
+                      "answers=" + (dir / "q.json").string()});
+  ASSERT_EQ(q.exit_code, 0) << q.stderr_text;
+  const json answers = json::parse(testing::read_text(dir / "q.json"));
+  const json map = json::parse(testing::read_text(run_dir / "map/map.json"));
+  std::set<std::string> containers;
+  for (const auto& o : map.at("objects"))
+    if (o.at("type") == "Drawer" || o.at("type") == "Cupboard" || o.at("type") == "Oven" || o.at("type") == "Dishwasher" || o.at("type") == "Refrigerator")
+      containers.insert(o.at("name"));
+  EXPECT_EQ(names(answers.at("class").at("objects")), containers);
+}
+
+}  // namespace
+}  // namespace semap
