@@ -42,3 +42,6 @@ endif()
 add_executable(bench_interact bench_interact.cpp)
 target_link_libraries(bench_interact PRIVATE semap_interact benchmark::benchmark ${PCL_LIBRARIES})
 target_include_directories(bench_interact PRIVATE ${PCL_INCLUDE_DIRS})
+
+add_executable(bench_map bench_map.cpp)
+target_link_libraries(bench_map PRIVATE semap_export semap_query benchmark::benchmark)

@@ -44,7 +44,7 @@ def main():
     seconds, memory = forced_step_timing(runner, ROOT / "runs/quickstart", "interact", 2, args.repetitions)
     lines += ["", "## 2. The stage end to end", "",
               f"semap-interact on the default dataset's 17 openings (reading the episodes and the map, fitting, differencing, resolving the fronts, writing all outputs): {seconds:.2f} s, "
-              f"{memory:.0f} MB peak, 2 threads; {seconds / 17 * 1000:.0f} ms per opening (fit and difference) with the process start shared",
+              f"{memory:.0f} MB peak, 2 threads; {seconds / 17 * 1000:.0f} ms per opening (fit, difference and its front resolved in the map: the scan before registered to it) with the process start shared",
               f"(target: one interaction under 0.5 s: {'met' if seconds / 17 < 0.5 else 'not met'})."]
     subprocess.run(runner + ["--force", "evaluate_articulation"], cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
     subprocess.run(["build/bin/semap-run", "pipelines/ias_kitchen.toml", "--dataset", IAS_MODEL], cwd=ROOT, check=True, stderr=subprocess.DEVNULL)

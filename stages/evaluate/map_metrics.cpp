@@ -8,6 +8,7 @@
 #include "evaluate_common.hpp"
 #include "query.hpp"
 #include "semantic_map.hpp"
+#include "semap/common/raw_scan.hpp"
 
 namespace semap::evaluate {
 namespace fs = std::filesystem;
@@ -233,7 +234,8 @@ json map_metrics(const MapInputs& in) {
            {{"doors_with_two_or_more_handles", {{"map", map_several}, {"truth", truth_several}, {"equal", map_several == truth_several}}},
             {"containers_with_handle_and_knob", {{"map", map_knob}, {"truth", truth_knob}, {"equal", map_knob == truth_knob}}},
             {"counter_tops_and_tables", {{"equal", surfaces_equal}}}}},
-          {"missing", map.missing}};
+          {"missing", map.missing},
+          {"world_from_map", matrix_row_major(world)}};
 }
 
 std::string map_report(const json& m) {
