@@ -162,12 +162,22 @@ SemanticMap assemble_map(const Inputs& in, const Params& params) {
       Eigen::Isometry3d pose;
       Eigen::Vector3d extents;
       if (p.horizontal()) {
-        // Depth along the shorter side, width along the longer; z up whichever way the face looks.
-        const bool u_short = (hi.x() - lo.x()) <= (hi.y() - lo.y());
-        const Eigen::Vector3d x = u_short ? frame.u : frame.v;
+        // Its outline along the room's two horizontal main directions (the plane's own (u, v)
+        // need not follow them); depth along the shorter side, width along the longer; z up
+        // whichever way the face looks.
+        const Eigen::Vector3d e0 = in.planes->axes.col(0), e1 = in.planes->axes.col(1);
+        Eigen::Vector2d alo = Eigen::Vector2d::Constant(1e9), ahi = Eigen::Vector2d::Constant(-1e9);
+        for (const auto& q : p.hull) {
+          const Eigen::Vector3d w = frame.from_plane(q);
+          const Eigen::Vector2d a(e0.dot(w), e1.dot(w));
+          alo = alo.cwiseMin(a), ahi = ahi.cwiseMax(a);
+        }
+        const Eigen::Vector2d mid = (alo + ahi) / 2, size = ahi - alo;
+        const Eigen::Vector3d centre = mid.x() * e0 + mid.y() * e1 + up.dot(face) * up;
+        const bool first_short = size.x() <= size.y();
         const double along_normal = normal.dot(up) >= 0 ? -1.0 : 1.0;  // the slab lies below a top, above a ceiling
-        pose = box_pose(face + along_normal * params.surface_thickness / 2 * up, x, up);
-        extents = {u_short ? hi.x() - lo.x() : hi.y() - lo.y(), u_short ? hi.y() - lo.y() : hi.x() - lo.x(), params.surface_thickness};
+        pose = box_pose(centre + along_normal * params.surface_thickness / 2 * up, first_short ? e0 : e1, up);
+        extents = {first_short ? size.x() : size.y(), first_short ? size.y() : size.x(), params.surface_thickness};
       } else {
         pose = box_pose(face - normal * params.surface_thickness / 2, normal, up);
         extents = {params.surface_thickness, hi.x() - lo.x(), hi.y() - lo.y()};
