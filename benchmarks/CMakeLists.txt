@@ -45,3 +45,6 @@ target_include_directories(bench_interact PRIVATE ${PCL_INCLUDE_DIRS})
 
 add_executable(bench_map bench_map.cpp)
 target_link_libraries(bench_map PRIVATE semap_export semap_query benchmark::benchmark)
+
+add_executable(bench_octree bench_octree.cpp)
+target_link_libraries(bench_octree PRIVATE semap_octree benchmark::benchmark)

@@ -135,27 +135,29 @@ def main():
         if c in ("RotationMatrix3D", "SemanticMapPerception", "Vector"):
             continue
         lines.append(f"| {c} | {ours_count.get(c, 0)} | {ref_count.get(c, 0)} |")
-    # Matched containers: the world frame of the simulated model against the reference's frame,
-    # nearest reference container (Drawer or Cupboard kinds) to each of ours in the world.
+    # Matched containers. The reference has its own frame: ours (put into the model's world) are
+    # aligned to it by a rigid motion in the floor plane, estimated from the containers' centres
+    # (nearest neighbours and a least-squares fit, from the four quarter turns about their centroids).
     world = world_from_map(ROOT / "runs/ias_kitchen")
     containers = ("Drawer", "Cupboard", "Oven", "Dishwasher", "Refrigerator")
     refs = [r for r in reference.values() if r["class"] in containers and r["position"] and None not in r["position"]]
-    matched_rows = []
-    for o in ours.values():
-        if o["class"] not in containers or not o["position"]:
-            continue
-        p = apply(world, o["position"])
-        best = min(refs, key=lambda r: math.dist(p, r["position"])) if refs else None
-        if best:
-            matched_rows.append((math.dist(p, best["position"]), o, best))
-    close = [r for r in matched_rows if r[0] < 0.15]
-    lines += ["", f"Our {len(matched_rows)} containers put into the model's world frame; nearest reference container within 15 cm: {len(close)}"
-              f" (median distance of all nearest: {statistics.median([r[0] for r in matched_rows]) * 100:.1f} cm)." if matched_rows else "No containers.", ""]
+    mine = [dict(o, position=apply(world, o["position"])) for o in ours.values() if o["class"] in containers and o["position"]]
+    motion, rms = align_2d([o["position"] for o in mine], [r["position"] for r in refs])
+    rows = []
+    for o in mine:
+        p = transform_2d(motion, o["position"])
+        best = min(refs, key=lambda r: math.dist(p, r["position"]))
+        rows.append((math.dist(p, best["position"]), o, best))
+    close = [r for r in rows if r[0] < 0.15]
+    lines += ["", f"Our {len(mine)} containers, put into the model's world and aligned to the reference's frame in the floor plane "
+              f"(a turn of {math.degrees(motion[0]):.1f} degrees and a shift of {math.hypot(motion[1], motion[2]):.2f} m; "
+              f"nearest-neighbour RMS {rms * 100:.1f} cm): {len(close)} have a reference container within 15 cm.", ""]
     if close:
         lines += ["| ours | reference | centre distance cm | depth / width / height ours m | reference m |", "|---|---|---|---|---|"]
         for d, o, r in sorted(close, key=lambda x: x[0]):
-            lines.append(f"| {o['class']} | {r['class']} | {d * 100:.1f} | {o['depth']:.3f} / {o['width']:.3f} / {o['height']:.3f} | "
-                         f"{r['depth']:.3f} / {r['width']:.3f} / {r['height']:.3f} |")
+            fmt = lambda v: "-" if v is None else f"{v:.3f}"
+            lines.append(f"| {o['class']} | {r['class']} | {d * 100:.1f} | {fmt(o['depth'])} / {fmt(o['width'])} / {fmt(o['height'])} | "
+                         f"{fmt(r['depth'])} / {fmt(r['width'])} / {fmt(r['height'])} |")
     (ROOT / "benchmarks/results/map.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
@@ -164,6 +166,39 @@ def world_from_map(run_dir):
     """The world from the map frame as semap-evaluate put it (the first scan's true pose against its registered pose)."""
     m = json.loads((run_dir / "map/evaluation.json").read_text())["world_from_map"]
     return [m[0:3], m[4:7], m[8:11]], [m[3], m[7], m[11]]
+
+
+def transform_2d(motion, p):
+    yaw, tx, ty = motion
+    c, s = math.cos(yaw), math.sin(yaw)
+    return (c * p[0] - s * p[1] + tx, s * p[0] + c * p[1] + ty, p[2])
+
+
+def align_2d(source, target):
+    """Rigid motion (yaw, tx, ty) taking source points onto target points in x, y: nearest neighbours and a
+    least-squares fit, iterated, from four starting turns; the best by RMS of the nearest distances."""
+    def rms_of(motion):
+        return math.sqrt(statistics.mean(min(math.dist(transform_2d(motion, p)[:2], q[:2]) for q in target) ** 2 for p in source))
+    best = None
+    sx, sy = statistics.mean(p[0] for p in source), statistics.mean(p[1] for p in source)
+    qx, qy = statistics.mean(q[0] for q in target), statistics.mean(q[1] for q in target)
+    for start in range(4):
+        yaw = start * math.pi / 2
+        c, s = math.cos(yaw), math.sin(yaw)
+        motion = (yaw, qx - (c * sx - s * sy), qy - (s * sx + c * sy))
+        for _ in range(30):
+            pairs = [(p, min(target, key=lambda q: math.dist(transform_2d(motion, p)[:2], q[:2]))) for p in source]
+            mx, my = statistics.mean(p[0] for p, _ in pairs), statistics.mean(p[1] for p, _ in pairs)
+            nx, ny = statistics.mean(q[0] for _, q in pairs), statistics.mean(q[1] for _, q in pairs)
+            a = sum((p[0] - mx) * (q[1] - ny) - (p[1] - my) * (q[0] - nx) for p, q in pairs)
+            b = sum((p[0] - mx) * (q[0] - nx) + (p[1] - my) * (q[1] - ny) for p, q in pairs)
+            yaw = math.atan2(a, b)
+            c, s = math.cos(yaw), math.sin(yaw)
+            motion = (yaw, nx - (c * mx - s * my), ny - (s * mx + c * my))
+        r = rms_of(motion)
+        if best is None or r < best[1]:
+            best = (motion, r)
+    return best
 
 
 def apply(t, p):

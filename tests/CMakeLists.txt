@@ -32,7 +32,9 @@ semap_add_test(unit_tests
   unit/interpretation_test.cpp
   unit/articulation_test.cpp
   unit/map_test.cpp
-  LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate semap_colorize semap_register semap_fronts semap_interact semap_export semap_query)
+  unit/octree_test.cpp
+  LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate semap_colorize semap_register semap_fronts semap_interact semap_export semap_query
+       semap_octree)
 
 # PCL reads what semap writes and semap reads what PCL writes (PCL only in this file).
 semap_find_pcl()

@@ -42,6 +42,8 @@ const std::vector<ArtifactSchema>& artifact_schemas() {
        {{"/plane", "int32", {-2}}, {"/rectangle", "float64", {-2, 4, 3}}, {"/width", "float64", {-2}}, {"/height", "float64", {-2}},
         {"/colour_median", "float64", {-2}}, {"/colour_mad", "float64", {-2}}, {"/ambiguous", "int32", {-2}},
         {"/fixture_offsets", "int64", {-1}}, {"/fixtures", "int32", {-1}}, {"/point_offsets", "int64", {-1}}, {"/points", "uint32", {-1}}}},
+      {"octree_labels", 1, "fringe voxels of an occupancy octree: free voxels beside unknown space, in a height band",
+       {{"/fringe", "float64", {-1, 3}}}},
       {"map", 1, "the semantic object map: objects with type, box pose and extents, parent, joint; what is missing",
        {{"/type", "int32", {-2}}, {"/parent", "int32", {-2}}, {"/pose", "float64", {-2, 4, 4}}, {"/extents", "float64", {-2, 3}},
         {"/joint/type", "int32", {-2}}, {"/joint/axis", "float64", {-2, 3}}, {"/joint/origin", "float64", {-2, 3}},
