@@ -1,6 +1,7 @@
-// The semantic map as a user makes it: the small generated kitchen through the whole job
-// (tests/pipelines/small_map.toml), its exports read by real clients (rapper, SWI-Prolog's
-// semweb, check_urdf, semap-simulate loading the URDF back as a scene), and bad inputs.
+// The semantic map and the octree as a user makes them: the small generated kitchen through the
+// whole job (tests/pipelines/small_map.toml), the map's exports read by real clients (rapper,
+// SWI-Prolog's semweb, check_urdf, semap-simulate loading the URDF back as a scene), the
+// octree read back by OctoMap and against OctoMap's own insertion, and bad inputs.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 #include <set>
 #include <sstream>
 
+#include "occupancy.hpp"
 #include "semap/common/hdf5.hpp"
 #include "test_support.hpp"
 
@@ -215,6 +217,50 @@ TEST_F(MapE2E, MissingInputsGiveAMapOfWhatIsKnownAndBadOnesOneLine) {
     if (o.at("type") == "Drawer" || o.at("type") == "Cupboard" || o.at("type") == "Oven" || o.at("type") == "Dishwasher" || o.at("type") == "Refrigerator")
       containers.insert(o.at("name"));
   EXPECT_EQ(names(answers.at("class").at("objects")), containers);
+}
+
+TEST_F(MapE2E, TheOctreeReadsBackInOctoMapWithItsOwnInsertionsStatesAndFringe) {
+  const fs::path run_dir = small_run();
+  auto load = [](const fs::path& path) {
+    std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(path.string()));
+    EXPECT_NE(dynamic_cast<octomap::OcTree*>(tree.get()), nullptr) << path;
+    return std::unique_ptr<octomap::OcTree>(dynamic_cast<octomap::OcTree*>(tree.release()));
+  };
+  const auto ours = load(run_dir / "octree/map.ot");
+  ASSERT_TRUE(ours);
+  EXPECT_DOUBLE_EQ(ours->getResolution(), 0.05);
+  const auto r = run({bin("semap-octree"), "--in", "dataset=" + (run_dir / "kitchen-small").string(), "--in", "poses=" + (run_dir / "registration/poses.h5").string(),
+                      "--set", "octree.method=octomap", "--out", "octree=" + (dir / "octomap.ot").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto theirs = load(dir / "octomap.ot");
+  ASSERT_TRUE(theirs);
+  const auto agreement = octree::compare_trees(*ours, *theirs);
+  EXPECT_GT(agreement.compared, 100000u);
+  EXPECT_EQ(agreement.differing, 0u);
+  // Fringe voxels: free, in the height band, beside unknown space; a few scans leave some.
+  const H5File labels = H5File::open_read(run_dir / "octree/labels.h5");
+  const auto fringe = labels.read<double>("/fringe").data;
+  ASSERT_GT(fringe.size(), 0u);
+  for (std::size_t i = 0; i < fringe.size(); i += 3) {
+    EXPECT_GE(fringe[i + 2], 0.0);
+    EXPECT_LE(fringe[i + 2], 2.2);
+    const auto* node = ours->search(fringe[i], fringe[i + 1], fringe[i + 2]);
+    ASSERT_NE(node, nullptr);
+    EXPECT_FALSE(ours->isNodeOccupied(node));
+  }
+  // Bad input: an absurd resolution, a band upside down, poses of scans the dataset has not.
+  for (const auto& set : {std::string("octree.resolution=0"), std::string("octree.min_height=3")}) {
+    const auto bad = run({bin("semap-octree"), "--in", "dataset=" + (run_dir / "kitchen-small").string(), "--in", "poses=" + (run_dir / "registration/poses.h5").string(),
+                          "--set", set, "--out", "octree=" + (dir / "bad.ot").string()});
+    EXPECT_EQ(bad.exit_code, 2) << set << bad.stderr_text;
+    EXPECT_FALSE(fs::exists(dir / "bad.ot"));
+  }
+  fs::create_directories(dir / "empty/scans");  // a dataset without the poses' scans
+  const auto other = run({bin("semap-octree"), "--in", "dataset=" + (dir / "empty").string(), "--in", "poses=" + (run_dir / "registration/poses.h5").string(),
+                          "--out", "octree=" + (dir / "bad.ot").string()});
+  EXPECT_EQ(other.exit_code, 2) << other.stderr_text;
+  EXPECT_NE(other.stderr_text.find("scan_000.h5"), std::string::npos) << other.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "bad.ot"));
 }
 
 }  // namespace
