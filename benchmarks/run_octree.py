@@ -58,6 +58,10 @@ def main():
         count = fringe.split("SIMPLE { (")[1].split(",")[0].strip() if "SIMPLE { (" in fringe else "?"
         lines.append(f"| {resolution * 100:.0f} cm | {seconds['semap']:.2f} | {seconds['octomap']:.2f} | {seconds['octomap'] / seconds['semap']:.1f} | "
                      f"{agreement['compared']} | {agreement['differing']} | {count} |")
+        if resolution == 0.05:
+            target = (seconds["semap"], agreement["differing"])
+    lines += ["", f"Target: the default dataset at 5 cm under 3 s on 2 cores with the same occupancy as insertPointCloud: {target[0]:.2f} s, "
+              f"{target[1]} voxels differing ({'met' if target[0] < 3 and target[1] == 0 else 'not met'})."]
     (ROOT / "benchmarks/results/octree.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
