@@ -40,7 +40,7 @@ const std::vector<octree::SweepRays>& first_scan() {
 void semap_insert(benchmark::State& state) {
   for (auto _ : state) {
     octomap::OcTree tree(0.05);
-    octree::insert_scan(tree, first_scan());
+    octree::insert_scans(tree, {first_scan()});
     benchmark::DoNotOptimize(tree.size());
   }
 }
@@ -55,7 +55,7 @@ void octomap_insert(benchmark::State& state) {
 
 void fringe(benchmark::State& state) {
   octomap::OcTree tree(0.05);
-  octree::insert_scan(tree, first_scan());
+  octree::insert_scans(tree, {first_scan()});
   for (auto _ : state) benchmark::DoNotOptimize(octree::fringe_voxels(tree, octree::FringeParams{}));
 }
 

@@ -30,7 +30,7 @@ def main():
     ours, theirs = rows["semap_insert"]["real_time"], rows["octomap_insert"]["real_time"]
     lines += ["## 1. One scan pose (4 sweeps, about 121 000 points) at 5 cm", "",
               "| kernel | ms |", "|---|---|",
-              f"| semap: rays cast in parallel (TBB, 2 threads), each voxel updated once | {ours:.0f} |",
+              f"| semap: rays cast in parallel (TBB, 2 threads) into a dense log-odds grid, the tree built once | {ours:.0f} |",
               f"| OctoMap insertPointCloud, sweep by sweep (Debian's, single-threaded) | {theirs:.0f} |",
               f"| OctoMap / semap | {theirs / ours:.1f} |",
               f"| fringe voxels of that octree | {rows['fringe']['real_time']:.0f} |", ""]

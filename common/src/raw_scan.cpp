@@ -67,7 +67,7 @@ void write_raw_scan(H5File& file, const RawScan& scan) {
   }
 }
 
-RawScan read_raw_scan(const std::filesystem::path& path) {
+RawScan read_raw_scan(const std::filesystem::path& path, bool with_images) {
   const H5File file = H5File::open_read(path);
   check_schema(file, "raw_scan");
   const std::string name = path.string();
@@ -93,7 +93,7 @@ RawScan read_raw_scan(const std::filesystem::path& path) {
     sweep.base_from_sweep = rigid_from_row_major(file.read<double>(g + "/base_from_sweep").data, name + ": " + g + "/base_from_sweep");
     scan.sweeps.push_back(std::move(sweep));
   }
-  const std::size_t images = file.exists("/images") ? file.list("/images").size() : 0;
+  const std::size_t images = with_images && file.exists("/images") ? file.list("/images").size() : 0;
   for (std::size_t j = 0; j < images; ++j) {
     const std::string g = "/images/" + std::to_string(j);
     RawImage image;

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
       }
       const std::vector<double> rows(transforms.begin() + long(16 * i), transforms.begin() + long(16 * i + 16));
       const Eigen::Isometry3d map_from_scan = semap::rigid_from_row_major(rows, poses_path.string() + " " + names[i]);
-      const semap::RawScan raw = semap::read_raw_scan(ctx.input("dataset") / "scans" / (names[i] + ".h5"));
+      const semap::RawScan raw = semap::read_raw_scan(ctx.input("dataset") / "scans" / (names[i] + ".h5"), false);
       std::vector<oc::SweepRays> sweeps;
       for (const auto& sweep : raw.sweeps) {
         const Eigen::Isometry3d map_from_sweep = map_from_scan * sweep.base_from_sweep;

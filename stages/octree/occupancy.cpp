@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <limits>
 #include <tuple>
 
 #include <tbb/blocked_range.h>
@@ -37,6 +39,44 @@ int state(const octomap::OcTree& tree, const OcTreeKey& key) {
   return node ? (tree.isNodeOccupied(node) ? 2 : 1) : 0;
 }
 
+// OctoMap's computeRayKeys (Amanatides and Woo's 3D DDA), step for step and in the same
+// arithmetic, calling `visit` for each free key instead of filling a KeyRay: the same keys,
+// without the copies. False when an end lies outside the tree.
+template <class Visit>
+bool trace_ray(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end, Visit&& visit) {
+  OcTreeKey key_origin, key_end;
+  if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end)) return false;
+  if (key_origin == key_end) return true;
+  visit(key_origin);
+  octomap::point3d direction = (end - origin);
+  const float length = (float)direction.norm();
+  direction /= length;
+  int step[3];
+  double t_max[3], t_delta[3];
+  OcTreeKey current = key_origin;
+  const double resolution = tree.getResolution();
+  for (unsigned i = 0; i < 3; ++i) {
+    step[i] = direction(i) > 0.0 ? 1 : direction(i) < 0.0 ? -1 : 0;
+    if (step[i] != 0) {
+      double border = tree.keyToCoord(current[i]);
+      border += (float)(step[i] * resolution * 0.5);
+      t_max[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      t_max[i] = std::numeric_limits<double>::max();
+      t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  while (true) {
+    const unsigned dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    current[dim] += step[dim];
+    t_max[dim] += t_delta[dim];
+    if (current == key_end) return true;
+    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) return true;
+    visit(current);
+  }
+}
+
 }  // namespace
 
 void insert_scan(octomap::OcTree& tree, const std::vector<SweepRays>& sweeps) {
@@ -61,13 +101,10 @@ void insert_scan(octomap::OcTree& tree, const std::vector<SweepRays>& sweeps) {
     }
     grid.assign(nx * ny * nz, 0);
     auto index = [&](const OcTreeKey& k) { return (std::size_t(k[0] - lo[0]) * ny + std::size_t(k[1] - lo[1])) * nz + std::size_t(k[2] - lo[2]); };
-    tbb::enumerable_thread_specific<octomap::KeyRay> rays;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sweep.points.size(), 2048), [&](const tbb::blocked_range<std::size_t>& range) {
-      octomap::KeyRay& ray = rays.local();
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         const octomap::point3d p(sweep.points[i].x(), sweep.points[i].y(), sweep.points[i].z());
-        if (tree.computeRayKeys(origin, p, ray))
-          for (const auto& k : ray) std::atomic_ref<std::uint8_t>(grid[index(k)]).fetch_or(1, std::memory_order_relaxed);
+        trace_ray(tree, origin, p, [&](const OcTreeKey& k) { std::atomic_ref<std::uint8_t>(grid[index(k)]).fetch_or(1, std::memory_order_relaxed); });
         OcTreeKey end;
         if (tree.coordToKeyChecked(p, end)) std::atomic_ref<std::uint8_t>(grid[index(end)]).fetch_or(2, std::memory_order_relaxed);
       }
@@ -108,9 +145,8 @@ void insert_scans(octomap::OcTree& tree, const std::vector<std::vector<SweepRays
   std::vector<float> log_odds(cells, 0.0f);
   auto index = [&](const OcTreeKey& k) { return (std::size_t(k[0] - lo[0]) * ny + std::size_t(k[1] - lo[1])) * nz + std::size_t(k[2] - lo[2]); };
   const float hit = tree.getProbHitLog(), miss = tree.getProbMissLog(), low = tree.getClampingThresMinLog(), high = tree.getClampingThresMaxLog();
-  // Per thread: its rays and the cells it marked first (so each touched cell is listed once).
+  // Per thread: the cells it marked first (so each touched cell is listed once).
   struct Local {
-    octomap::KeyRay ray;
     std::vector<std::size_t> touched;
   };
   tbb::enumerable_thread_specific<Local> locals;
@@ -129,8 +165,7 @@ void insert_scans(octomap::OcTree& tree, const std::vector<std::vector<SweepRays
         };
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
           const octomap::point3d p(sweep.points[i].x(), sweep.points[i].y(), sweep.points[i].z());
-          if (tree.computeRayKeys(origin, p, local.ray))
-            for (const auto& k : local.ray) mark(k, 1);
+          trace_ray(tree, origin, p, [&](const OcTreeKey& k) { mark(k, 1); });
           OcTreeKey end;
           if (tree.coordToKeyChecked(p, end)) mark(end, 2);
         }

@@ -36,7 +36,8 @@ struct RawScan {
 // Datasets and attributes only; the caller adds provenance and closes the file.
 void write_raw_scan(H5File& file, const RawScan& scan);
 // Checks the artifact type and schema, then reads; InputError naming the file otherwise.
-RawScan read_raw_scan(const std::filesystem::path& path);
+// Without images: the sweeps alone (ray casting and differencing need no pixels).
+RawScan read_raw_scan(const std::filesystem::path& path, bool with_images = true);
 
 std::vector<double> matrix_row_major(const Eigen::Isometry3d& transform);
 // A pose on the floor (odometry, true poses): x, y in m and yaw in rad about z.
