@@ -102,8 +102,7 @@ int main(int argc, char** argv) {
                               "resolving fronts needs --in dataset, cloud, planes, fixtures, hypotheses and --out fronts together");
     std::vector<in::Opening> openings;
     // All sweeps of a raw scan in its scan frame.
-    auto scan_points = [](const fs::path& path) {
-      const semap::RawScan scan = semap::read_raw_scan(path);
+    auto scan_points = [](const semap::RawScan& scan) {
       std::vector<Eigen::Vector3f> points;
       for (const auto& sweep : scan.sweeps)
         for (const auto& p : sweep.points) points.push_back((sweep.base_from_sweep * p.cast<double>()).cast<float>());
@@ -119,16 +118,14 @@ int main(int argc, char** argv) {
       const fs::path episode = runs[r].second.parent_path();
       fronts.emplace_back();
       if (runs[r].second.filename() == "trajectory.h5" && fs::is_regular_file(episode / "before.h5") && fs::is_regular_file(episode / "after.h5")) {
-        const auto before = scan_points(episode / "before.h5");
-        const semap::RawScan after = semap::read_raw_scan(episode / "after.h5");
+        const semap::RawScan raw_before = semap::read_raw_scan(episode / "before.h5", false), raw_after = semap::read_raw_scan(episode / "after.h5", false);
+        const auto before = scan_points(raw_before);
         std::optional<Eigen::Vector3d> sensor;
-        if (after.sweeps.size() == 1) sensor = after.sweeps[0].base_from_sweep * after.sweeps[0].sensor_origin.cast<double>();
-        fronts.back() = in::measure_front(before, scan_points(episode / "after.h5"), f, positions, diff, sensor);
-        if (resolve) {
-          const semap::RawScan raw = semap::read_raw_scan(episode / "before.h5");
+        if (raw_after.sweeps.size() == 1) sensor = raw_after.sweeps[0].base_from_sweep * raw_after.sweeps[0].sensor_origin.cast<double>();
+        fronts.back() = in::measure_front(before, scan_points(raw_after), f, positions, diff, sensor);
+        if (resolve)
           openings.push_back({runs[r].first, f, fronts.back(), positions, before,
-                              semap::planar_isometry(raw.odometry_x, raw.odometry_y, raw.odometry_yaw)});
-        }
+                              semap::planar_isometry(raw_before.odometry_x, raw_before.odometry_y, raw_before.odometry_yaw)});
         const auto& m = fronts.back();
         if (m.valid)
           log.info("{}: front {:.3f} x {:.3f} m, depth {:.3f} m ({} of {} points that appeared)", runs[r].first, m.width, m.height, m.depth,
