@@ -167,6 +167,38 @@ TEST(Fixtures, TwoBarsSideBySideAreTwoHandles) {
   EXPECT_EQ(on_panel, 2);
 }
 
+// A bar on the side panel seen in pieces (gaps of 5 cm, a knob-sized piece between two of them,
+// the pieces' own directions a degree or two off): one handle. Two bars on one line 26 cm apart,
+// a wide drawer's pair: two.
+std::vector<fixtures::Handle> panel_handles(const std::vector<std::pair<double, double>>& pieces) {
+  auto room = testing::synthetic_room();
+  Rng rng(5);
+  for (const auto& [z0, z1] : pieces) {
+    const double tilt = rng.normal(0, 0.004);  // per piece: its own small slant
+    for (double z = z0; z <= z1 + 1e-9; z += 0.01)
+      for (double dy : {-0.005, 0.005}) {
+        room.cloud.points.push_back((room.world_from_room * Eigen::Vector3d(4.04 + rng.normal(0, 0.002), 3.4 + dy + tilt * (z - z0) / 0.1, z)).cast<float>());
+        room.cloud.normals.push_back(Eigen::Vector3f::UnitX());
+        room.cloud.rgb.push_back(0);
+      }
+  }
+  planes::Report pr;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  fixtures::Report fr;
+  const auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
+  std::vector<fixtures::Handle> on_panel;
+  for (const auto& h : found.handles)
+    if (std::abs((room.world_from_room.inverse() * h.centre()).x() - 4.04) <= 0.02) on_panel.push_back(h);
+  return on_panel;
+}
+
+TEST(Fixtures, PiecesOfOneBarAreOneHandleTwoBarsApartAreTwo) {
+  const auto one = panel_handles({{0.20, 0.36}, {0.41, 0.44}, {0.49, 0.66}});
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_NEAR(one[0].length(), 0.46, 0.03);
+  EXPECT_EQ(panel_handles({{0.20, 0.32}, {0.58, 0.71}}).size(), 2u);  // below the shelf board's edge at 0.8 m
+}
+
 TEST(Planes, AllPointsOnOnePlaneGiveOnePlaneAndNoRoom) {
   PointCloud c;
   Rng rng(2);
