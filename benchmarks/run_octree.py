@@ -1,9 +1,10 @@
-"""Octree benchmarks, one run on this machine, into benchmarks/results/octree.md:
+"""Octree and next-best-view benchmarks, one run on this machine, into benchmarks/results/octree.md:
 1. the kernels (bench_octree): one default-kitchen scan pose into the octree, semap's parallel ray
    casting beside OctoMap's insertPointCloud; fringe voxels;
 2. semap-octree on the whole default dataset (26 scan poses) at 5 and 10 cm, with semap's
    insertion and with OctoMap's insertPointCloud (method = octomap), same run, and the
-   agreement of the two octrees' voxel states.
+   agreement of the two octrees' voxel states;
+3. one planning step, semap-nbv end to end (runner's manifest).
 Usage: /usr/bin/python3 benchmarks/run_octree.py [--build build] [--repetitions 3]"""
 import argparse
 import datetime
@@ -14,7 +15,7 @@ import subprocess
 import time
 from pathlib import Path
 
-from bench_common import ROOT, benchmark_rows, machine
+from bench_common import ROOT, benchmark_rows, forced_step_timing, machine
 
 
 def main():
@@ -62,6 +63,12 @@ def main():
             target = (seconds["semap"], agreement["differing"])
     lines += ["", f"Target: the default dataset at 5 cm under 3 s on 2 cores with the same occupancy as insertPointCloud: {target[0]:.2f} s, "
               f"{target[1]} voxels differing ({'met' if target[0] < 3 and target[1] == 0 else 'not met'})."]
+    # 3. One planning step: semap-nbv end to end on the default dataset's 5 cm octree.
+    seconds, memory = forced_step_timing(["build/bin/semap-run", "pipelines/quickstart.toml"], ROOT / "runs/quickstart", "nbv", 2, args.repetitions)
+    lines += ["", "## 3. One planning step (semap-nbv)", "",
+              "Reading the octree and its fringe, the costmaps (8 headings, 10 cm cells, the kernel over every fringe and occupied",
+              "voxel), the navigation map, 100 views sampled and the laser model (68 beams x 16 lines, 8 m) cast from each, ranking,",
+              f"writing both HDF5 files and both pictures: {seconds:.2f} s, {memory:.0f} MB peak, 2 threads (target 1 s: {'met' if seconds < 1 else 'not met'})."]
     (ROOT / "benchmarks/results/octree.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -5,9 +5,49 @@
 #include <octomap/OcTree.h>
 
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 namespace semap::octree {
+
+// OctoMap's computeRayKeys (Amanatides and Woo's 3D DDA), step for step and in the same
+// arithmetic, calling `visit` for each free key instead of filling a KeyRay: the same keys,
+// without the copies. False when an end lies outside the tree.
+template <class Visit>
+bool trace_ray(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end, Visit&& visit) {
+  octomap::OcTreeKey key_origin, key_end;
+  if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end)) return false;
+  if (key_origin == key_end) return true;
+  visit(key_origin);
+  octomap::point3d direction = (end - origin);
+  const float length = (float)direction.norm();
+  direction /= length;
+  int step[3];
+  double t_max[3], t_delta[3];
+  octomap::OcTreeKey current = key_origin;
+  const double resolution = tree.getResolution();
+  for (unsigned i = 0; i < 3; ++i) {
+    step[i] = direction(i) > 0.0 ? 1 : direction(i) < 0.0 ? -1 : 0;
+    if (step[i] != 0) {
+      double border = tree.keyToCoord(current[i]);
+      border += (float)(step[i] * resolution * 0.5);
+      t_max[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      t_max[i] = std::numeric_limits<double>::max();
+      t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  while (true) {
+    const unsigned dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    current[dim] += step[dim];
+    t_max[dim] += t_delta[dim];
+    if (current == key_end) return true;
+    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) return true;
+    visit(current);
+  }
+}
 
 // One sweep in the map frame: its points and the laser's centre they were seen from.
 struct SweepRays {

@@ -255,6 +255,21 @@ TEST_F(MapE2E, TheOctreeReadsBackInOctoMapWithItsOwnInsertionsStatesAndFringe) {
     EXPECT_EQ(bad.exit_code, 2) << set << bad.stderr_text;
     EXPECT_FALSE(fs::exists(dir / "bad.ot"));
   }
+  // Next best views from it: ranked, their costmaps and pictures written.
+  const H5File views = H5File::open_read(run_dir / "octree/views.h5");
+  const auto score = views.read<double>("/score").data;
+  ASSERT_FALSE(score.empty());
+  EXPECT_TRUE(std::is_sorted(score.rbegin(), score.rend()));
+  const auto cost = H5File::open_read(run_dir / "octree/costmaps.h5").info("/cost");
+  EXPECT_EQ(cost.dims.size(), 3u);
+  EXPECT_EQ(cost.dims[0], 8u);
+  EXPECT_GT(fs::file_size(run_dir / "octree/views.png"), 1000u);
+  EXPECT_GT(fs::file_size(run_dir / "octree/costmaps.png"), 1000u);
+  const auto not_octree = run({bin("semap-nbv"), "--in", "octree=" + (run_dir / "octree/labels.h5").string(), "--in", "labels=" + (run_dir / "octree/labels.h5").string(),
+                               "--out", "costmaps=" + (dir / "c.h5").string(), "--out", "views=" + (dir / "v.h5").string()});
+  EXPECT_EQ(not_octree.exit_code, 2) << not_octree.stderr_text;
+  EXPECT_NE(not_octree.stderr_text.find("labels.h5"), std::string::npos) << not_octree.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "v.h5"));
   fs::create_directories(dir / "empty/scans");  // a dataset without the poses' scans
   const auto other = run({bin("semap-octree"), "--in", "dataset=" + (dir / "empty").string(), "--in", "poses=" + (run_dir / "registration/poses.h5").string(),
                           "--out", "octree=" + (dir / "bad.ot").string()});

@@ -1,0 +1,80 @@
+// The next best view: the kernel's shape, costmaps that are zero where the robot cannot stand,
+// and views that look at the unknown rather than away from it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "nbv.hpp"
+#include "occupancy.hpp"
+
+namespace semap::nbv {
+namespace {
+
+TEST(Nbv, TheKernelSeesTargetsInItsRingAndFieldOfView) {
+  const Params p;
+  EXPECT_EQ(kernel(-2.0, 0, 0, p), 2.0);   // 2 m ahead (the robot behind the target, facing +x)
+  EXPECT_EQ(kernel(-3.5, 0, 0, p), 1.0);   // beyond the inner band
+  EXPECT_EQ(kernel(-0.5, 0, 0, p), 0.0);   // closer than d_min
+  EXPECT_EQ(kernel(-4.5, 0, 0, p), 0.0);   // beyond d_max
+  EXPECT_EQ(kernel(2.0, 0, 0, p), 0.0);    // behind the robot (outside its 270 degrees)
+  EXPECT_EQ(kernel(-1.5, -1.5, 0, p), 2.0);  // 45 degrees off the heading, 2.1 m: the inner band
+  EXPECT_EQ(kernel(0.0, -2.0, 0, p), 1.0);   // 90 degrees off: in the laser's view, outside +-60
+}
+
+// A room 6 x 4 m with floor, walls and ceiling seen from its west half only: the east half is
+// unknown, its boundary is fringe.
+struct Room {
+  octomap::OcTree tree{0.1};
+  std::vector<Eigen::Vector3d> fringe;
+};
+
+Room half_seen_room() {
+  Room r;
+  octree::SweepRays s;
+  s.origin = {1.5, 2.0, 1.2};
+  for (double t = -60; t <= 60; t += 2)
+    for (double a = -180; a < 180; a += 1) {
+      const Eigen::Vector3d d(std::cos(t * M_PI / 180) * std::cos(a * M_PI / 180), std::cos(t * M_PI / 180) * std::sin(a * M_PI / 180), std::sin(t * M_PI / 180));
+      double range = 1e9;
+      const Eigen::Vector3d lo(0, 0, 0), hi(6, 4, 2.5);
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(d[k]) > 1e-9) range = std::min(range, ((d[k] > 0 ? hi[k] : lo[k]) - s.origin[k]) / d[k]);
+      const Eigen::Vector3d p = s.origin + range * d;
+      if (p.x() > 3.0) continue;  // the east half returned nothing (out of this scan's view)
+      s.points.push_back(p.cast<float>());
+    }
+  octree::insert_scans(r.tree, {{s}});
+  octree::FringeParams fp;
+  fp.min_height = 0.2;
+  r.fringe = octree::fringe_voxels(r.tree, fp);
+  return r;
+}
+
+TEST(Nbv, CostIsZeroWhereTheRobotCannotStandAndTheBestViewLooksAtTheFringe) {
+  const Room room = half_seen_room();
+  ASSERT_FALSE(room.fringe.empty());
+  Params p;
+  const Costmaps m = costmaps(room.tree, room.fringe, p);
+  std::size_t navigable = 0;
+  for (int y = 0; y < m.ny; ++y)
+    for (int x = 0; x < m.nx; ++x) {
+      const bool nav = m.navigable[std::size_t(y) * std::size_t(m.nx) + std::size_t(x)];
+      navigable += nav;
+      for (int k = 0; k < m.orientations; ++k)
+        if (!nav) EXPECT_EQ(m.cost[m.at(k, y, x)], 0.0f);
+    }
+  EXPECT_GT(navigable, 100u);
+  const auto views = rank_views(room.tree, room.fringe, m, p, 1);
+  ASSERT_FALSE(views.empty());
+  for (std::size_t i = 1; i < views.size(); ++i) EXPECT_GE(views[i - 1].score, views[i].score);
+  // The best view sees fringe and looks east, towards the unknown half (within 90 degrees).
+  EXPECT_GT(views[0].fringe_seen, 0);
+  EXPECT_GT(std::cos(views[0].yaw), 0.0) << views[0].yaw;
+  // Deterministic for a seed.
+  const auto again = rank_views(room.tree, room.fringe, m, p, 1);
+  ASSERT_EQ(again.size(), views.size());
+  for (std::size_t i = 0; i < views.size(); ++i) EXPECT_EQ(again[i].score, views[i].score);
+}
+
+}  // namespace
+}  // namespace semap::nbv
