@@ -68,14 +68,12 @@ BENCHMARK(fringe)->Unit(benchmark::kMillisecond)->UseRealTime();
 int main(int argc, char** argv) {
   if (argc == 4 && std::string(argv[1]) == "--compare") {
     auto load = [](const char* path) {
-      std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(path));
-      auto* oc = dynamic_cast<octomap::OcTree*>(tree.get());
-      if (!oc) {
-        std::cerr << path << ": not an OcTree\n";
+      try {
+        return semap::octree::read_octree(path);
+      } catch (const std::exception& e) {
+        std::cerr << e.what() << "\n";
         std::exit(2);
       }
-      tree.release();
-      return std::unique_ptr<octomap::OcTree>(oc);
     };
     const auto a = load(argv[2]), b = load(argv[3]);
     const auto agreement = semap::octree::compare_trees(*a, *b);

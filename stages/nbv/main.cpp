@@ -1,10 +1,8 @@
 // semap-nbv: costmaps of where to scan next and the sampled views ranked by reward times
 // entropy (Blodow et al. IV-B2,3), with pictures of both.
-#include <fstream>
-#include <memory>
-#include <string>
 
 #include "nbv.hpp"
+#include "occupancy.hpp"
 #include "semap/common/artifacts.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
@@ -52,17 +50,7 @@ int main(int argc, char** argv) {
     p.samples = int(c.integer("samples"));
     p.max_range = c.real("max_range");
     if (p.min_distance >= p.max_distance) throw semap::InputError("nbv.min_distance", "must be below nbv.max_distance");
-    const auto octree_path = ctx.input("octree");
-    {
-      // OctoMap prints its own complaint about a foreign file; the header is checked first.
-      std::ifstream in(octree_path, std::ios::binary);
-      std::string first;
-      std::getline(in, first);
-      if (first.rfind("# Octomap OcTree file", 0) != 0) throw semap::InputError(octree_path.string(), "not an OctoMap OcTree file");
-    }
-    std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read(octree_path.string()));
-    auto* tree = dynamic_cast<octomap::OcTree*>(read.get());
-    if (!tree) throw semap::InputError(octree_path.string(), "not an OctoMap OcTree file");
+    const auto tree = semap::octree::read_octree(ctx.input("octree"));
     const semap::H5File labels = semap::H5File::open_read(ctx.input("labels"));
     semap::check_schema(labels, "octree_labels");
     const auto raw = labels.read<double>("/fringe").data;

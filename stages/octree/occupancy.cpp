@@ -1,6 +1,8 @@
 #include "occupancy.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <string>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -209,6 +211,19 @@ VoxelCounts count_voxels(const octomap::OcTree& tree) {
   VoxelCounts c;
   for (const auto& leaf : leaves(tree)) (leaf.occupied ? c.occupied : c.free) += std::size_t(leaf.side) * leaf.side * leaf.side;
   return c;
+}
+
+std::unique_ptr<octomap::OcTree> read_octree(const std::filesystem::path& path) {
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path.string(), "cannot be read");
+    std::string first;
+    std::getline(in, first);
+    if (first.rfind("# Octomap OcTree file", 0) != 0) throw InputError(path.string(), "not an OctoMap OcTree file");
+  }
+  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(path.string()));
+  if (!dynamic_cast<octomap::OcTree*>(tree.get())) throw InputError(path.string(), "not an OctoMap OcTree (another tree type, or a damaged file)");
+  return std::unique_ptr<octomap::OcTree>(static_cast<octomap::OcTree*>(tree.release()));
 }
 
 Agreement compare_trees(const octomap::OcTree& a, const octomap::OcTree& b) {

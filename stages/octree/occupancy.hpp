@@ -5,6 +5,8 @@
 #include <octomap/OcTree.h>
 
 #include <Eigen/Core>
+#include <filesystem>
+#include <memory>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -80,6 +82,10 @@ struct VoxelCounts {
 // Fringe voxels' centres, sorted by key (deterministic whatever the threads).
 std::vector<Eigen::Vector3d> fringe_voxels(const octomap::OcTree& tree, const FringeParams& params);
 VoxelCounts count_voxels(const octomap::OcTree& tree);
+
+// An OctoMap .ot file as an OcTree; InputError naming the file when it is not one (its header
+// is checked first: OctoMap prints its own complaint about a foreign file).
+std::unique_ptr<octomap::OcTree> read_octree(const std::filesystem::path& path);
 
 // Voxels whose state (occupied, free, unknown) differs between two trees of one resolution,
 // over the union of their known voxels; and how many voxels that union has.

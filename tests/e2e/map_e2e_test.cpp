@@ -221,11 +221,7 @@ TEST_F(MapE2E, MissingInputsGiveAMapOfWhatIsKnownAndBadOnesOneLine) {
 
 TEST_F(MapE2E, TheOctreeReadsBackInOctoMapWithItsOwnInsertionsStatesAndFringe) {
   const fs::path run_dir = small_run();
-  auto load = [](const fs::path& path) {
-    std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(path.string()));
-    EXPECT_NE(dynamic_cast<octomap::OcTree*>(tree.get()), nullptr) << path;
-    return std::unique_ptr<octomap::OcTree>(dynamic_cast<octomap::OcTree*>(tree.release()));
-  };
+  auto load = [](const fs::path& path) { return octree::read_octree(path); };
   const auto ours = load(run_dir / "octree/map.ot");
   ASSERT_TRUE(ours);
   EXPECT_DOUBLE_EQ(ours->getResolution(), 0.05);
