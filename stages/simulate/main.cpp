@@ -1,7 +1,9 @@
 // semap-simulate: a kitchen and the PR2's recordings of it, with exact truth.
 #include <tbb/parallel_for.h>
 
+#include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 
 #include "dataset_writer.hpp"
@@ -22,7 +24,8 @@ const semap::StageSpec& spec() {
   static const StageSpec s{
       "simulate",
       "generated kitchen (from the seed) scanned by a simulated PR2: tilting laser, colour camera, odometry; exact truth",
-      {{"scene", "urdf", "URDF or xacro scene (the IAS kitchen's ias_kitchen.urdf.xml); absent: a generated kitchen", false}},
+      {{"scene", "urdf", "URDF or xacro scene (the IAS kitchen's ias_kitchen.urdf.xml); absent: a generated kitchen", false},
+       {"poses", "scan_poses", "text: one scan pose per line, 'x y yaw_deg' in the world (# comments); absent: scan_poses chosen over the free floor", false}},
       {{"dataset", "dataset", "folder: scans/*.h5 (raw scans), truth.json, truth/*.h5 (labels), topdown.png[, scene.urdf]"}},
       {real_param("room_x", 6.0, "m", "room length along the counter run", 2.5, 50.0),
        real_param("room_y", 5.0, "m", "room width", 2.5, 50.0),
@@ -68,6 +71,36 @@ const semap::StageSpec& spec() {
        real_param("odometry_sigma_yaw_deg", 2.0, "deg", "error of the heading estimate", 0.0, 180.0),
        real_param("turn_sigma_deg", 0.5, "deg", "error of each turn in place between sweeps", 0.0, 45.0)}};
   return s;
+}
+
+// Scan poses a planner chose (the exploration loop), each where the robot fits: InputError
+// naming the file and line otherwise.
+std::vector<semap::simulate::Pose2> given_poses(const std::filesystem::path& path, const semap::simulate::Scene& scene, double clearance) {
+  namespace sim = semap::simulate;
+  std::ifstream in(path);
+  if (!in) throw semap::InputError(path.string(), "cannot be read");
+  const sim::FloorGrid grid = sim::floor_grid(scene, 0.1);
+  const auto fits = sim::clearance_mask(grid, clearance);
+  std::vector<sim::Pose2> poses;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream fields(line);
+    sim::Pose2 pose;
+    double yaw_deg = 0;
+    if (!(fields >> pose.x)) continue;  // blank or comment
+    std::string rest;
+    if (!(fields >> pose.y >> yaw_deg) || (fields >> rest) || !std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(yaw_deg))
+      throw semap::InputError(path.string(), "line " + std::to_string(number) + " is not 'x y yaw_deg'");
+    pose.yaw = yaw_deg * M_PI / 180;
+    const int ix = int(std::floor((pose.x - grid.origin.x()) / grid.resolution)), iy = int(std::floor((pose.y - grid.origin.y()) / grid.resolution));
+    if (ix < 0 || iy < 0 || ix >= grid.nx || iy >= grid.ny || !fits[std::size_t(iy) * std::size_t(grid.nx) + std::size_t(ix)])
+      throw semap::InputError(path.string(), "line " + std::to_string(number) + ": the robot does not fit at " + std::to_string(pose.x) + ", " +
+                                                 std::to_string(pose.y) + " (within " + std::to_string(clearance) + " m of something, or outside the room)");
+    poses.push_back(pose);
+  }
+  if (poses.empty()) throw semap::InputError(path.string(), "no scan pose in it");
+  return poses;
 }
 
 std::string scan_name(int i) {
@@ -190,7 +223,9 @@ int main(int argc, char** argv) {
     }
     sim::open_joints(scene, c.string("open"));
     const sim::RayCaster caster(scene);
-    const auto poses = sim::choose_scan_poses(scene, int(c.integer("scan_poses")), c.real("clearance"), semap::simulate::stream_seed(ctx.seed(), 0x9053));
+    const auto poses = ctx.has_input("poses") ? given_poses(ctx.input("poses"), scene, c.real("clearance"))
+                                              : sim::choose_scan_poses(scene, int(c.integer("scan_poses")), c.real("clearance"),
+                                                                       semap::simulate::stream_seed(ctx.seed(), 0x9053));
     if (poses.empty()) throw semap::InputError("config", "no free floor for a scan pose (room too small or clearance too large)");
     semap::log().info("scene {}: {} links, {} joints, {} triangles; {} scan poses", scene.name, scene.links.size(), scene.joints.size(),
                       caster.triangle_count(), poses.size());

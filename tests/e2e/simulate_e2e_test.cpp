@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 #include "semap/common/hash.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/provenance.hpp"
@@ -81,6 +83,31 @@ TEST_F(SimulateE2E, RunnerSkipsAnUpToDateDatasetAndRejectsBadConfig) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.stderr_text.find("laser_tilt_min_deg is above"), std::string::npos) << bad.stderr_text;
   EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+}
+
+// A planner's poses (the exploration loop): scanned where given; a pose in the furniture or a
+// malformed line is bad input naming the file and line, nothing written.
+TEST_F(SimulateE2E, ScansAtThePosesItIsGiven) {
+  const auto chosen = simulate("chosen", 1, {"--set", "simulate.interactions=0"});
+  ASSERT_EQ(chosen.exit_code, 0) << chosen.stderr_text;
+  const auto first = nlohmann::json::parse(read_text(dir / "chosen/truth.json")).at("scan_poses");
+  testing::write_text(dir / "poses.txt", "# x y yaw_deg\n" + std::to_string(first[1].at("x").get<double>()) + " " + std::to_string(first[1].at("y").get<double>()) +
+                                             " 90\n\n" + std::to_string(first[0].at("x").get<double>()) + " " + std::to_string(first[0].at("y").get<double>()) + " -45\n");
+  const auto given = simulate("given", 1, {"--set", "simulate.interactions=0", "--in", "poses=" + (dir / "poses.txt").string()});
+  ASSERT_EQ(given.exit_code, 0) << given.stderr_text;
+  const auto poses = nlohmann::json::parse(read_text(dir / "given/truth.json")).at("scan_poses");
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_NEAR(poses[0].at("x").get<double>(), first[1].at("x").get<double>(), 1e-5);
+  EXPECT_NEAR(poses[0].at("yaw").get<double>(), M_PI / 2, 1e-9);
+  EXPECT_NEAR(poses[1].at("y").get<double>(), first[0].at("y").get<double>(), 1e-5);
+  for (const auto& [text, says] : std::vector<std::pair<std::string, std::string>>{{"0.05 0.05 0\n", "line 1: the robot does not fit"},
+                                                                                  {"1.0 2.0\n", "line 1 is not"}}) {
+    testing::write_text(dir / "bad.txt", text);
+    const auto r = simulate("bad", 1, {"--in", "poses=" + (dir / "bad.txt").string()});
+    EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
+    EXPECT_NE(r.stderr_text.find("bad.txt: " + says), std::string::npos) << r.stderr_text;
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+  }
 }
 
 }  // namespace
