@@ -251,6 +251,15 @@ TEST_F(MapE2E, TheOctreeReadsBackInOctoMapWithItsOwnInsertionsStatesAndFringe) {
     EXPECT_EQ(bad.exit_code, 2) << set << bad.stderr_text;
     EXPECT_FALSE(fs::exists(dir / "bad.ot"));
   }
+  // One thread gives the same octree, byte for byte, and the same views.
+  const auto one = run({bin("semap-octree"), "--in", "dataset=" + (run_dir / "kitchen-small").string(), "--in", "poses=" + (run_dir / "registration/poses.h5").string(),
+                        "--threads", "1", "--out", "octree=" + (dir / "one.ot").string(), "--out", "labels=" + (dir / "one.h5").string()});
+  ASSERT_EQ(one.exit_code, 0) << one.stderr_text;
+  EXPECT_EQ(testing::read_text(dir / "one.ot"), testing::read_text(run_dir / "octree/map.ot"));
+  const auto one_nbv = run({bin("semap-nbv"), "--in", "octree=" + (dir / "one.ot").string(), "--in", "labels=" + (dir / "one.h5").string(), "--threads", "1",
+                            "--out", "costmaps=" + (dir / "one_c.h5").string(), "--out", "views=" + (dir / "one_v.h5").string()});
+  ASSERT_EQ(one_nbv.exit_code, 0) << one_nbv.stderr_text;
+  EXPECT_EQ(H5File::open_read(dir / "one_v.h5").read<double>("/score").data, H5File::open_read(run_dir / "octree/views.h5").read<double>("/score").data);
   // Next best views from it: ranked, their costmaps and pictures written.
   const H5File views = H5File::open_read(run_dir / "octree/views.h5");
   const auto score = views.read<double>("/score").data;
