@@ -54,8 +54,7 @@ def main():
               "of the front's face (its points moved along their beams onto its plane, extents trimmed by 0.5 %; a door from its fitted",
               "hinge) against the front's box; a drawer's depth as the paper measures it (its front planes' distance) against the box",
               "along the axis and against the drawer's true travel: the box is deeper (52.5 cm) than the drawer comes out (45 cm), the",
-              "rest stays unseen in the carcass ([docs/interaction.md](../../docs/interaction.md)). The default kitchen's fridge door",
-              "reaches above the laser's highest line.", "",
+              "rest stays unseen in the carcass ([docs/interaction.md](../../docs/interaction.md)).", "",
               "| dataset | type right | axis error deg median / worst | hinge error cm median / worst | door range error deg median / worst | fronts measured | width / height / drawer depth (box) / plane distance (travel) error cm, median (worst) |",
               "|---|---|---|---|---|---|---|"]
     for label, path in (("default kitchen (17 openings)", "runs/quickstart/interaction/evaluation.json"),

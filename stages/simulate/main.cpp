@@ -57,7 +57,7 @@ const semap::StageSpec& spec() {
                   "forward to pull and back to look: at the standoff a pulled drawer is below the tilting laser's view); <= standoff: scan from the standoff",
                   0.0, 5.0),
        real_param("episode_tilt_min_deg", -65.0, "deg", "interaction scans: the laser's lowest tilt (negative looks down; looking at a front it tilts over the furniture, not the ceiling)", -89.0, 89.0),
-       real_param("episode_tilt_max_deg", 25.0, "deg", "interaction scans: its highest tilt", -89.0, 89.0),
+       real_param("episode_tilt_max_deg", 45.0, "deg", "interaction scans: its highest tilt (a refrigerator door 1.8 m tall is seen to its top from 1.3 m)", -89.0, 89.0),
        integer_param("episode_laser_lines", 90, "lines", "interaction scans: fans over the tilt range (the robot tilts slowly when it looks at one front: "
                      "at the default map's 3 degrees a pulled-out front is sampled every 10 cm)", 1, 10000),
        real_param("gripper_sigma", 0.002, "m", "noise of the recorded gripper positions", 0.0, 0.1),
