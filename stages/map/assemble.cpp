@@ -132,6 +132,24 @@ std::size_t snap_edges(std::vector<Eigen::Vector2d>& low, std::vector<Eigen::Vec
   return moved;
 }
 
+// The room's horizontal main directions, refined from the walls' fitted normals: the axes of
+// the normal sphere are a few tenths of a degree off (the walls' own normals are within
+// hundredths), which adds 2 cm to a 2.5 m counter's depth. Walls vote by their inliers with
+// four-fold symmetry (a wall and its perpendicular one agree).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> room_directions(const planes::PlaneSet& set) {
+  const Eigen::Vector3d e0 = set.axes.col(0), e1 = set.axes.col(1);
+  double c = 0, s = 0;
+  for (const auto& p : set.planes) {
+    if (p.label != planes::Label::Wall) continue;
+    const Eigen::Vector3d n = p.coefficients.head<3>();
+    const double angle = std::atan2(n.dot(e1), n.dot(e0)), weight = double(p.inliers.size());
+    c += weight * std::cos(4 * angle), s += weight * std::sin(4 * angle);
+  }
+  if (c == 0 && s == 0) return {e0, e1};
+  const double turn = std::atan2(s, c) / 4;
+  return {std::cos(turn) * e0 + std::sin(turn) * e1, std::cos(turn) * e1 - std::sin(turn) * e0};
+}
+
 SemanticMap assemble_map(const Inputs& in, const Params& params) {
   Builder b;
   b.map.timepoint = params.timepoint;
@@ -143,6 +161,7 @@ SemanticMap assemble_map(const Inputs& in, const Params& params) {
   // Planes: structure and horizontal surfaces, boxes behind their faces.
   std::vector<int> counter_tops;
   if (in.planes) {
+    const auto [e0, e1] = room_directions(*in.planes);
     for (const auto& p : in.planes->planes) {
       ObjectType type;
       switch (p.label) {
@@ -165,7 +184,6 @@ SemanticMap assemble_map(const Inputs& in, const Params& params) {
         // Its outline along the room's two horizontal main directions (the plane's own (u, v)
         // need not follow them); depth along the shorter side, width along the longer; z up
         // whichever way the face looks.
-        const Eigen::Vector3d e0 = in.planes->axes.col(0), e1 = in.planes->axes.col(1);
         Eigen::Vector2d alo = Eigen::Vector2d::Constant(1e9), ahi = Eigen::Vector2d::Constant(-1e9);
         for (const auto& q : p.hull) {
           const Eigen::Vector3d w = frame.from_plane(q);

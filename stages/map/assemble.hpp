@@ -33,7 +33,7 @@ struct Params {
   double snap_distance = 0.02;     // m: front edges this close become one
   double front_thickness = 0.02;   // m: a front's box (the scans see its face only)
   double surface_thickness = 0.03;  // m: a plane's box, behind its face
-  double fridge_min_height = 1.2;   // m: a side-hinged door this tall is a refrigerator's
+  double fridge_min_height = 0.9;   // m: taller than a cupboard door under a 0.9 m counter (about 0.8 m); built-in fridges are 0.9 m up
   double knob_reach = 0.3;          // m: control knobs this far above a bottom-hinged door make it an oven
   double kitchenette_reach = 1.0;   // m: a container under a counter top's outline with its top at most this far below it is in its kitchenette
   double min_depth = 0.05;          // m: a container measured shallower has no depth (its front stays alone)

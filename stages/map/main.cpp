@@ -22,7 +22,7 @@ const semap::StageSpec& spec() {
       {real_param("snap_distance", 0.02, "m", "front edges this close to a neighbour's become one", 0.0, 0.5),
        real_param("front_thickness", 0.02, "m", "a front's box depth (the scans see its face only)", 0.001, 0.2),
        real_param("surface_thickness", 0.03, "m", "a plane's box thickness, behind its face", 0.001, 0.5),
-       real_param("fridge_min_height", 1.2, "m", "a side-hinged door at least this tall is a refrigerator's", 0.1, 5.0),
+       real_param("fridge_min_height", 0.9, "m", "a side-hinged door at least this tall is a refrigerator's (cupboard doors under a 0.9 m counter are about 0.8 m)", 0.1, 5.0),
        real_param("knob_reach", 0.3, "m", "control knobs on or this far above a bottom-hinged door make it an oven", 0.0, 2.0),
        real_param("kitchenette_reach", 1.0, "m", "a container under a counter top's outline, its top at most this far below, is in its kitchenette", 0.0, 3.0),
        real_param("min_depth", 0.05, "m", "a container measured shallower has no depth", 0.0, 1.0),

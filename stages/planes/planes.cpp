@@ -324,6 +324,14 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
       // wrong, edges) only outlines one.
       std::unordered_set<std::uint64_t> cells;
       for (const auto& q : projected) cells.insert(cell_key(q, params.cluster_tolerance));
+      if (k == 2 && params.outline_band > 0) {
+        // A horizontal surface's outline from its top face only: the inliers reach down its
+        // edge faces, where nearly horizontal beams put range noise across the edge.
+        std::vector<Eigen::Vector2d> face;
+        for (std::size_t j = 0; j < projected.size(); ++j)
+          if (plane_distance(part_plane, c.plane.inliers[j]) <= params.outline_band) face.push_back(projected[j]);
+        if (face.size() >= 3) projected.swap(face);
+      }
       c.plane.hull = convex_hull(std::move(projected));
       c.plane.area = polygon_area(c.plane.hull);
       const double fill = double(cells.size()) * params.cluster_tolerance * params.cluster_tolerance / std::max(c.plane.area, 1e-9);

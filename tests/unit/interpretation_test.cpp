@@ -199,6 +199,16 @@ TEST(Fixtures, PiecesOfOneBarAreOneHandleTwoBarsApartAreTwo) {
   EXPECT_EQ(panel_handles({{0.20, 0.32}, {0.58, 0.71}}).size(), 2u);  // below the shelf board's edge at 0.8 m
 }
 
+// A bar far from every standpoint is crossed by a few laser lines: fragments smaller than a
+// cluster, 6 cm apart. Three or more in a line are a bar; two are not (as likely noise).
+TEST(Fixtures, ABarSeenInFragmentsIsOneHandle) {
+  const auto sparse = panel_handles({{0.20, 0.21}, {0.27, 0.28}, {0.34, 0.35}, {0.41, 0.42}, {0.48, 0.49}});
+  ASSERT_EQ(sparse.size(), 1u);
+  EXPECT_NEAR(sparse[0].length(), 0.29, 0.02);
+  EXPECT_NEAR(sparse[0].centre().z(), 0.345, 0.02);
+  EXPECT_TRUE(panel_handles({{0.20, 0.21}, {0.27, 0.28}}).empty());
+}
+
 TEST(Planes, AllPointsOnOnePlaneGiveOnePlaneAndNoRoom) {
   PointCloud c;
   Rng rng(2);
