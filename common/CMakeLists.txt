@@ -9,6 +9,7 @@ add_library(semap_common STATIC
   src/image.cpp
   src/log.cpp
   src/pcd_io.cpp
+  src/plot.cpp
   src/pointcloud.cpp
   src/progress.cpp
   src/provenance.cpp

@@ -29,7 +29,9 @@ const semap::StageSpec& spec() {
        real_param("robot_height", 1.6, "m", "occupied voxels from 0.1 m up to this block the base", 0.2, 5.0),
        real_param("laser_height", 1.2, "m", "the views' laser height", 0.1, 3.0),
        integer_param("samples", 100, "views", "views sampled with probability proportional to the cost", 1, 100000),
-       real_param("max_range", 8.0, "m", "the laser model's range", 0.5, 100.0)}};
+       real_param("max_range", 8.0, "m", "the laser model's range", 0.5, 100.0),
+       choice_param("score", "entropy", {"entropy", "fringe"},
+                    "views by reward C x entropy (the paper), or by fringe voxels seen with C = C_F (a baseline without the overlap term)")}};
   return s;
 }
 
@@ -49,6 +51,7 @@ int main(int argc, char** argv) {
     p.laser_height = c.real("laser_height");
     p.samples = int(c.integer("samples"));
     p.max_range = c.real("max_range");
+    p.score = c.string("score");
     if (p.min_distance >= p.max_distance) throw semap::InputError("nbv.min_distance", "must be below nbv.max_distance");
     const auto tree = semap::octree::read_octree(ctx.input("octree"));
     const semap::H5File labels = semap::H5File::open_read(ctx.input("labels"));
@@ -74,6 +77,7 @@ int main(int argc, char** argv) {
       file.write("/occupied_cost", maps.occupied, {k, ny, nx});
       file.write("/cost", maps.cost, {k, ny, nx});
       file.write("/navigable", maps.navigable, {ny, nx});
+      file.write("/floor_seen", maps.floor_seen, {ny, nx});
       file.set_attribute("/", "resolution", maps.cell);
       file.set_attribute("/", "origin_x", maps.origin_x);
       file.set_attribute("/", "origin_y", maps.origin_y);

@@ -122,6 +122,7 @@ Costmaps costmaps(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d
         }
       m.navigable[std::size_t(y) * std::size_t(m.nx) + std::size_t(x)] = free;
     }
+  m.floor_seen = std::move(floor);
   const std::size_t total = std::size_t(m.orientations) * cells;
   m.fringe.assign(total, 0.0f);
   m.occupied.assign(total, 0.0f);
@@ -130,7 +131,9 @@ Costmaps costmaps(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d
   m.cost.assign(total, 0.0f);
   for (int k = 0; k < m.orientations; ++k)
     for (std::size_t c = 0; c < cells; ++c)
-      if (m.navigable[c]) m.cost[std::size_t(k) * cells + c] = std::min(m.fringe[std::size_t(k) * cells + c], m.occupied[std::size_t(k) * cells + c]);
+      if (m.navigable[c])
+        m.cost[std::size_t(k) * cells + c] = p.score == "fringe" ? m.fringe[std::size_t(k) * cells + c]
+                                                                 : std::min(m.fringe[std::size_t(k) * cells + c], m.occupied[std::size_t(k) * cells + c]);
   return m;
 }
 
@@ -183,7 +186,7 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
     const double n = double(view.fringe_seen + view.occupied_seen);
     for (double c : {double(view.fringe_seen), double(view.occupied_seen)})
       if (c > 0) view.entropy -= (c / n) * std::log(c / n);
-    view.score = view.reward * view.entropy;
+    view.score = p.score == "fringe" ? double(view.fringe_seen) : view.reward * view.entropy;
     views[v] = view;
   });
   std::stable_sort(views.begin(), views.end(), [](const View& a, const View& b) { return a.score > b.score; });

@@ -8,6 +8,7 @@
 #include <octomap/OcTree.h>
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "semap/common/image.hpp"
@@ -29,6 +30,9 @@ struct Params {
   int beams = 68, lines = 16;  // the laser model cast from each view
   double max_range = 8.0;      // m
   int samples = 100;           // views sampled
+  // "entropy": the paper's reward C x H; "fringe": a baseline that samples by C_F alone and
+  // ranks by the fringe voxels seen (no overlap term: views need not see known surface).
+  std::string score = "entropy";
 };
 
 struct Costmaps {
@@ -36,6 +40,7 @@ struct Costmaps {
   double cell = 0, origin_x = 0, origin_y = 0;  // the lower corner of cell (0, 0)
   std::vector<float> fringe, occupied, cost;   // [orientation][y][x]
   std::vector<std::uint8_t> navigable;         // [y][x]: floor seen and not within the robot's radius of an obstacle
+  std::vector<std::uint8_t> floor_seen;        // [y][x]: an occupied voxel at floor height (known ground, free or not)
   std::size_t at(int k, int y, int x) const { return (std::size_t(k) * std::size_t(ny) + std::size_t(y)) * std::size_t(nx) + std::size_t(x); }
 };
 

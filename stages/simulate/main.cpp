@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "dataset_writer.hpp"
+#include "simulate_config.hpp"
 #include "episodes.hpp"
 #include "path.hpp"
 #include "kitchen.hpp"
@@ -27,49 +28,7 @@ const semap::StageSpec& spec() {
       {{"scene", "urdf", "URDF or xacro scene (the IAS kitchen's ias_kitchen.urdf.xml); absent: a generated kitchen", false},
        {"poses", "scan_poses", "text: one scan pose per line, 'x y yaw_deg' in the world (# comments); absent: scan_poses chosen over the free floor", false}},
       {{"dataset", "dataset", "folder: scans/*.h5 (raw scans), truth.json, truth/*.h5 (labels), topdown.png[, scene.urdf]"}},
-      {real_param("room_x", 6.0, "m", "room length along the counter run", 2.5, 50.0),
-       real_param("room_y", 5.0, "m", "room width", 2.5, 50.0),
-       real_param("room_height", 2.7, "m", "floor to ceiling", 2.0, 10.0),
-       integer_param("base_units", 8, "units", "cupboards, drawer stacks and appliances in the counter run", 1, 60),
-       bool_param("table", true, "a free-standing table"),
-       bool_param("shelves", true, "open shelves against a side wall"),
-       real_param("room_margin", 1.0, "m", "URDF scenes: floor, ceiling and walls this far around the furniture", 0.3, 20.0),
-       {"open", ParamType::String, std::string(""), "", "joint values that open fronts, \"joint=value,...\" (m or rad)", std::nullopt, std::nullopt, {}},
-       integer_param("scan_poses", 26, "poses", "scan poses spread over the free floor", 1, 1000),
-       real_param("clearance", 0.45, "m", "distance of a scan pose from anything in the way", 0.1, 5.0),
-       integer_param("laser_beams", 1081, "beams", "beams per fan (UTM-30LX: 1081 over 270 degrees)", 2, 100000),
-       real_param("laser_fov_deg", 270.0, "deg", "fan width", 1.0, 360.0),
-       real_param("laser_range_sigma", 0.01, "m", "range noise (standard deviation)", 0.0, 1.0),
-       real_param("laser_tilt_min_deg", -45.0, "deg", "lowest fan (negative looks down)", -89.0, 89.0),
-       real_param("laser_tilt_max_deg", 45.0, "deg", "highest fan", -89.0, 89.0),
-       integer_param("laser_lines", 28, "lines", "fans per sweep", 1, 10000),
-       real_param("laser_height", 1.2, "m", "height of the tilt centre above the floor", 0.1, 3.0),
-       integer_param("sweeps", 4, "sweeps", "sweeps per pose, turning 360/sweeps degrees in place between them", 1, 360),
-       bool_param("images", true, "colour images from the head camera"),
-       integer_param("image_width", 640, "px", "image width", 16, 8192),
-       integer_param("image_height", 480, "px", "image height", 16, 8192),
-       real_param("focal_px", 525.0, "px", "focal length", 10.0, 100000.0),
-       real_param("image_noise_sigma", 1.0, "grey", "pixel noise (standard deviation, per channel)", 0.0, 50.0),
-       real_param("calibration_error_px", 3.0, "px", "re-projection error of the camera extrinsics the pipeline gets", 0.0, 100.0),
-       integer_param("interactions", -1, "fronts", "interaction episodes: every front with a handle (-1), none (0) or at most this many", -1, 10000),
-       real_param("standoff", 0.75, "m", "distance of the robot from the handle it pulls", 0.3, 3.0),
-       real_param("view_distance", 1.3, "m", "distance from the handle of the pose the scans before and after are taken from (the robot steps "
-                  "forward to pull and back to look: at the standoff a pulled drawer is below the tilting laser's view); <= standoff: scan from the standoff",
-                  0.0, 5.0),
-       real_param("episode_tilt_min_deg", -65.0, "deg", "interaction scans: the laser's lowest tilt (negative looks down; looking at a front it tilts over the furniture, not the ceiling)", -89.0, 89.0),
-       real_param("episode_tilt_max_deg", 45.0, "deg", "interaction scans: its highest tilt (a refrigerator door 1.8 m tall is seen to its top from 1.3 m)", -89.0, 89.0),
-       integer_param("episode_laser_lines", 90, "lines", "interaction scans: fans over the tilt range (the robot tilts slowly when it looks at one front: "
-                     "at the default map's 3 degrees a pulled-out front is sampled every 10 cm)", 1, 10000),
-       real_param("gripper_sigma", 0.002, "m", "noise of the recorded gripper positions", 0.0, 0.1),
-       real_param("slip_probability", 0.0, "", "chance per pull step that the grasp slips", 0.0, 1.0),
-       real_param("pull_error_threshold", 0.03, "m", "Cartesian error that ends a pull (Algorithm 1)", 0.001, 1.0),
-       bool_param("drive", true, "drive through the scan poses in order, recording base-laser scans and drifting odometry"),
-       real_param("base_laser_sigma", 0.01, "m", "range noise of the base laser", 0.0, 1.0),
-       real_param("odometry_trans_noise", 0.02, "", "odometry error per metre driven (standard deviation, fraction)", 0.0, 1.0),
-       real_param("odometry_rot_noise", 0.02, "", "odometry heading error per radian turned", 0.0, 1.0),
-       real_param("odometry_sigma_xy", 0.05, "m", "error of the pose estimate per axis", 0.0, 10.0),
-       real_param("odometry_sigma_yaw_deg", 2.0, "deg", "error of the heading estimate", 0.0, 180.0),
-       real_param("turn_sigma_deg", 0.5, "deg", "error of each turn in place between sweeps", 0.0, 45.0)}};
+      semap::simulate::simulate_params()};
   return s;
 }
 
@@ -181,47 +140,11 @@ int main(int argc, char** argv) {
     const auto& c = ctx.config();
     if (c.real("laser_tilt_min_deg") > c.real("laser_tilt_max_deg"))
       throw semap::InputError("config", "simulate.laser_tilt_min_deg is above simulate.laser_tilt_max_deg");
-    sim::KitchenParams kitchen;
-    kitchen.room_x = c.real("room_x");
-    kitchen.room_y = c.real("room_y");
-    kitchen.room_height = c.real("room_height");
-    kitchen.base_units = int(c.integer("base_units"));
-    kitchen.table = c.boolean("table");
-    kitchen.shelves = c.boolean("shelves");
-    kitchen.seed = ctx.seed();
-    sim::ScanParams params;
-    params.laser.beams = int(c.integer("laser_beams"));
-    params.laser.fov_deg = c.real("laser_fov_deg");
-    params.laser.range_sigma = c.real("laser_range_sigma");
-    params.laser.tilt_min_deg = c.real("laser_tilt_min_deg");
-    params.laser.tilt_max_deg = c.real("laser_tilt_max_deg");
-    params.laser.tilt_lines = int(c.integer("laser_lines"));
-    params.laser.mount.z() = c.real("laser_height");
-    params.laser.sweeps = int(c.integer("sweeps"));
-    params.images = c.boolean("images");
-    params.camera.width = int(c.integer("image_width"));
-    params.camera.height = int(c.integer("image_height"));
-    params.camera.fx = params.camera.fy = c.real("focal_px");
-    params.camera.cx = (params.camera.width - 1) / 2.0;
-    params.camera.cy = (params.camera.height - 1) / 2.0;
-    params.camera.calibration_error_px = c.real("calibration_error_px");
-    params.camera.noise_sigma = c.real("image_noise_sigma");
-    params.odometry_sigma_xy = c.real("odometry_sigma_xy");
-    params.odometry_sigma_yaw_deg = c.real("odometry_sigma_yaw_deg");
-    params.turn_sigma_deg = c.real("turn_sigma_deg");
-
-    sim::Scene scene;
+    const sim::ScanParams params = sim::scan_params(c);
+    const int first_index = int(c.integer("first_scan_index"));
     std::string urdf;
-    if (ctx.has_input("scene")) {
-      auto loaded = sim::load_urdf_scene(ctx.input("scene"));
-      for (const auto& w : loaded.warnings) semap::log().warn("{}", w);
-      scene = std::move(loaded.scene);
-      urdf = std::move(loaded.urdf);
-      sim::enclose_in_room(scene, c.real("room_margin"), c.real("room_height"));
-    } else {
-      scene = sim::generate_kitchen(kitchen);
-    }
-    sim::open_joints(scene, c.string("open"));
+    const sim::Scene scene = sim::scene_from_config(c, ctx.has_input("scene") ? std::optional<std::filesystem::path>(ctx.input("scene")) : std::nullopt,
+                                                    ctx.seed(), &urdf);
     const sim::RayCaster caster(scene);
     const auto poses = ctx.has_input("poses") ? given_poses(ctx.input("poses"), scene, c.real("clearance"))
                                               : sim::choose_scan_poses(scene, int(c.integer("scan_poses")), c.real("clearance"),
@@ -234,7 +157,7 @@ int main(int argc, char** argv) {
     {
       semap::Progress progress("simulate", poses.size());
       for (std::size_t i = 0; i < poses.size(); ++i) {
-        scans.push_back(sim::simulate_scan(caster, poses[i], params, calibration, ctx.seed(), int(i)));
+        scans.push_back(sim::simulate_scan(caster, poses[i], params, calibration, ctx.seed(), int(i) + first_index));
         progress.advance();
       }
     }
@@ -273,8 +196,8 @@ int main(int argc, char** argv) {
       const auto truth = ctx.provenance("scan_truth", 1);
       // HDF5 is not thread-safe: files are written one after the other.
       for (std::size_t i = 0; i < scans.size(); ++i) {
-        sim::write_raw_scan(dir / "scans" / scan_name(int(i)), scans[i], params, int(i), raw);
-        sim::write_scan_truth(dir / "truth" / scan_name(int(i)), scans[i], info.object_of_link, int(i), truth);
+        sim::write_raw_scan(dir / "scans" / scan_name(int(i) + first_index), scans[i], params, int(i) + first_index, raw);
+        sim::write_scan_truth(dir / "truth" / scan_name(int(i) + first_index), scans[i], info.object_of_link, int(i) + first_index, truth);
       }
       const auto trajectory = ctx.provenance("gripper_trajectory", 1);
       for (std::size_t i = 0; i < episodes.size(); ++i) {
