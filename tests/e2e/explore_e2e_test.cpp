@@ -5,8 +5,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <unistd.h>
-
 #include <cstdlib>
 #include <set>
 
@@ -19,12 +17,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::bin;
 using testing::run;
-
-fs::path explore_dir() { return fs::temp_directory_path() / ("semap_explore_e2e_" + std::to_string(::getpid())); }
-void remove_explore_dir() {
-  std::error_code ignored;
-  fs::remove_all(explore_dir(), ignored);
-}
 
 std::vector<std::string> explore_command(const fs::path& out, const std::vector<std::string>& sets) {
   const fs::path source = testing::source_dir();
@@ -41,10 +33,9 @@ std::vector<std::string> explore_command(const fs::path& out, const std::vector<
 // test in its own process.
 const fs::path& explored() {
   static const fs::path out = [] {
-    const fs::path d = explore_dir();
+    const fs::path d = testing::process_run_dir("explore_e2e");
     const auto r = run(explore_command(d, {}));
     EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
-    std::atexit(remove_explore_dir);
     return d;
   }();
   return out;

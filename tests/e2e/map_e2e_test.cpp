@@ -8,8 +8,6 @@
 
 #include <Eigen/Core>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <set>
@@ -27,19 +25,12 @@ using nlohmann::json;
 using testing::bin;
 using testing::run;
 
-fs::path small_run_dir() { return fs::temp_directory_path() / ("semap_map_e2e_" + std::to_string(::getpid())); }
-void remove_small_run() {
-  std::error_code ignored;
-  fs::remove_all(small_run_dir(), ignored);
-}
-
 // One run of the small job, shared by the tests of this file (7 s), removed at exit.
 const fs::path& small_run() {
   static const fs::path out = [] {
-    const fs::path d = small_run_dir();
+    const fs::path d = testing::process_run_dir("map_e2e");
     const auto r = run({bin("semap-run"), (testing::source_dir() / "tests/pipelines/small_map.toml").string(), "--out", d.string()});
     EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
-    std::atexit(remove_small_run);
     return d;
   }();
   return out;

@@ -1,5 +1,7 @@
 #include "test_support.hpp"
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -38,6 +40,26 @@ std::size_t count_lines(const std::string& text) {
   for (char c : text) lines += c == '\n';
   if (!text.empty() && text.back() != '\n') ++lines;
   return lines;
+}
+
+namespace {
+std::vector<fs::path>& process_run_dirs() {
+  static std::vector<fs::path> dirs;
+  return dirs;
+}
+void remove_process_run_dirs() {
+  for (const auto& d : process_run_dirs()) {
+    std::error_code ignored;
+    fs::remove_all(d, ignored);
+  }
+}
+}  // namespace
+
+fs::path process_run_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("semap_" + name + "_" + std::to_string(::getpid()));
+  if (process_run_dirs().empty()) std::atexit(remove_process_run_dirs);
+  process_run_dirs().push_back(d);
+  return d;
 }
 
 void TempDirTest::SetUp() {

@@ -25,6 +25,10 @@ std::string read_text(const std::filesystem::path& path);
 void write_text(const std::filesystem::path& path, const std::string& text);
 std::size_t count_lines(const std::string& text);
 
+// A folder of this test process for a run shared by a file's tests (`name` and the process id),
+// removed when the process exits.
+std::filesystem::path process_run_dir(const std::string& name);
+
 // Each test gets its own empty folder, removed when the test passes.
 class TempDirTest : public ::testing::Test {
  protected:
