@@ -5,14 +5,14 @@ the default generated kitchen and the IAS kitchen. Per strategy: runs reaching t
 coverage, mean scans and distance to it, final coverage, registration of every scan; the
 target: nbv reaches 95 % in at least 25 % fewer scans than nearest frontier, every scan
 registered within 2 cm. Timings per scan from the loop's own manifests.
-Usage: /usr/bin/python3 benchmarks/run_explore.py [--kitchens default,ias]"""
+Usage: /usr/bin/python3 benchmarks/run_explore.py [--kitchens default,ias] [--report-only]
+(--report-only: the tables again from the runs already in runs/explore*, nothing run)"""
 import argparse
 import datetime
 import json
 import shutil
 import statistics
 import subprocess
-import time
 from pathlib import Path
 
 from bench_common import ROOT, fetch_data, machine
@@ -41,11 +41,12 @@ def fmt(x, digits=1):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--kitchens", default="default,ias")
+    parser.add_argument("--report-only", action="store_true")
     args = parser.parse_args()
     lines = ["# Exploration benchmark (semap-explore)", "", f"- date: {datetime.date.today().isoformat()}", f"- machine: {machine()}",
              f"- command: `/usr/bin/python3 benchmarks/run_explore.py --kitchens {args.kitchens}`",
-             "- configs/explore.toml: 3 runs per strategy from random first poses (the same for every strategy), 18 scans at most,",
-             "  stop below 100 fringe voxels; octree 5 cm, semap-nbv as in the paper (8 headings, 1-4 m, 100 samples)", "",
+             "- configs/explore.toml: runs per strategy from random first poses (the same for every strategy), a scan budget, a stop",
+             "  below 100 fringe voxels; octree 5 cm, semap-nbv as in the paper (8 headings, 1-4 m, 100 samples)", "",
              "Coverage: the scene's surfaces sampled in 5 cm patches; a patch is observable when the laser could see it (line of",
              "sight, tilt range, beams steeper than 75 degrees to it) from a standpoint on a 0.5 m grid where the robot fits, and",
              "observed when a registered point lies on it (within 2 cm along its normal). Coverage is observed over observable.", ""]
@@ -55,14 +56,16 @@ def main():
         if dataset:
             fetch_data("real-ias-kitchen-model")
         out = ROOT / "runs" / Path(pipeline).stem
-        shutil.rmtree(out, ignore_errors=True)  # measured from scratch
         command = ["build/bin/semap-run", pipeline] + (["--dataset", dataset] if dataset else [])
-        start = time.perf_counter()
-        subprocess.run(command, cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
-        wall = time.perf_counter() - start
+        if not args.report_only:
+            shutil.rmtree(out, ignore_errors=True)  # measured from scratch
+            subprocess.run(command, cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
+        step = json.loads((out / "manifest.json").read_text())["steps"][0]
         summary = json.loads((out / sub / "summary.json").read_text())
-        lines += [f"## {title}", "", f"{summary['observable_patches']} observable patches of {summary['patches']}; "
-                  f"`{' '.join(command)}`: {wall / 60:.1f} min for every strategy and run.", "",
+        runs_per = len(next(iter(summary["strategies"].values()))["runs"])
+        lines += [f"## {title}", "", f"{runs_per} runs per strategy, at most {summary['max_scans']} scans; {summary['observable_patches']} observable "
+                  f"patches of {summary['patches']}; `{' '.join(command)}`: {step['wall_seconds'] / 60:.1f} min for every strategy and run "
+                  f"(peak {step['peak_rss_mb']:.0f} MB, the runner's manifest).", "",
                   "| strategy | runs reaching 95 % | mean scans to 95 % | mean distance to 95 % m | final coverage % (mean) | scans registered within 2 cm | worst scan error cm | scans per run | stops |",
                   "|---|---|---|---|---|---|---|---|---|"]
         strategies = summary["strategies"]

@@ -54,6 +54,10 @@ const std::vector<ArtifactSchema>& artifact_schemas() {
        {{"/type", "int32", {-2}}, {"/parent", "int32", {-2}}, {"/pose", "float64", {-2, 4, 4}}, {"/extents", "float64", {-2, 3}},
         {"/joint/type", "int32", {-2}}, {"/joint/axis", "float64", {-2, 3}}, {"/joint/origin", "float64", {-2, 3}},
         {"/joint/lower", "float64", {-2}}, {"/joint/upper", "float64", {-2}}}},
+      {"surfaces", 1, "horizontal surfaces: height, normal, convex hull in the level frame, areas, the scans each was seen in",
+       {{"/height", "float64", {-2}}, {"/normal", "float64", {-2, 3}}, {"/area", "float64", {-2}}, {"/hull_area", "float64", {-2}},
+        {"/points", "int64", {-2}}, {"/hull", "float64", {-1, 2}}, {"/hull_offsets", "int64", {-3}}, {"/scans", "int32", {-1}},
+        {"/scan_offsets", "int64", {-3}}, {"/indices", "uint32", {-1}}, {"/index_offsets", "int64", {-3}}, {"/frame", "float64", {3, 3}}}},
   };
   return schemas;
 }

@@ -5,6 +5,7 @@
 #include "semap/common/artifacts.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
+#include "semap/common/text.hpp"
 
 namespace semap {
 
@@ -113,6 +114,23 @@ RawScan read_raw_scan(const std::filesystem::path& path, bool with_images) {
     scan.images.push_back(std::move(image));
   }
   return scan;
+}
+
+ScanPoses read_scan_poses(const std::filesystem::path& path) {
+  const H5File file = H5File::open_read(path);
+  check_schema(file, "poses");
+  const auto transforms = file.read<double>("/map_from_scan").data;
+  const auto registered = file.read<std::int32_t>("/registered").data;
+  ScanPoses poses;
+  poses.names = split(file.string_attribute("/map_from_scan", "scans"), ',');
+  if (poses.names.size() * 16 != transforms.size() || registered.size() != poses.names.size())
+    throw InputError(path.string(), "its scan names and poses disagree in number");
+  for (std::size_t i = 0; i < poses.names.size(); ++i) {
+    const std::vector<double> rows(transforms.begin() + long(16 * i), transforms.begin() + long(16 * i + 16));
+    poses.map_from_scan.push_back(rigid_from_row_major(rows, path.string() + " " + poses.names[i]));
+    poses.registered.push_back(registered[i] != 0);
+  }
+  return poses;
 }
 
 }  // namespace semap

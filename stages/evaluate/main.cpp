@@ -6,6 +6,7 @@
 #include "articulation_metrics.hpp"
 #include "interpretation_metrics.hpp"
 #include "map_metrics.hpp"
+#include "surface_metrics.hpp"
 #include "registration_metrics.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/stage.hpp"
@@ -24,7 +25,9 @@ const semap::StageSpec& spec() {
        {"fixtures", "fixtures", "with planes: semap-fixtures' handles and knobs", false},
        {"hypotheses", "hypotheses", "with fixtures: semap-fronts' door and drawer hypotheses", false},
        {"articulation", "articulation", "semap-interact's articulation models of the dataset's interactions (with --in dataset=)", false},
-       {"map", "map", "semap-map's map of the run (with one poses and its dataset): objects, extents, parts, the paper's queries", false}},
+       {"map", "map", "semap-map's map of the run (with one poses and its dataset): objects, extents, parts, the paper's queries", false},
+       {"surfaces", "surfaces", "semap-surfaces' surfaces: against the dataset's truth surfaces (with one poses and its dataset) or a labelled cloud", false},
+       {"labelled", "cloud", "with surfaces of that one cloud: the cloud with its labels (mOSD: 1-9 the table), the largest surface against the table", false}},
       {{"report", "evaluation_report", "markdown: the comparison table"},
        {"metrics", "evaluation_metrics", "JSON: the table's figures and every scan's error, per run"}},
       {real_param("handle_match", 0.05, "m", "interpretation: a handle's centre this close to the truth (in the front plane) matches", 0.0, 1.0),
@@ -50,6 +53,18 @@ int main(int argc, char** argv) {
         throw semap::InputError(ctx.input("map").string(), "evaluating a map needs the run's poses and its dataset");
       const auto metrics = semap::evaluate::map_metrics({ctx.input("map"), ctx.input("poses"), ctx.inputs("dataset").front()});
       ctx.write_bytes("report", semap::evaluate::map_report(metrics), "evaluation_report", 1);
+      ctx.write_bytes("metrics", metrics.dump(1) + "\n", "evaluation_metrics", 1);
+      return;
+    }
+    if (ctx.has_input("surfaces")) {
+      nlohmann::json metrics;
+      if (ctx.has_input("labelled"))
+        metrics = semap::evaluate::labelled_surface_metrics(ctx.input("surfaces"), ctx.input("labelled"));
+      else if (ctx.has_input("poses") && ctx.inputs("poses").size() == 1 && ctx.has_input("dataset") && ctx.inputs("dataset").size() == 1)
+        metrics = semap::evaluate::surface_metrics(ctx.input("surfaces"), ctx.input("poses"), ctx.inputs("dataset").front());
+      else
+        throw semap::InputError(ctx.input("surfaces").string(), "evaluating surfaces needs the run's poses and its dataset, or --in labelled=CLOUD");
+      ctx.write_bytes("report", semap::evaluate::surface_report(metrics), "evaluation_report", 1);
       ctx.write_bytes("metrics", metrics.dump(1) + "\n", "evaluation_metrics", 1);
       return;
     }

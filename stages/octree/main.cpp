@@ -38,25 +38,19 @@ int main(int argc, char** argv) {
     const auto& c = ctx.config();
     auto& log = semap::log();
     const auto poses_path = ctx.input("poses");
-    const semap::H5File poses = semap::H5File::open_read(poses_path);
-    semap::check_schema(poses, "poses");
-    const auto transforms = poses.read<double>("/map_from_scan").data;
-    const auto registered = poses.read<std::int32_t>("/registered").data;
-    const auto names = semap::split(poses.string_attribute("/map_from_scan", "scans"), ',');
-    if (names.size() * 16 != transforms.size() || registered.size() != names.size())
-      throw semap::InputError(poses_path.string(), "its scan names and poses disagree in number");
+    const semap::ScanPoses poses = semap::read_scan_poses(poses_path);
+    const auto& names = poses.names;
     if (c.real("min_height") >= c.real("max_height")) throw semap::InputError("octree.min_height", "must be below octree.max_height");
     octomap::OcTree tree(c.real("resolution"));
     const bool parallel = c.string("method") == "semap";
     std::size_t points = 0, scans = 0;
     std::vector<std::vector<oc::SweepRays>> all;
     for (std::size_t i = 0; i < names.size(); ++i) {
-      if (!registered[i]) {
+      if (!poses.registered[i]) {
         log.warn("{}: not registered, left out", names[i]);
         continue;
       }
-      const std::vector<double> rows(transforms.begin() + long(16 * i), transforms.begin() + long(16 * i + 16));
-      const Eigen::Isometry3d map_from_scan = semap::rigid_from_row_major(rows, poses_path.string() + " " + names[i]);
+      const Eigen::Isometry3d& map_from_scan = poses.map_from_scan[i];
       const semap::RawScan raw = semap::read_raw_scan(ctx.input("dataset") / "scans" / (names[i] + ".h5"), false);
       std::vector<oc::SweepRays> sweeps;
       for (const auto& sweep : raw.sweeps) {

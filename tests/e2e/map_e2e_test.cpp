@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <set>
 #include <sstream>
@@ -43,6 +44,38 @@ std::set<std::string> names(const json& list) {
 }
 
 class MapE2E : public testing::TempDirTest {};
+
+// The small job's horizontal surfaces (Trevor et al.), merged over its three sparse scans: the
+// table and the counter top each in one piece at its height.
+TEST_F(MapE2E, TheTableAndTheCounterTopAreOneSurfaceEachAtTheirHeights) {
+  const json m = json::parse(testing::read_text(small_run() / "surfaces/evaluation.json"));
+  int checked = 0;
+  for (const auto& t : m.at("per_truth_surface"))
+    if (t.at("type") == "counter_top" || t.at("type") == "table") {
+      ++checked;
+      EXPECT_TRUE(t.at("one_piece").get<bool>()) << t.dump();
+      EXPECT_LT(std::abs(t.at("height_error_cm").get<double>()), 1.0) << t.dump();
+      EXPECT_GT(t.at("iou").get<double>(), t.at("type") == "table" ? 0.85 : 0.5) << t.dump();  // the counter is half seen from 3 poses
+    }
+  EXPECT_EQ(checked, 2);
+  EXPECT_TRUE(fs::exists(small_run() / "surfaces/surfaces.png"));
+  EXPECT_TRUE(fs::exists(small_run() / "surfaces/clouds/surface_000.pcd"));
+  // The same scans, one thread: the same bytes.
+  const auto r = run({bin("semap-surfaces").string(), "--in", "clouds=" + (small_run() / "preprocessed_scans").string(), "--in",
+                      "poses=" + (small_run() / "registration/poses.h5").string(), "--out", "surfaces=" + (dir / "one.h5").string(), "--threads", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto two = run({bin("semap-surfaces").string(), "--in", "clouds=" + (small_run() / "preprocessed_scans").string(), "--in",
+                        "poses=" + (small_run() / "registration/poses.h5").string(), "--out", "surfaces=" + (dir / "two.h5").string(), "--threads", "2"});
+  ASSERT_EQ(two.exit_code, 0) << two.stderr_text;
+  const auto dump = [&](const fs::path& f) { return run({"h5dump", "-d", "/height", "-d", "/hull", "-d", "/scans", f.string()}).stdout_text; };
+  EXPECT_EQ(dump(dir / "one.h5").substr(dump(dir / "one.h5").find("DATASET")), dump(dir / "two.h5").substr(dump(dir / "two.h5").find("DATASET")));
+  // Scans without their poses: refused, nothing written.
+  const auto bad = run({bin("semap-surfaces").string(), "--in", "clouds=" + (small_run() / "preprocessed_scans").string(), "--out",
+                        "surfaces=" + (dir / "bad.h5").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.stderr_text.find("poses"), std::string::npos) << bad.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "bad.h5"));
+}
 
 TEST_F(MapE2E, OpenedFrontsBecomeContainersWithTheirJoints) {
   const json map = json::parse(testing::read_text(small_run() / "map/map.json"));

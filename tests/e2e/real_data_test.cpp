@@ -2,6 +2,8 @@
 // points from a real scanner). Skips when the data mirror is not beside the checkout.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 
 #include "semap/common/hdf5.hpp"
@@ -11,6 +13,8 @@
 
 namespace semap {
 namespace {
+
+namespace fs = std::filesystem;
 
 class RealData : public testing::TempDirTest {};
 
@@ -66,6 +70,25 @@ TEST_F(RealData, RegistersPclsTwoRoomScansFromTheTutorialsGuess) {
   const Eigen::Isometry3d guess = Eigen::Translation3d(1.79387, 0.720047, 0) * Eigen::AngleAxisd(0.6931, Eigen::Vector3d::UnitZ());
   EXPECT_GT((guess.inverse() * poses[0]).translation().norm(), 0.1);
   EXPECT_LT((guess.inverse() * poses[0]).translation().norm(), 1.5);
+}
+
+// The labelled mOSD table-top scenes (Kinect, camera frame): the table as the largest surface
+// with the up direction estimated (configs/mosd.toml), against the points labelled table.
+TEST_F(RealData, FindsTheTableOfTheMosdScenesAgainstItsLabels) {
+  const std::string folder = "PointCloudLibrary/data/5c26bdd0591ba150b91858b5c9fe5e91cb39ae86/segmentation/mOSD/learn/";
+  for (const char* scene : {"learn0", "learn33"}) {
+    const auto cloud = testing::mirror_file(folder + scene + ".pcd");
+    if (cloud.empty()) GTEST_SKIP() << "real-data mirror not found";
+    const fs::path surfaces = dir / (std::string(scene) + ".h5"), metrics = dir / (std::string(scene) + ".json");
+    auto r = testing::run({testing::bin("semap-surfaces").string(), "--config", (testing::source_dir() / "configs/mosd.toml").string(), "--in",
+                           "cloud=" + cloud.string(), "--out", "surfaces=" + surfaces.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    r = testing::run({testing::bin("semap-evaluate").string(), "--in", "surfaces=" + surfaces.string(), "--in", "labelled=" + cloud.string(), "--out",
+                      "report=" + (dir / "report.md").string(), "--out", "metrics=" + metrics.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const auto m = nlohmann::json::parse(testing::read_text(metrics));
+    EXPECT_GE(m.at("iou").get<double>(), 0.99) << scene;  // the plain 1 cm RANSAC plane: 0.995 and 0.983
+  }
 }
 
 }  // namespace

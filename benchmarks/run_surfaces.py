@@ -1,0 +1,158 @@
+"""Horizontal-surface benchmark (semap-surfaces), one run on this machine, into
+benchmarks/results/surfaces.md:
+1. the default kitchen (26 scans) end to end from the runner's manifest at 1 and 2 threads,
+   beside the same job through Open3D (iterative segment_plane, DBSCAN at 10 cm), same scans;
+2. against the simulator's truth (default and IAS kitchens): found, in one piece, height error;
+   and what Trevor et al.'s 500-point and 10 cm rules lose beside other settings;
+3. the labelled mOSD scenes: the table's IoU beside the plain baseline (Open3D's largest RANSAC
+   plane, 1 cm, 1000 iterations), and at three normal angles.
+Usage: /usr/bin/python3 benchmarks/run_surfaces.py [--repetitions 3]"""
+import argparse
+import datetime
+import json
+import re
+import statistics
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import open3d as o3d
+
+from bench_common import ROOT, fetch_data, forced_step_timing, machine
+
+IAS = "data/real-ias-kitchen-model/christian-rauch/tum-ros-pkg-code/f38da8990102358c709aa39ea735f1e86236d4d4/kitchen_model/ias_kitchen_defs"
+MOSD = ROOT / "data/real-mosd/PointCloudLibrary/data/5c26bdd0591ba150b91858b5c9fe5e91cb39ae86/segmentation/mOSD/learn"
+SCENES = ["learn0", "learn8", "learn17", "learn20", "learn25", "learn30", "learn33", "learn40"]
+BIN = ROOT / "build/bin"
+TMP = Path("/tmp/semap_surfaces_bench")
+
+
+def run(*args):
+    subprocess.run([str(a) for a in args], cwd=ROOT, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def evaluate(surfaces, run_dir, dataset):
+    out = TMP / (Path(surfaces).stem + "_eval.json")
+    run(BIN / "semap-evaluate", "--in", f"surfaces={surfaces}", "--in", f"poses={run_dir}/registration/poses.h5", "--in", f"dataset={run_dir}/{dataset}",
+        "--out", f"report={TMP}/r.md", "--out", f"metrics={out}")
+    return json.loads(out.read_text())
+
+
+def open3d_job(run_dir):
+    """The same job with Open3D's own functions: per scan, the largest plane (segment_plane, 2 cm,
+    1000 iterations) until fewer than 500 inliers; level ones clustered by DBSCAN (10 cm)."""
+    poses_dump = subprocess.run(["h5dump", "-d", "/map_from_scan", "-y", "-w", "0", f"{run_dir}/registration/poses.h5"], capture_output=True, text=True).stdout
+    values = [float(v) for v in re.findall(r"-?\d+\.?\d*(?:e-?\d+)?", poses_dump[poses_dump.find("DATA {") + 6:])]
+    poses = np.array(values).reshape(-1, 4, 4)
+    clouds = sorted(Path(run_dir, "preprocessed_scans").glob("scan_*.pcd"))
+    loaded = [o3d.io.read_point_cloud(str(c)) for c in clouds]
+    start = time.perf_counter()
+    surfaces = 0
+    for cloud, pose in zip(loaded, poses):
+        rest = o3d.geometry.PointCloud(cloud).transform(pose)
+        while len(rest.points) >= 500:
+            plane, inliers = rest.segment_plane(0.02, 3, 1000)
+            if len(inliers) < 500:
+                break
+            if abs(plane[2]) >= np.cos(np.radians(10)):
+                labels = np.array(rest.select_by_index(inliers).cluster_dbscan(0.1, 1))
+                surfaces += int(sum(np.sum(labels == k) >= 500 for k in range(labels.max() + 1)))
+            rest = rest.select_by_index(inliers, invert=True)
+    return time.perf_counter() - start, surfaces
+
+
+def mosd_baseline(scene):
+    t = o3d.t.io.read_point_cloud(str(MOSD / f"{scene}.pcd"))
+    p, lab = t.point.positions.numpy(), t.point.label.numpy()[:, 0]
+    finite = np.isfinite(p).all(1)
+    valid, table = finite & (lab != 0), finite & (lab != 0) & (lab >= 1) & (lab <= 9)
+    idx = np.where(finite)[0]
+    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(p[idx].astype(np.float64)))
+    o3d.utility.random.seed(0)
+    _, inliers = cloud.segment_plane(0.01, 3, 1000)
+    detected = np.zeros(len(p), bool)
+    detected[idx[inliers]] = True
+    detected &= valid
+    return (detected & table).sum() / (detected | table).sum()
+
+
+def ours_mosd(scene, sets=()):
+    out = TMP / f"{scene}.h5"
+    start = time.perf_counter()
+    run(BIN / "semap-surfaces", "--config", "configs/mosd.toml", *sum((["--set", s] for s in sets), []), "--in", f"cloud={MOSD / scene}.pcd", "--out", f"surfaces={out}")
+    seconds = time.perf_counter() - start
+    run(BIN / "semap-evaluate", "--in", f"surfaces={out}", "--in", f"labelled={MOSD / scene}.pcd", "--out", f"report={TMP}/r.md", "--out", f"metrics={TMP}/m.json")
+    return json.loads((TMP / "m.json").read_text())["iou"], seconds
+
+
+def truth_table(m):
+    rows = ["| truth surface | height m | area m2 | covered | one piece | IoU | height error cm | scans |", "|---|---|---|---|---|---|---|---|"]
+    for r in m["per_truth_surface"]:
+        rows.append(f"| {r['object']} | {r['height']:.3f} | {r['area_m2']:.2f} | {r['covered_share']:.2f} | {'yes' if r['one_piece'] else 'no'} | "
+                    + (f"{r['iou']:.2f} | {r['height_error_cm']:.2f} | {r['scans']} |" if "iou" in r else "- | - | - |"))
+    return rows
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--repetitions", type=int, default=3)
+    args = parser.parse_args()
+    TMP.mkdir(exist_ok=True)
+    fetch_data("real-mosd", "real-ias-kitchen-model")
+    run(BIN / "semap-run", "pipelines/quickstart.toml")
+    run(BIN / "semap-run", "pipelines/ias_kitchen.toml", "--dataset", IAS, "--until", "evaluate_surfaces")
+    lines = ["# Horizontal-surface benchmarks (semap-surfaces)", "", f"- date: {datetime.date.today().isoformat()}", f"- machine: {machine()}",
+             f"- command: `/usr/bin/python3 benchmarks/run_surfaces.py --repetitions {args.repetitions}`", "- medians of the repetitions", ""]
+    runner = [str(BIN / "semap-run"), "pipelines/quickstart.toml"]
+    timing = {t: forced_step_timing(runner, ROOT / "runs/quickstart", "surfaces", t, args.repetitions) for t in (1, 2)}
+    peer = [open3d_job(ROOT / "runs/quickstart") for _ in range(args.repetitions)]
+    peer_seconds = statistics.median(p[0] for p in peer)
+    lines += ["## 1. The default kitchen's 26 scans (about 3.1 million points) end to end", "",
+              "semap-surfaces reading the preprocessed scans and the poses, finding, merging and writing the surfaces, their clouds",
+              "and the picture (runner's manifest); Open3D: the same per-scan loop with its own segment_plane and DBSCAN on the",
+              "same scans, clouds in memory, no merging (so it does less).", "",
+              "| run | threads | seconds | peak MB |", "|---|---|---|---|",
+              f"| semap-surfaces | 1 | {timing[1][0]:.2f} | {timing[1][1]:.0f} |", f"| semap-surfaces | 2 | {timing[2][0]:.2f} | {timing[2][1]:.0f} |",
+              f"| Open3D segment_plane + cluster_dbscan ({peer[0][1]} surfaces before merging) | 2 | {peer_seconds:.2f} | |",
+              f"| Open3D / semap (2 threads) | | {peer_seconds / timing[2][0]:.1f} | |", "",
+              f"Target: the whole stage under 5 s on 2 cores: {'met' if timing[2][0] < 5 else 'not met'} ({timing[2][0]:.2f} s).", ""]
+    lines += ["## 2. Against the simulator's truth", ""]
+    for title, run_dir, dataset in (("default kitchen", ROOT / "runs/quickstart", "kitchen-default"), ("IAS kitchen", ROOT / "runs/ias_kitchen", "ias-kitchen")):
+        m = json.loads((run_dir / "surfaces/evaluation.json").read_text())
+        lines += [f"### {title}: {m['found']} of {m['truth_surfaces']} found, {m['one_piece']} in one piece, {m['surfaces']} surfaces, {m['false_surfaces']} false", ""]
+        lines += truth_table(m) + [""]
+        # What the rules lose: the paper's 500 points and 10 cm beside looser settings.
+        lines += ["What Trevor et al.'s rules lose (the same scans):", "", "| min_points | cluster_tolerance m | found | in one piece | false | found truth surfaces |", "|---|---|---|---|---|---|"]
+        for points, tolerance in ((500, 0.10), (200, 0.10), (100, 0.10), (500, 0.05)):
+            out = TMP / f"{dataset}_{points}_{int(tolerance * 100)}.h5"
+            run(BIN / "semap-surfaces", "--set", f"surfaces.min_points={points}", "--set", f"surfaces.cluster_tolerance={tolerance}", "--in",
+                f"clouds={run_dir}/preprocessed_scans", "--in", f"poses={run_dir}/registration/poses.h5", "--out", f"surfaces={out}")
+            e = evaluate(out, run_dir, dataset)
+            names = ", ".join(r["object"] for r in e["per_truth_surface"] if r["found"])
+            lines.append(f"| {points} | {tolerance} | {e['found']} | {e['one_piece']} | {e['false_surfaces']} | {names} |")
+        lines.append("")
+    lines += ["## 3. mOSD: the table against its labels", "",
+              "Kinect clouds in the camera frame; semap-surfaces with configs/mosd.toml (up estimated from the largest plane, 1 cm,",
+              "normals from the organized cloud's pixels); the baseline is Open3D's largest RANSAC plane (1 cm, 1000 iterations),",
+              "the same IoU over the valid points.", "",
+              "| scene | Open3D plane IoU | semap IoU | semap s | semap at 20 deg | at 30 deg |", "|---|---|---|---|---|---|"]
+    ours, base = [], []
+    for scene in SCENES:
+        b = mosd_baseline(scene)
+        iou, seconds = ours_mosd(scene)
+        i20, _ = ours_mosd(scene, ["surfaces.normal_deg=20"])
+        i30, _ = ours_mosd(scene, ["surfaces.normal_deg=30"])
+        ours.append(iou), base.append(b)
+        lines.append(f"| {scene} | {b:.4f} | {iou:.4f} | {seconds:.2f} | {i20:.4f} | {i30:.4f} |")
+    lines += [f"| mean | {statistics.mean(base):.4f} | {statistics.mean(ours):.4f} | | | |", ""]
+    every, mean, never_below = min(ours) >= 0.99, statistics.mean(ours) >= 0.995, all(o >= b for o, b in zip(ours, base))
+    lines += [f"Target (at least 0.99 on every scene, a mean of at least 0.995, never below the baseline): every scene {'yes' if every else 'no'} "
+              f"(lowest {min(ours):.4f}), mean {'yes' if mean else 'no'} ({statistics.mean(ours):.4f}), never below {'yes' if never_below else 'no'}: "
+              f"{'met' if every and mean and never_below else 'not met'}.", ""]
+    (ROOT / "benchmarks/results/surfaces.md").write_text("\n".join(lines))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,196 @@
+#include "surface_metrics.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "evaluate_common.hpp"
+#include "semap/common/artifacts.hpp"
+#include "semap/common/error.hpp"
+#include "semap/common/geometry.hpp"
+#include "semap/common/hdf5.hpp"
+#include "semap/common/pcd_io.hpp"
+
+namespace semap::evaluate {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+constexpr double kCell = 0.02;            // m: the overlap grid
+constexpr double kHeightTolerance = 0.05;  // m: a surface at another height is another surface
+
+struct Found {
+  double height = 0, area = 0;
+  std::vector<Eigen::Vector2d> hull;  // world x, y
+  std::vector<std::uint32_t> indices;
+  std::size_t scans = 0;
+};
+
+std::vector<Found> read_surfaces(const fs::path& path, const Eigen::Isometry3d& world_from_map) {
+  const H5File file = H5File::open_read(path);
+  check_schema(file, "surfaces");
+  const auto height = file.read<double>("/height").data, area = file.read<double>("/area").data, hull = file.read<double>("/hull").data;
+  const auto hull_offsets = file.read<std::int64_t>("/hull_offsets").data, index_offsets = file.read<std::int64_t>("/index_offsets").data;
+  const auto scan_offsets = file.read<std::int64_t>("/scan_offsets").data;
+  const auto indices = file.read<std::uint32_t>("/indices").data;
+  const auto frame = file.read<double>("/frame").data;
+  const std::size_t n = height.size();
+  if (hull_offsets.size() != n + 1 || index_offsets.size() != n + 1 || scan_offsets.size() != n + 1 || frame.size() != 9)
+    throw InputError(path.string(), "offsets or frame do not fit its surfaces");
+  const Eigen::Vector3d e0(frame[0], frame[1], frame[2]), e1(frame[3], frame[4], frame[5]), up(frame[6], frame[7], frame[8]);
+  std::vector<Found> out(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    out[k].height = height[k] + world_from_map.translation().dot(up);
+    out[k].area = area[k];
+    out[k].scans = std::size_t(scan_offsets[k + 1] - scan_offsets[k]);
+    for (auto i = hull_offsets[k]; i < hull_offsets[k + 1]; ++i) {
+      const Eigen::Vector3d map = hull[std::size_t(2 * i)] * e0 + hull[std::size_t(2 * i + 1)] * e1 + height[k] * up;
+      out[k].hull.push_back((world_from_map * map).head<2>());
+    }
+    if (index_offsets[k + 1] > std::int64_t(indices.size())) throw InputError(path.string(), "/index_offsets run past /indices");
+    out[k].indices.assign(indices.begin() + index_offsets[k], indices.begin() + index_offsets[k + 1]);
+  }
+  return out;
+}
+
+bool inside_polygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& q) {
+  bool inside = false;
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const auto &a = polygon[i], &b = polygon[j];
+    if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x()) inside = !inside;
+  }
+  return inside;
+}
+
+std::set<std::pair<int, int>> cells_of(const std::vector<Eigen::Vector2d>& polygon) {
+  std::set<std::pair<int, int>> cells;
+  if (polygon.size() < 3) return cells;
+  Eigen::AlignedBox2d box;
+  for (const auto& q : polygon) box.extend(q);
+  for (int x = int(std::floor(box.min().x() / kCell)); x <= int(std::floor(box.max().x() / kCell)); ++x)
+    for (int y = int(std::floor(box.min().y() / kCell)); y <= int(std::floor(box.max().y() / kCell)); ++y)
+      if (inside_polygon(polygon, {(x + 0.5) * kCell, (y + 0.5) * kCell})) cells.insert({x, y});
+  return cells;
+}
+
+std::size_t common(const std::set<std::pair<int, int>>& a, const std::set<std::pair<int, int>>& b) {
+  std::size_t n = 0;
+  for (const auto& c : a) n += b.count(c);
+  return n;
+}
+
+}  // namespace
+
+json surface_metrics(const fs::path& surfaces, const fs::path& poses, const fs::path& dataset) {
+  const Eigen::Isometry3d world_from = world_from_map(poses, dataset);
+  const auto found = read_surfaces(surfaces, world_from);
+  std::ifstream in(dataset / "truth.json");
+  if (!in) throw InputError((dataset / "truth.json").string(), "cannot be read");
+  const json truth = json::parse(in, nullptr, false);
+  if (truth.is_discarded() || !truth.contains("surfaces")) throw InputError((dataset / "truth.json").string(), "has no surfaces");
+  std::vector<std::set<std::pair<int, int>>> found_cells;
+  for (const auto& f : found) found_cells.push_back(cells_of(f.hull));
+  std::vector<int> true_matches(found.size(), 0);
+  json rows = json::array();
+  for (const auto& t : truth.at("surfaces")) {
+    std::vector<Eigen::Vector2d> polygon;
+    for (const auto& q : t.at("polygon")) polygon.emplace_back(q.at(0).get<double>(), q.at(1).get<double>());
+    const auto cells = cells_of(polygon);
+    const double height = t.at("height").get<double>();
+    json row = {{"object", t.at("object")}, {"type", t.at("type")}, {"height", height}, {"area_m2", t.at("area")}};
+    std::set<std::pair<int, int>> covered;
+    int pieces = 0, best = -1;
+    std::size_t best_overlap = 0;
+    for (std::size_t k = 0; k < found.size(); ++k) {
+      if (std::abs(found[k].height - height) > kHeightTolerance) continue;
+      const std::size_t overlap = common(cells, found_cells[k]);
+      if (overlap == 0) continue;
+      if (double(overlap) >= 0.5 * double(found_cells[k].size())) ++true_matches[k];
+      if (double(overlap) >= 0.1 * double(cells.size())) ++pieces;
+      for (const auto& c : found_cells[k])
+        if (cells.count(c)) covered.insert(c);
+      if (overlap > best_overlap) best_overlap = overlap, best = int(k);
+    }
+    const double share = cells.empty() ? 0 : double(covered.size()) / double(cells.size());
+    row["covered_share"] = share;
+    row["found"] = share >= 0.5;
+    row["pieces"] = pieces;
+    if (best >= 0) {
+      const double uni = double(cells.size() + found_cells[std::size_t(best)].size() - best_overlap);
+      row["surface"] = best;
+      row["iou"] = uni > 0 ? double(best_overlap) / uni : 0.0;
+      row["height_error_cm"] = 100 * (found[std::size_t(best)].height - height);
+      row["scans"] = found[std::size_t(best)].scans;
+    }
+    rows.push_back(row);
+  }
+  // One piece: a single surface covers it and covers no other truth surface.
+  for (auto& row : rows) {
+    row["one_piece"] = false;
+    if (!row.at("found").get<bool>() || row.at("pieces").get<int>() != 1) continue;
+    row["one_piece"] = true_matches[std::size_t(row.at("surface").get<int>())] <= 1;
+  }
+  int false_surfaces = 0;
+  for (std::size_t k = 0; k < found.size(); ++k) false_surfaces += true_matches[k] == 0;
+  int found_count = 0, one_piece = 0;
+  for (const auto& row : rows) found_count += row.at("found").get<bool>(), one_piece += row.at("one_piece").get<bool>();
+  return {{"kind", "surfaces"}, {"truth_surfaces", rows.size()}, {"found", found_count}, {"one_piece", one_piece},
+          {"surfaces", found.size()}, {"false_surfaces", false_surfaces}, {"precision", found.empty() ? 1.0 : 1.0 - double(false_surfaces) / double(found.size())},
+          {"recall", rows.empty() ? 1.0 : double(found_count) / double(rows.size())}, {"per_truth_surface", rows}};
+}
+
+json labelled_surface_metrics(const fs::path& surfaces, const fs::path& cloud_path) {
+  const auto found = read_surfaces(surfaces, Eigen::Isometry3d::Identity());
+  const PointCloud cloud = read_pcd(cloud_path);
+  if (!cloud.has_labels()) throw InputError(cloud_path.string(), "has no label field");
+  // mOSD: 0 invalid, 1-9 the supporting table, the rest objects.
+  std::vector<char> table(cloud.size(), 0), valid(cloud.size(), 0), detected(cloud.size(), 0);
+  std::size_t table_points = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    valid[i] = cloud.labels[i] != 0 && cloud.points[i].allFinite();
+    table[i] = valid[i] && cloud.labels[i] >= 1 && cloud.labels[i] <= 9;
+    table_points += table[i];
+  }
+  std::size_t largest = 0;
+  for (std::size_t k = 1; k < found.size(); ++k)
+    if (found[k].indices.size() > found[largest].indices.size()) largest = k;
+  if (!found.empty())
+    for (auto i : found[largest].indices) {
+      if (i >= cloud.size()) throw InputError(surfaces.string(), "a point index is beyond " + cloud_path.filename().string());
+      detected[i] = valid[i];
+    }
+  std::size_t both = 0, either = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) both += table[i] && detected[i], either += table[i] || detected[i];
+  return {{"kind", "labelled_surface"}, {"cloud", cloud_path.filename().string()}, {"surfaces", found.size()}, {"table_points", table_points},
+          {"detected_points", found.empty() ? 0 : found[largest].indices.size()}, {"iou", either ? double(both) / double(either) : 0.0}};
+}
+
+std::string surface_report(const json& m) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(2);
+  if (m.at("kind") == "labelled_surface") {
+    out << "# The largest surface against the points labelled table\n\n" << m.at("cloud").get<std::string>() << ": IoU "
+        << m.at("iou").get<double>() << " (" << m.at("detected_points") << " points detected, " << m.at("table_points") << " labelled table)\n";
+    return out.str();
+  }
+  out << "# Horizontal surfaces against the simulator's truth\n\n" << m.at("found") << " of " << m.at("truth_surfaces") << " truth surfaces found ("
+      << m.at("one_piece") << " in one piece), " << m.at("surfaces") << " surfaces, " << m.at("false_surfaces") << " on no truth surface.\n\n"
+      << "| truth surface | type | height m | area m2 | covered | pieces | one piece | IoU | height error cm | scans |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : m.at("per_truth_surface")) {
+    out << "| " << r.at("object").get<std::string>() << " | " << r.at("type").get<std::string>() << " | " << r.at("height").get<double>() << " | "
+        << r.at("area_m2").get<double>() << " | " << r.at("covered_share").get<double>() << " | " << r.at("pieces") << " | "
+        << (r.at("one_piece").get<bool>() ? "yes" : "no") << " | ";
+    if (r.contains("iou"))
+      out << r.at("iou").get<double>() << " | " << r.at("height_error_cm").get<double>() << " | " << r.at("scans") << " |\n";
+    else
+      out << "- | - | - |\n";
+  }
+  return out.str();
+}
+
+}  // namespace semap::evaluate

@@ -1,0 +1,1 @@
+semap_add_stage(surfaces surfaces.cpp)

@@ -1,0 +1,347 @@
+#include "surfaces.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "semap/common/geometry.hpp"
+#include "semap/common/kdtree.hpp"
+#include "semap/common/random.hpp"
+
+namespace semap::surfaces {
+
+Frame::Frame(const Eigen::Vector3d& up_direction) : up(up_direction.normalized()) {
+  // e0 along the world x where it is not up; the frame right-handed.
+  const Eigen::Vector3d seed = std::abs(up.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  e0 = (seed - seed.dot(up) * up).normalized();
+  e1 = up.cross(e0);
+}
+
+namespace {
+
+struct PlaneFit {
+  Eigen::Vector4d plane = Eigen::Vector4d::Zero();
+  std::vector<std::uint32_t> inliers;
+};
+
+double plane_distance(const Eigen::Vector4d& plane, const Eigen::Vector3f& p) {
+  return std::abs(plane.head<3>().dot(p.cast<double>()) + plane[3]);
+}
+
+// The largest plane of `remaining`: RANSAC scored on an evenly spread subset of at most 4000
+// points, stopping once 99.9 % sure; then every inlier, a least-squares refit, every inlier again.
+PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>& remaining, const Params& p, Rng& rng) {
+  PlaneFit fit;
+  if (remaining.size() < 3) return fit;
+  const bool normals = cloud.has_normals();
+  const double cos_normal = std::cos(p.normal_deg * M_PI / 180);
+  auto agrees = [&](const Eigen::Vector4d& plane, std::uint32_t i) {
+    if (plane_distance(plane, cloud.points[i]) > p.distance) return false;
+    return !normals || !cloud.normals[i].allFinite() || std::abs(double(cloud.normals[i].cast<double>().dot(plane.head<3>()))) >= cos_normal;
+  };
+  const std::size_t subset_size = std::min<std::size_t>(remaining.size(), 4000);
+  std::vector<std::uint32_t> subset(subset_size);
+  for (std::size_t k = 0; k < subset_size; ++k) subset[k] = remaining[k * remaining.size() / subset_size];
+  std::size_t best = 0;
+  Eigen::Vector4d best_plane = Eigen::Vector4d::Zero();
+  double needed = p.iterations;
+  for (int it = 0; it < p.iterations && it < needed; ++it) {
+    const Eigen::Vector3d a = cloud.points[remaining[rng.below(remaining.size())]].cast<double>();
+    const Eigen::Vector3d b = cloud.points[remaining[rng.below(remaining.size())]].cast<double>();
+    const Eigen::Vector3d c = cloud.points[remaining[rng.below(remaining.size())]].cast<double>();
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() < 1e-9) continue;
+    const Eigen::Vector4d plane(n.normalized().x(), n.normalized().y(), n.normalized().z(), -n.normalized().dot(a));
+    std::size_t count = 0;
+    for (auto i : subset) count += agrees(plane, i);
+    if (count > best) {
+      best = count, best_plane = plane;
+      const double w = double(count) / double(subset_size);
+      needed = w >= 1 ? 1 : std::log(0.001) / std::log(1 - w * w * w);
+    }
+  }
+  if (best == 0) return fit;
+  double band = p.distance;
+  for (int round = 0; round < 2; ++round) {
+    std::vector<std::uint32_t> in;
+    for (auto i : remaining)
+      if (agrees(best_plane, i) && plane_distance(best_plane, cloud.points[i]) <= band) in.push_back(i);
+    if (in.size() < 3) break;
+    fit.inliers = std::move(in);
+    if (round == 1) break;
+    std::vector<Eigen::Vector3d> points;
+    for (auto i : fit.inliers) points.push_back(cloud.points[i].cast<double>());
+    best_plane = fit_plane(points, best_plane.head<3>());
+    // The final band from the plane's own noise: five robust sigmas of the inliers' signed
+    // distances, at most `distance` (what lies just above the surface, the foot of an object
+    // standing on it, is not the surface's).
+    if (p.noise_band) {
+      std::vector<double> signed_distance;
+      for (const auto& q : points) signed_distance.push_back(best_plane.head<3>().dot(q) + best_plane[3]);
+      const auto stats = median_and_mad(signed_distance);
+      band = std::clamp(5 * 1.4826 * stats.mad + std::abs(stats.median), p.distance / 4, p.distance);
+    }
+  }
+  fit.plane = best_plane;
+  return fit;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// Narrower than `width` across its principal direction (between the 5th and 95th percentiles).
+bool narrow(const Surface& s, const Frame& frame, double width) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> q;
+  for (const auto& p : s.points) q.push_back(frame.level(p)), mean += q.back();
+  mean /= double(q.size());
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  for (const auto& x : q) covariance += (x - mean) * (x - mean).transpose();
+  const Eigen::Vector2d minor = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance).eigenvectors().col(0);
+  std::vector<double> across;
+  for (const auto& x : q) across.push_back((x - mean).dot(minor));
+  std::sort(across.begin(), across.end());
+  const std::size_t lo = std::size_t(0.05 * double(across.size() - 1)), hi = std::size_t(0.95 * double(across.size() - 1));
+  return across[hi] - across[lo] < width;
+}
+
+// Euclidean clusters of dense points through one representative per voxel of a tenth of the
+// tolerance: a 300 000-point camera cloud has thousands of points within 10 cm of each point.
+// Points share their voxel's cluster (within 1.7 % of the tolerance of the exact answer).
+std::vector<std::vector<std::uint32_t>> thinned_clusters(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint32_t>& members,
+                                                         double tolerance) {
+  const double voxel = tolerance / 10;
+  std::unordered_map<std::uint64_t, std::uint32_t> representative;  // voxel -> index into reps
+  std::vector<std::uint32_t> reps, rep_of(members.size());
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const auto [it, added] = representative.emplace(voxel_key(points[members[k]], voxel), std::uint32_t(reps.size()));
+    if (added) reps.push_back(members[k]);
+    rep_of[k] = it->second;
+  }
+  if (reps.size() == members.size()) return euclidean_clusters(points, members, tolerance, 1);
+  std::vector<std::uint32_t> sorted_reps = reps;
+  std::sort(sorted_reps.begin(), sorted_reps.end());
+  const auto rep_clusters = euclidean_clusters(points, sorted_reps, tolerance, 1);
+  std::unordered_map<std::uint32_t, std::uint32_t> cluster_of_point;  // representative's point index -> cluster
+  for (std::uint32_t c = 0; c < rep_clusters.size(); ++c)
+    for (auto i : rep_clusters[c]) cluster_of_point[i] = c;
+  std::vector<std::vector<std::uint32_t>> out(rep_clusters.size());
+  for (std::size_t k = 0; k < members.size(); ++k) out[cluster_of_point[reps[rep_of[k]]]].push_back(members[k]);
+  for (auto& c : out) std::sort(c.begin(), c.end());
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.front() < b.front(); });
+  return out;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3f> organized_normals(const PointCloud& cloud, int pixels, double step) {
+  const Eigen::Vector3f missing = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  std::vector<Eigen::Vector3f> normals(cloud.size(), missing);
+  const int w = int(cloud.width), h = int(cloud.height);
+  if (h <= 1 || std::size_t(w) * std::size_t(h) != cloud.size()) return normals;
+  auto at = [&](int r, int c) -> const Eigen::Vector3f& { return cloud.points[std::size_t(r) * std::size_t(w) + std::size_t(c)]; };
+  const int k = pixels;
+  for (int r = k; r + k < h; ++r)
+    for (int c = k; c + k < w; ++c) {
+      const Eigen::Vector3f& p = at(r, c);
+      const Eigen::Vector3f &left = at(r, c - k), &right = at(r, c + k), &up = at(r - k, c), &down = at(r + k, c);
+      if (!p.allFinite() || !left.allFinite() || !right.allFinite() || !up.allFinite() || !down.allFinite()) continue;
+      if ((left - p).norm() > step || (right - p).norm() > step || (up - p).norm() > step || (down - p).norm() > step) continue;
+      const Eigen::Vector3f n = (right - left).cross(down - up);
+      if (n.norm() > 0) normals[std::size_t(r) * std::size_t(w) + std::size_t(c)] = n.normalized();
+    }
+  return normals;
+}
+
+void outline(Surface& s, const Frame& frame) {
+  std::vector<Eigen::Vector2d> level;
+  std::unordered_set<std::uint64_t> cells;
+  for (const auto& p : s.points) {
+    const Eigen::Vector2d q = frame.level(p);
+    level.push_back(q);
+    cells.insert((std::uint64_t(std::int64_t(std::floor(q.x() / 0.02)) & 0xFFFFFFFF) << 32) | (std::uint64_t(std::int64_t(std::floor(q.y() / 0.02))) & 0xFFFFFFFF));
+  }
+  s.hull = convex_hull(std::move(level));
+  s.hull_area = polygon_area(s.hull);
+  s.area = double(cells.size()) * 0.02 * 0.02;
+}
+
+std::vector<Surface> scan_surfaces(const PointCloud& cloud, const Frame& frame, const Params& p, std::uint64_t seed, int scan, ScanReport& report) {
+  Rng rng(seed);
+  std::vector<std::uint32_t> remaining;
+  for (std::uint32_t i = 0; i < cloud.size(); ++i)
+    if (cloud.points[i].allFinite()) remaining.push_back(i);
+  const double cos_level = std::cos(p.horizontal_deg * M_PI / 180);
+  std::vector<Surface> found;
+  // A point of a wall, not of a surface: the cloud goes on straight above it and straight below it
+  // (4 to 14 cm up and down, in its 2 cm column). A surface's edge has its front below only, a
+  // point beside an object standing on it has the object above only.
+  std::unordered_set<std::uint64_t> occupied;
+  auto column_key = [&](const Eigen::Vector3f& q, int dz) {
+    const Eigen::Vector2d l = frame.level(q);
+    const auto x = std::int64_t(std::floor(l.x() / 0.02)), y = std::int64_t(std::floor(l.y() / 0.02));
+    const auto z = std::int64_t(std::floor(frame.up.dot(q.cast<double>()) / 0.02)) + dz;
+    return (std::uint64_t(x & 0x1FFFFF) << 42) | (std::uint64_t(y & 0x1FFFFF) << 21) | std::uint64_t(z & 0x1FFFFF);
+  };
+  auto walled = [&](std::uint32_t i) {
+    if (occupied.empty())
+      for (const auto& q : cloud.points)
+        if (q.allFinite()) occupied.insert(column_key(q, 0));
+    bool above = false, below = false;
+    for (int dz = 2; dz <= 7 && !(above && below); ++dz) {
+      above = above || occupied.count(column_key(cloud.points[i], dz));
+      below = below || occupied.count(column_key(cloud.points[i], -dz));
+    }
+    return above && below;
+  };
+  for (;;) {
+    PlaneFit fit = largest_plane(cloud, remaining, p, rng);
+    if (fit.inliers.size() < p.min_points) break;
+    ++report.planes;
+    if (std::abs(fit.plane.head<3>().dot(frame.up)) >= cos_level) {
+      ++report.horizontal;
+      // The plane's points that are no wall's, in connected parts.
+      std::vector<std::uint32_t> level;
+      for (auto i : fit.inliers)
+        if (!p.drop_wall_points || !walled(i)) level.push_back(i);
+      for (auto& cluster : thinned_clusters(cloud.points, level, p.cluster_tolerance)) {
+        if (cluster.size() < p.min_points) {
+          ++report.small_clusters;
+          if (cluster.size() >= 50) report.lost_cluster_sizes.push_back(cluster.size());
+          continue;
+        }
+        Surface s;
+        std::vector<double> heights;
+        for (auto i : cluster) heights.push_back(frame.up.dot(cloud.points[i].cast<double>())), s.points.push_back(cloud.points[i]);
+        s.height = median(heights);
+        if (p.height_band && (s.height < p.min_height || s.height > p.max_height)) {
+          ++report.out_of_band;
+          continue;
+        }
+        s.normal = fit.plane.head<3>().dot(frame.up) >= 0 ? Eigen::Vector3d(fit.plane.head<3>()) : Eigen::Vector3d(-fit.plane.head<3>());
+        s.indices = std::move(cluster);
+        s.scans = {scan};
+        outline(s, frame);
+        std::unordered_set<std::uint64_t> cells;
+        for (const auto& q : s.points) {
+          const Eigen::Vector2d l = frame.level(q);
+          cells.insert((std::uint64_t(std::int64_t(std::floor(l.x() / p.cluster_tolerance))) << 32) ^
+                       std::uint64_t(std::uint32_t(std::int64_t(std::floor(l.y() / p.cluster_tolerance)))));
+        }
+        if (double(cells.size()) * p.cluster_tolerance * p.cluster_tolerance < p.min_fill * s.hull_area) {
+          ++report.sparse;
+          continue;
+        }
+        if (narrow(s, frame, p.min_width)) {
+          ++report.sparse;
+          continue;
+        }
+        // Seen from above: the sensor over the surface at its median elevation.
+        const Eigen::Vector3d sensor = cloud.sensor_origin.cast<double>();
+        std::vector<double> elevation;
+        for (const auto& q : s.points) {
+          const Eigen::Vector3d d = sensor - q.cast<double>();
+          const double rise = d.dot(frame.up), across = (d - rise * frame.up).norm();
+          elevation.push_back(std::atan2(rise, across));
+        }
+        if (median(elevation) < p.min_elevation_deg * M_PI / 180) {
+          ++report.not_from_above;
+          continue;
+        }
+        found.push_back(std::move(s));
+      }
+    }
+    // Either way its inliers are done.
+    std::vector<std::uint32_t> rest;
+    rest.reserve(remaining.size());
+    std::set_difference(remaining.begin(), remaining.end(), fit.inliers.begin(), fit.inliers.end(), std::back_inserter(rest));
+    remaining.swap(rest);
+  }
+  return found;
+}
+
+Eigen::Vector3d estimate_up(const PointCloud& cloud, const Params& p, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<std::uint32_t> finite;
+  for (std::uint32_t i = 0; i < cloud.size(); ++i)
+    if (cloud.points[i].allFinite()) finite.push_back(i);
+  const PlaneFit fit = largest_plane(cloud, finite, p, rng);
+  if (fit.inliers.empty()) return Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (auto i : fit.inliers) centroid += cloud.points[i].cast<double>();
+  centroid /= double(fit.inliers.size());
+  const Eigen::Vector3d n = fit.plane.head<3>();
+  return n.dot(cloud.sensor_origin.cast<double>() - centroid) >= 0 ? n : Eigen::Vector3d(-n);
+}
+
+std::vector<Surface> merge_surfaces(std::vector<Surface> all, const Frame& frame, const Params& p) {
+  const std::size_t n = all.size();
+  std::vector<std::size_t> root(n);
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&](std::size_t a) {
+    while (root[a] != a) a = root[a] = root[root[a]];
+    return a;
+  };
+  std::vector<Eigen::AlignedBox2d> boxes(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (const auto& q : all[i].hull) boxes[i].extend(q);
+  std::vector<std::unique_ptr<KdTree>> trees(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (find(i) == find(j) || std::abs(all[i].height - all[j].height) > p.merge_distance) continue;
+      Eigen::AlignedBox2d grown = boxes[i];
+      grown.extend(boxes[i].min() - Eigen::Vector2d::Constant(p.merge_distance)).extend(boxes[i].max() + Eigen::Vector2d::Constant(p.merge_distance));
+      if (!grown.intersects(boxes[j])) continue;
+      if (!trees[i]) trees[i] = std::make_unique<KdTree>(all[i].points);
+      std::vector<std::uint32_t> index;
+      std::vector<float> squared;
+      const std::size_t stride = std::max<std::size_t>(1, all[j].points.size() / 4000);
+      for (std::size_t k = 0; k < all[j].points.size(); k += stride)
+        if (trees[i]->knn(all[j].points[k], 1, index, squared) == 1 && squared[0] <= p.merge_distance * p.merge_distance) {
+          root[find(j)] = find(i);
+          break;
+        }
+    }
+  // Groups in the order of their first member; points thinned to one per voxel.
+  std::map<std::size_t, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < n; ++i) groups[find(i)].push_back(i);
+  std::vector<std::pair<std::size_t, Surface>> ordered;
+  for (auto& [root_of_group, members] : groups) {
+    Surface merged;
+    std::unordered_set<std::uint64_t> voxels;
+    std::vector<double> heights;
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    for (auto m : members) {
+      auto& s = all[m];
+      for (std::size_t k = 0; k < s.points.size(); ++k) {
+        if (p.thin_voxel > 0 && !voxels.insert(voxel_key(s.points[k], p.thin_voxel)).second) continue;
+        merged.points.push_back(s.points[k]);
+        heights.push_back(frame.up.dot(s.points[k].cast<double>()));
+      }
+      if (members.size() == 1) merged.indices = s.indices;
+      merged.scans.insert(merged.scans.end(), s.scans.begin(), s.scans.end());
+      normal += s.normal * double(s.points.size());
+    }
+    std::sort(merged.scans.begin(), merged.scans.end());
+    merged.scans.erase(std::unique(merged.scans.begin(), merged.scans.end()), merged.scans.end());
+    merged.height = median(heights);
+    merged.normal = normal.normalized();
+    outline(merged, frame);
+    ordered.emplace_back(members.front(), std::move(merged));
+  }
+  std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Surface> out;
+  for (auto& [first, s] : ordered) out.push_back(std::move(s));
+  return out;
+}
+
+}  // namespace semap::surfaces
