@@ -98,8 +98,17 @@ def main():
                 verdicts.append(f"{kitchen}: nbv {a:.1f} scans to 95 % against nearest frontier's {b:.1f}: {fewer:.0f} % fewer "
                                 f"({'every run reached it' if every else 'not every run reached it'}; every nbv scan within 2 cm: "
                                 f"{'yes' if registered else 'no'}): target {'met' if met else 'not met'}")
+            elif a is not None:
+                # Nearest frontier never got there: its scans are a lower bound on what it needed.
+                bound = min(len(r["scans"]) for r in frontier["runs"] if r["scans_to_target"] is None) + 1
+                fewer = 100 * (1 - a / bound)
+                verdicts.append(f"{kitchen}: nbv {a:.1f} scans to 95 % ({nbv['runs_reaching_target']} of {len(nbv['runs'])} runs); nearest frontier "
+                                f"reached it in {frontier['runs_reaching_target']} of {len(frontier['runs'])} runs (stopped: "
+                                f"{'; '.join(sorted({r['stop'] for r in frontier['runs']}))}), so it needed more than {bound - 1}: at least "
+                                f"{fewer:.0f} % fewer; every nbv scan within 2 cm: {'yes' if registered else 'no'}"
+                                f"{'' if len(nbv['runs']) > 1 else ' (one run: not averaged over seeds)'}")
             else:
-                verdicts.append(f"{kitchen}: a strategy never reached 95 %: target not met")
+                verdicts.append(f"{kitchen}: nbv never reached 95 %: target not met")
         times = step_times(out / sub / "work")
         lines += ["Seconds per step of a scan (median over every scan of every run; register, octree and nbv take every scan so far):", "",
                   "| " + " | ".join(times) + " |", "|" + "---|" * len(times), "| " + " | ".join(f"{statistics.median(v):.2f}" for v in times.values()) + " |", ""]

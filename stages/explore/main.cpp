@@ -44,7 +44,7 @@ const semap::StageSpec& spec() {
        {"summary", "exploration", "JSON: per strategy and run, every scan's pose, coverage, fringe, distance and registration error; scans to the target"},
        {"picture", "coverage_picture", "PNG: coverage against scans and against distance driven, per strategy", false}},
       {{"strategies", ParamType::String, std::string("nbv,nearest_frontier,random,most_fringe"), "",
-        "comma-separated: nbv (the paper), nearest_frontier (Yamauchi 1997), random, most_fringe (no overlap term)", std::nullopt, std::nullopt, {}},
+        "comma-separated: nbv (the paper), nbv_visible (its terms from what the laser model sees), nearest_frontier (Yamauchi 1997), random, most_fringe (no overlap term)", std::nullopt, std::nullopt, {}},
        integer_param("runs", 3, "runs", "runs per strategy, each from its own random first pose (the same for every strategy)", 1, 100),
        integer_param("max_scans", 15, "scans", "the scan budget of a run", 1, 500),
        integer_param("min_fringe", 100, "voxels", "a run ends when fewer fringe voxels remain (the authors' code: 100)", 0, 100000000),
@@ -84,7 +84,7 @@ std::string scan_pipeline(const fs::path& stages_config, const fs::path& simulat
   return t.str();
 }
 
-std::string map_pipeline(const fs::path& stages_config, bool fringe_score) {
+std::string map_pipeline(const fs::path& stages_config, const std::string& nbv_score) {
   std::ostringstream t;
   t << "# Written by semap-explore: every scan of the run so far into the map and the next views.\n[pipeline]\nname = \"explore_map\"\nconfig = "
     << quoted(stages_config) << "\n\n"
@@ -92,7 +92,7 @@ std::string map_pipeline(const fs::path& stages_config, bool fringe_score) {
     << "out = { poses = \"registration/poses.h5\", cloud = \"registration/map.pcd\" }\n\n"
     << "[[steps]]\nname = \"octree\"\nstage = \"octree\"\nin = { dataset = \"dataset\", poses = \"registration/poses.h5\" }\n"
     << "out = { octree = \"octree/map.ot\", labels = \"octree/labels.h5\" }\n\n"
-    << "[[steps]]\nname = \"nbv\"\nstage = \"nbv\"\n" << (fringe_score ? "set = [\"nbv.score=fringe\"]\n" : "")
+    << "[[steps]]\nname = \"nbv\"\nstage = \"nbv\"\n" << (nbv_score.empty() ? "" : "set = [\"nbv.score=" + nbv_score + "\"]\n")
     << "in = { octree = \"octree/map.ot\", labels = \"octree/labels.h5\" }\n"
     << "out = { costmaps = \"octree/costmaps.h5\", views = \"octree/views.h5\", views_picture = \"octree/views.png\" }\n";
   return t.str();
@@ -259,7 +259,8 @@ int main(int argc, char** argv) {
           gather(raw, dir / "map/dataset/scans");
           gather(truth, dir / "map/dataset/truth");
           gather(clouds, dir / "map/preprocessed");
-          semap::write_file_atomically(dir / "map.toml", map_pipeline(stages_config, strategies[s] == ex::Strategy::MostFringe));
+          const std::string score = strategies[s] == ex::Strategy::MostFringe ? "fringe" : strategies[s] == ex::Strategy::VisibleNextBestView ? "visible" : "";
+          semap::write_file_atomically(dir / "map.toml", map_pipeline(stages_config, score));
           run_pipeline(runner, dir / "map.toml", dir / "map", ctx.threads());
           // What this scan brought: coverage, fringe left, the new scan's registration.
           const fs::path poses_file = dir / "map/registration/poses.h5", dataset = dir / "map/dataset";

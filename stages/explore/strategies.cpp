@@ -13,15 +13,17 @@ namespace semap::explore {
 
 Strategy parse_strategy(const std::string& name) {
   if (name == "nbv") return Strategy::NextBestView;
+  if (name == "nbv_visible") return Strategy::VisibleNextBestView;
   if (name == "most_fringe") return Strategy::MostFringe;
   if (name == "nearest_frontier") return Strategy::NearestFrontier;
   if (name == "random") return Strategy::Random;
-  throw InputError("explore.strategies", "unknown strategy '" + name + "' (known: nbv, most_fringe, nearest_frontier, random)");
+  throw InputError("explore.strategies", "unknown strategy '" + name + "' (known: nbv, nbv_visible, most_fringe, nearest_frontier, random)");
 }
 
 std::string to_string(Strategy strategy) {
   switch (strategy) {
     case Strategy::NextBestView: return "nbv";
+    case Strategy::VisibleNextBestView: return "nbv_visible";
     case Strategy::MostFringe: return "most_fringe";
     case Strategy::NearestFrontier: return "nearest_frontier";
     case Strategy::Random: return "random";
@@ -122,6 +124,7 @@ std::vector<Candidate> candidates(Strategy strategy, const Navigation& nav, cons
                                   const std::vector<Pose>& earlier, const StrategyParams& params, Rng& rng) {
   switch (strategy) {
     case Strategy::NextBestView: return ranked_views(nav, distances, views, earlier, params.min_move, "next best view");
+    case Strategy::VisibleNextBestView: return ranked_views(nav, distances, views, earlier, params.min_move, "next best view by what it sees");
     case Strategy::MostFringe: return ranked_views(nav, distances, views, earlier, params.min_move, "most fringe view");
     case Strategy::Random: {
       std::vector<Candidate> out;

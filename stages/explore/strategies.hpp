@@ -2,6 +2,7 @@
 // Where to scan next, by strategy, from what the robot knows (its octree's navigation map,
 // fringe voxels and ranked views, all in the map frame):
 //   nbv               the paper's next best view: semap-nbv's views, best first
+//   nbv_visible       the same ranked by min(fringe, occupied voxels the laser model sees) x entropy
 //   most_fringe       semap-nbv ranking by fringe voxels seen (C = C_F, no overlap term)
 //   nearest_frontier  Yamauchi 1997: the closest place (by path) beside free-unknown boundary
 //   random            a random navigable place
@@ -17,7 +18,7 @@
 
 namespace semap::explore {
 
-enum class Strategy { NextBestView, MostFringe, NearestFrontier, Random };
+enum class Strategy { NextBestView, VisibleNextBestView, MostFringe, NearestFrontier, Random };
 Strategy parse_strategy(const std::string& name);  // InputError naming "explore.strategies"
 std::string to_string(Strategy strategy);
 

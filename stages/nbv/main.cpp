@@ -30,8 +30,9 @@ const semap::StageSpec& spec() {
        real_param("laser_height", 1.2, "m", "the views' laser height", 0.1, 3.0),
        integer_param("samples", 100, "views", "views sampled with probability proportional to the cost", 1, 100000),
        real_param("max_range", 8.0, "m", "the laser model's range", 0.5, 100.0),
-       choice_param("score", "entropy", {"entropy", "fringe"},
-                    "views by reward C x entropy (the paper), or by fringe voxels seen with C = C_F (a baseline without the overlap term)")}};
+       choice_param("score", "entropy", {"entropy", "fringe", "visible"},
+                    "views by reward C x entropy (the paper); by fringe voxels seen with C = C_F (a baseline without the overlap term); or by "
+                    "min(fringe, occupied voxels the laser model sees) x entropy (the paper's terms, occlusion-aware)")}};
   return s;
 }
 

@@ -186,7 +186,9 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
     const double n = double(view.fringe_seen + view.occupied_seen);
     for (double c : {double(view.fringe_seen), double(view.occupied_seen)})
       if (c > 0) view.entropy -= (c / n) * std::log(c / n);
-    view.score = p.score == "fringe" ? double(view.fringe_seen) : view.reward * view.entropy;
+    view.score = p.score == "fringe"    ? double(view.fringe_seen)
+                 : p.score == "visible" ? std::min(view.fringe_seen, view.occupied_seen) * view.entropy
+                                        : view.reward * view.entropy;
     views[v] = view;
   });
   std::stable_sort(views.begin(), views.end(), [](const View& a, const View& b) { return a.score > b.score; });

@@ -31,7 +31,9 @@ struct Params {
   double max_range = 8.0;      // m
   int samples = 100;           // views sampled
   // "entropy": the paper's reward C x H; "fringe": a baseline that samples by C_F alone and
-  // ranks by the fringe voxels seen (no overlap term: views need not see known surface).
+  // ranks by the fringe voxels seen (no overlap term: views need not see known surface);
+  // "visible": the paper's terms from what the laser model actually sees, min(n_f, n_o) x H (the
+  // kernel's C counts fringe behind furniture too).
   std::string score = "entropy";
 };
 
