@@ -92,11 +92,7 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
   return fit;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
+double median(std::vector<double> v) { return median_and_mad(std::move(v)).median; }
 
 // Narrower than `width` across its principal direction (between the 5th and 95th percentiles).
 bool narrow(const Surface& s, const Frame& frame, double width) {
