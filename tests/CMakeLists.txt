@@ -36,8 +36,9 @@ semap_add_test(unit_tests
   unit/nbv_test.cpp
   unit/explore_test.cpp
   unit/surfaces_test.cpp
+  unit/slam_test.cpp
   LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate semap_colorize semap_register semap_fronts semap_interact semap_export semap_query
-       semap_octree semap_nbv semap_explore semap_surfaces)
+       semap_octree semap_nbv semap_explore semap_surfaces semap_slam)
 
 # PCL reads what semap writes and semap reads what PCL writes (PCL only in this file).
 semap_find_pcl()
@@ -59,4 +60,4 @@ semap_add_test(e2e_tests
   e2e/explore_e2e_test.cpp
   LIBS semap_fronts semap_octree nlohmann_json::nlohmann_json)
 add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-simulate semap-colorize semap-register semap-run semap-inspect
-  semap-planes semap-fixtures semap-fronts semap-evaluate semap-interact semap-map semap-export semap-query semap-octree semap-nbv semap-explore semap-surfaces)
+  semap-planes semap-fixtures semap-fronts semap-evaluate semap-interact semap-map semap-export semap-query semap-octree semap-nbv semap-explore semap-surfaces semap-slam)

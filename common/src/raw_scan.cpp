@@ -118,7 +118,9 @@ RawScan read_raw_scan(const std::filesystem::path& path, bool with_images) {
 
 ScanPoses read_scan_poses(const std::filesystem::path& path) {
   const H5File file = H5File::open_read(path);
-  check_schema(file, "poses");
+  // Registration's poses or SLAM's: both give each scan's map-from-scan.
+  const bool slam = file.has_attribute("/", "artifact_type") && file.string_attribute("/", "artifact_type") == "slam_poses";
+  check_schema(file, slam ? "slam_poses" : "poses");
   const auto transforms = file.read<double>("/map_from_scan").data;
   const auto registered = file.read<std::int32_t>("/registered").data;
   ScanPoses poses;

@@ -46,7 +46,8 @@ std::vector<TruthBox> read_truth(const fs::path& dataset) {
 
 // The world from the map: the first scan's true pose against its pose in the map.
 Eigen::Isometry3d world_from_map(const fs::path& poses, const fs::path& dataset) {
-  const RegistrationMetrics r = registration_metrics(poses, dataset);
+  const ScanPoses r = read_scan_poses(poses);  // registration's or SLAM's
+  if (r.names.empty()) throw InputError(poses.string(), "has no scans");
   const fs::path file = dataset / "truth" / (r.names.front() + ".h5");
   const auto pose = H5File::open_read(file).read<double>("/true_pose").data;
   if (pose.size() != 3) throw InputError(file.string(), "/true_pose is not x, y, yaw");

@@ -6,6 +6,7 @@
 #include "articulation_metrics.hpp"
 #include "interpretation_metrics.hpp"
 #include "map_metrics.hpp"
+#include "slam_metrics.hpp"
 #include "surface_metrics.hpp"
 #include "registration_metrics.hpp"
 #include "semap/common/error.hpp"
@@ -27,6 +28,7 @@ const semap::StageSpec& spec() {
        {"articulation", "articulation", "semap-interact's articulation models of the dataset's interactions (with --in dataset=)", false},
        {"map", "map", "semap-map's map of the run (with one poses and its dataset): objects, extents, parts, the paper's queries", false},
        {"surfaces", "surfaces", "semap-surfaces' surfaces: against the dataset's truth surfaces (with one poses and its dataset) or a labelled cloud", false},
+       {"slam", "slam_poses", "semap-slam's trajectory: against the dataset's true drive, beside its odometry (with one dataset)", false},
        {"labelled", "cloud", "with surfaces of that one cloud: the cloud with its labels (mOSD: 1-9 the table), the largest surface against the table", false}},
       {{"report", "evaluation_report", "markdown: the comparison table"},
        {"metrics", "evaluation_metrics", "JSON: the table's figures and every scan's error, per run"}},
@@ -53,6 +55,14 @@ int main(int argc, char** argv) {
         throw semap::InputError(ctx.input("map").string(), "evaluating a map needs the run's poses and its dataset");
       const auto metrics = semap::evaluate::map_metrics({ctx.input("map"), ctx.input("poses"), ctx.inputs("dataset").front()});
       ctx.write_bytes("report", semap::evaluate::map_report(metrics), "evaluation_report", 1);
+      ctx.write_bytes("metrics", metrics.dump(1) + "\n", "evaluation_metrics", 1);
+      return;
+    }
+    if (ctx.has_input("slam")) {
+      if (!ctx.has_input("dataset") || ctx.inputs("dataset").size() != 1)
+        throw semap::InputError(ctx.input("slam").string(), "evaluating SLAM needs the dataset of its drive (--in dataset=)");
+      const auto metrics = semap::evaluate::slam_metrics(ctx.input("slam"), ctx.inputs("dataset").front());
+      ctx.write_bytes("report", semap::evaluate::slam_report(metrics), "evaluation_report", 1);
       ctx.write_bytes("metrics", metrics.dump(1) + "\n", "evaluation_metrics", 1);
       return;
     }

@@ -6,31 +6,11 @@
 #include <cmath>
 
 #include "semap/common/error.hpp"
+#include "semap/common/planar_cost.hpp"
 
 namespace semap::register_scans {
 
 namespace {
-
-template <class T>
-T wrapped(const T& angle) {
-  using std::atan2, std::cos, std::sin;
-  return atan2(sin(angle), cos(angle));
-}
-
-// x, y, yaw per pose: the measured motion from a to b in a's frame.
-struct PlanarEdgeCost {
-  double x, y, yaw, sigma_xy, sigma_yaw;
-  template <class T>
-  bool operator()(const T* a, const T* b, T* residual) const {
-    using std::cos, std::sin;
-    const T dx = b[0] - a[0], dy = b[1] - a[1];
-    const T c = cos(a[2]), s = sin(a[2]);
-    residual[0] = (c * dx + s * dy - x) / sigma_xy;
-    residual[1] = (-s * dx + c * dy - y) / sigma_xy;
-    residual[2] = wrapped(b[2] - a[2] - yaw) / sigma_yaw;
-    return true;
-  }
-};
 
 // Translation and unit quaternion per pose (Ceres' pose_graph_3d formulation).
 struct SpatialEdgeCost {
@@ -76,8 +56,8 @@ PoseGraphReport optimise_pose_graph(std::vector<Eigen::Isometry3d>& poses, const
   for (const auto& e : edges) {
     ceres::LossFunction* loss = e.robust ? new ceres::CauchyLoss(2.0) : nullptr;
     if (planar) {
-      auto* cost = new ceres::AutoDiffCostFunction<PlanarEdgeCost, 3, 3, 3>(
-          new PlanarEdgeCost{e.from_T_to.translation().x(), e.from_T_to.translation().y(), yaw_of(e.from_T_to), e.sigma_xy, e.sigma_yaw});
+      auto* cost = new ceres::AutoDiffCostFunction<PlanarMotionCost, 3, 3, 3>(
+          new PlanarMotionCost{e.from_T_to.translation().x(), e.from_T_to.translation().y(), yaw_of(e.from_T_to), e.sigma_xy, e.sigma_yaw});
       problem.AddResidualBlock(cost, loss, planar_state[e.from].data(), planar_state[e.to].data());
     } else {
       Eigen::Matrix<double, 6, 1> inverse_sigma;

@@ -77,6 +77,70 @@ TEST_F(MapE2E, TheTableAndTheCounterTopAreOneSurfaceEachAtTheirHeights) {
   EXPECT_FALSE(fs::exists(dir / "bad.h5"));
 }
 
+// Feature SLAM over the small kitchen's drive: the trajectory within 2 cm of the truth, a
+// fraction of the odometry's error, and the surfaces placed with its poses as with registration's.
+TEST_F(MapE2E, SlamKeepsTheDriveOnItsWallsAndItsPosesPlaceTheSurfaces) {
+  const json m = json::parse(testing::read_text(small_run() / "slam/evaluation.json"));
+  EXPECT_EQ(m.at("mode"), "lines");
+  EXPECT_GE(m.at("landmarks").get<int>(), 3);
+  EXPECT_LT(m.at("slam").at("rms_cm").get<double>(), 2.0) << m.dump();
+  EXPECT_LT(m.at("slam").at("rms_cm").get<double>(), m.at("odometry").at("rms_cm").get<double>() / 3) << m.dump();
+  EXPECT_LT(m.at("slam_at_scans").at("worst_deg").get<double>(), 0.5) << m.dump();
+  const json s = json::parse(testing::read_text(small_run() / "surfaces_slam/evaluation.json"));
+  int checked = 0;
+  for (const auto& t : s.at("per_truth_surface"))
+    if (t.at("type") == "counter_top" || t.at("type") == "table") {
+      ++checked;
+      EXPECT_TRUE(t.at("one_piece").get<bool>()) << t.dump();
+      EXPECT_LT(std::abs(t.at("height_error_cm").get<double>()), 1.0) << t.dump();
+    }
+  EXPECT_EQ(checked, 2);
+  EXPECT_TRUE(fs::exists(small_run() / "slam/slam.png"));
+  // One thread or two: the same trajectory.
+  const fs::path dataset = small_run() / "kitchen-small";
+  auto slam = [&](const fs::path& data, const fs::path& out, const std::string& threads) {
+    return run({bin("semap-slam").string(), "--in", "dataset=" + data.string(), "--out", "poses=" + out.string(), "--threads", threads});
+  };
+  ASSERT_EQ(slam(dataset, dir / "one.h5", "1").exit_code, 0);
+  ASSERT_EQ(slam(dataset, dir / "two.h5", "2").exit_code, 0);
+  const auto dump = [&](const fs::path& f) {
+    const std::string text = run({"h5dump", "-d", "/trajectory", "-d", "/landmarks/line", f.string()}).stdout_text;
+    return text.substr(text.find("DATASET"));
+  };
+  EXPECT_EQ(dump(dir / "one.h5"), dump(dir / "two.h5"));
+  // A dataset without its drive: refused in one line naming path.h5, nothing written.
+  fs::create_directories(dir / "no_drive");
+  const auto bad = slam(dir / "no_drive", dir / "bad.h5", "2");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.stderr_text.find("path.h5"), std::string::npos) << bad.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "bad.h5"));
+  // A base laser that saw nothing: the odometry alone, said so, a valid output.
+  fs::create_directories(dir / "blind");
+  {
+    const H5File in = H5File::open_read(dataset / "path.h5");
+    H5File out = H5File::create(dir / "blind" / "path.h5");
+    out.set_attribute("/", "artifact_type", std::string("laser_path"));
+    out.set_attribute("/", "schema_version", std::int64_t(1));
+    const auto odometry = in.read<double>("/odometry");
+    out.write("/odometry", odometry.data, odometry.dims);
+    auto ranges = in.read<float>("/ranges");
+    std::fill(ranges.data.begin(), ranges.data.end(), NAN);
+    out.write("/ranges", ranges.data, ranges.dims);
+    for (const std::string a : {"angle_min_rad", "angle_increment_rad", "range_max_m"}) out.set_attribute("/ranges", a, in.real_attribute("/ranges", a));
+    const auto scans = in.read<std::int64_t>("/scan_sample");
+    out.write("/scan_sample", scans.data, scans.dims);
+    const auto laser = in.read<double>("/laser_in_base");
+    out.write("/laser_in_base", laser.data, laser.dims);
+    out.close();
+  }
+  const auto blind = slam(dir / "blind", dir / "blind.h5", "2");
+  ASSERT_EQ(blind.exit_code, 0) << blind.stderr_text;
+  EXPECT_NE(blind.stderr_text.find("odometry alone"), std::string::npos) << blind.stderr_text;
+  const H5File result = H5File::open_read(dir / "blind.h5");
+  EXPECT_EQ(result.string_attribute("/", "mode"), "odometry");
+  EXPECT_EQ(result.read<double>("/trajectory").data, H5File::open_read(dataset / "path.h5").read<double>("/odometry").data);
+}
+
 TEST_F(MapE2E, OpenedFrontsBecomeContainersWithTheirJoints) {
   const json map = json::parse(testing::read_text(small_run() / "map/map.json"));
   std::map<std::string, json> by_name;

@@ -45,7 +45,7 @@ Eigen::Isometry3d planar_isometry(double x, double y, double yaw);
 // InputError naming `origin` when the 16 values are not a rigid transform.
 Eigen::Isometry3d rigid_from_row_major(const std::vector<double>& values, const std::string& origin);
 
-// semap-register's `poses` artifact: each scan's name, map-from-scan and whether it registered.
+// semap-register's `poses` or semap-slam's `slam_poses`: each scan's name, map-from-scan and whether it registered.
 struct ScanPoses {
   std::vector<std::string> names;
   std::vector<Eigen::Isometry3d> map_from_scan;
