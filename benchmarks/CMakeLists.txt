@@ -48,3 +48,7 @@ target_link_libraries(bench_map PRIVATE semap_export semap_query benchmark::benc
 
 add_executable(bench_octree bench_octree.cpp)
 target_link_libraries(bench_octree PRIVATE semap_octree benchmark::benchmark)
+
+add_executable(bench_slam bench_slam.cpp)
+target_link_libraries(bench_slam PRIVATE semap_slam benchmark::benchmark ${PCL_LIBRARIES})
+target_include_directories(bench_slam PRIVATE ${PCL_INCLUDE_DIRS})

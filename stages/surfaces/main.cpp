@@ -2,6 +2,7 @@
 // moved into the map frame with the scans' poses and merged across scans (Trevor, Rogers,
 // Christensen IV); or the surfaces of one cloud in its own frame, the up direction given or
 // estimated (real table-top clouds in a camera frame).
+#include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -156,6 +157,8 @@ int main(int argc, char** argv) {
     const auto surfaces = single ? all : sf::merge_surfaces(std::move(all), frame, p);
     log.info("{} scans: {} surfaces found, {} after merging; {} outside {} to {} m, {} only outlined or not seen from above; {} clusters of 50 to {} points left "
              "out by min_points", scans.size(), found, surfaces.size(), out_of_band, p.min_height, p.max_height, sparse, lost, p.min_points);
+    if (surfaces.empty())
+      log.warn("no horizontal surface{}: the output holds none", p.height_band ? fmt::format(" between {} and {} m", p.min_height, p.max_height) : std::string());
     for (std::size_t k = 0; k < surfaces.size(); ++k)
       log.info("surface {}: height {:.3f} m, {:.2f} m2 ({:.2f} m2 hull), {} points, {} scans", k, surfaces[k].height, surfaces[k].area,
                surfaces[k].hull_area, surfaces[k].points.size(), surfaces[k].scans.size());

@@ -16,6 +16,8 @@
 
 #include "occupancy.hpp"
 #include "semap/common/hdf5.hpp"
+#include "semap/common/pcd_io.hpp"
+#include "semap/common/pointcloud.hpp"
 #include "test_support.hpp"
 
 namespace semap {
@@ -75,6 +77,22 @@ TEST_F(MapE2E, TheTableAndTheCounterTopAreOneSurfaceEachAtTheirHeights) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.stderr_text.find("poses"), std::string::npos) << bad.stderr_text;
   EXPECT_FALSE(fs::exists(dir / "bad.h5"));
+}
+
+// A scan of nothing but the floor: said so, a valid output with no surface.
+TEST_F(MapE2E, AScanOfOnlyTheFloorGivesAnEmptyValidSurfacesOutput) {
+  PointCloud floor;
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j) floor.points.emplace_back(0.05f * float(i), 0.05f * float(j), 0.001f * float((i * 7 + j * 3) % 5));
+  floor.width = std::uint32_t(floor.points.size());
+  testing::write_text(dir / "floor.pcd", encode_pcd(floor, PcdFormat::Binary));
+  const auto r = run({bin("semap-surfaces").string(), "--in", "cloud=" + (dir / "floor.pcd").string(), "--out", "surfaces=" + (dir / "floor.h5").string(),
+                      "--out", "picture=" + (dir / "floor.png").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("no horizontal surface between 0.3 and 2.2 m"), std::string::npos) << r.stderr_text;
+  const H5File out = H5File::open_read(dir / "floor.h5");
+  EXPECT_EQ(out.read<double>("/height").data.size(), 0u);
+  EXPECT_TRUE(fs::exists(dir / "floor.png"));
 }
 
 // Feature SLAM over the small kitchen's drive: the trajectory within 2 cm of the truth, a
