@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -13,6 +14,7 @@
 #include "semap/common/geometry.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/pcd_io.hpp"
+#include "semap/common/raw_scan.hpp"
 
 namespace semap::evaluate {
 namespace fs = std::filesystem;
@@ -83,6 +85,49 @@ std::size_t common(const std::set<std::pair<int, int>>& a, const std::set<std::p
   return n;
 }
 
+// How many laser points of each scan hit each truth surface's top face (the object the
+// simulator says they hit, within 2 cm of its height, inside its polygon, the laser above it): what the sensor gave
+// the per-scan rules to work with. [surface][scan].
+std::vector<std::vector<std::size_t>> top_face_points(const fs::path& dataset, const json& truth,
+                                                      const std::vector<std::vector<Eigen::Vector2d>>& polygons) {
+  std::map<std::string, int> object_index;
+  for (std::size_t i = 0; i < truth.at("objects").size(); ++i) object_index[truth.at("objects")[i].at("id").get<std::string>()] = int(i);
+  const auto& surfaces = truth.at("surfaces");
+  std::vector<int> object_of;
+  for (const auto& t : surfaces) {
+    const auto it = object_index.find(t.at("object").get<std::string>());
+    object_of.push_back(it == object_index.end() ? -2 : it->second);
+  }
+  std::vector<std::vector<std::size_t>> counts(surfaces.size());
+  for (const auto& pose : truth.at("scan_poses")) {
+    const fs::path raw_path = dataset / pose.at("raw").get<std::string>();
+    const fs::path truth_path = dataset / "truth" / raw_path.filename();
+    const RawScan raw = read_raw_scan(raw_path, false);
+    const H5File scan_truth = H5File::open_read(truth_path);
+    check_schema(scan_truth, "scan_truth");
+    const auto true_pose = scan_truth.read<double>("/true_pose").data;
+    const Eigen::Isometry3d world_from_scan = planar_isometry(true_pose.at(0), true_pose.at(1), true_pose.at(2));
+    std::vector<std::size_t> scan_counts(surfaces.size(), 0);
+    for (std::size_t k = 0; k < raw.sweeps.size(); ++k) {
+      const std::string group = "/sweeps/" + std::to_string(k);
+      const auto objects = scan_truth.read<std::int32_t>(group + "/object").data;
+      if (objects.size() != raw.sweeps[k].points.size()) throw InputError(truth_path.string(), group + "/object does not match the scan's points");
+      const auto sweep = scan_truth.read<double>(group + "/true_base_from_sweep").data;
+      const Eigen::Isometry3d world_from_sweep = world_from_scan * rigid_from_row_major(sweep, truth_path.string() + " " + group);
+      const double laser_height = (world_from_sweep * raw.sweeps[k].sensor_origin.cast<double>()).z();
+      for (std::size_t i = 0; i < objects.size(); ++i)
+        for (std::size_t t = 0; t < surfaces.size(); ++t) {
+          // From below the laser hits the board's underside, not its top.
+          if (objects[i] != object_of[t] || laser_height <= surfaces[t].at("height").get<double>()) continue;
+          const Eigen::Vector3d q = world_from_sweep * raw.sweeps[k].points[i].cast<double>();
+          if (std::abs(q.z() - surfaces[t].at("height").get<double>()) <= 0.02 && inside_polygon(polygons[t], q.head<2>())) ++scan_counts[t];
+        }
+    }
+    for (std::size_t t = 0; t < surfaces.size(); ++t) counts[t].push_back(scan_counts[t]);
+  }
+  return counts;
+}
+
 }  // namespace
 
 json surface_metrics(const fs::path& surfaces, const fs::path& poses, const fs::path& dataset) {
@@ -95,13 +140,23 @@ json surface_metrics(const fs::path& surfaces, const fs::path& poses, const fs::
   std::vector<std::set<std::pair<int, int>>> found_cells;
   for (const auto& f : found) found_cells.push_back(cells_of(f.hull));
   std::vector<int> true_matches(found.size(), 0);
-  json rows = json::array();
+  std::vector<std::vector<Eigen::Vector2d>> polygons;
   for (const auto& t : truth.at("surfaces")) {
-    std::vector<Eigen::Vector2d> polygon;
-    for (const auto& q : t.at("polygon")) polygon.emplace_back(q.at(0).get<double>(), q.at(1).get<double>());
+    polygons.emplace_back();
+    for (const auto& q : t.at("polygon")) polygons.back().emplace_back(q.at(0).get<double>(), q.at(1).get<double>());
+  }
+  const auto top_points = top_face_points(dataset, truth, polygons);
+  json rows = json::array();
+  for (std::size_t t_index = 0; t_index < polygons.size(); ++t_index) {
+    const auto& t = truth.at("surfaces")[t_index];
+    const auto& polygon = polygons[t_index];
     const auto cells = cells_of(polygon);
     const double height = t.at("height").get<double>();
     json row = {{"object", t.at("object")}, {"type", t.at("type")}, {"height", height}, {"area_m2", t.at("area")}};
+    std::size_t total = 0, best_scan = 0;
+    for (const auto c : top_points[t_index]) total += c, best_scan = std::max(best_scan, c);
+    row["top_points"] = total;
+    row["top_points_best_scan"] = best_scan;
     std::set<std::pair<int, int>> covered;
     int pieces = 0, best = -1;
     std::size_t best_overlap = 0;
@@ -136,9 +191,19 @@ json surface_metrics(const fs::path& surfaces, const fs::path& poses, const fs::
   }
   int false_surfaces = 0;
   for (std::size_t k = 0; k < found.size(); ++k) false_surfaces += true_matches[k] == 0;
-  int found_count = 0, one_piece = 0;
-  for (const auto& row : rows) found_count += row.at("found").get<bool>(), one_piece += row.at("one_piece").get<bool>();
+  // The target over the surfaces the sensor gave enough to: 0.05 m2 or more, and one scan
+  // with 500 points on the top face (Trevor et al.'s per-scan bar) in the reachable band.
+  int found_count = 0, one_piece = 0, observable = 0, observable_met = 0;
+  for (auto& row : rows) {
+    found_count += row.at("found").get<bool>(), one_piece += row.at("one_piece").get<bool>();
+    const double h = row.at("height").get<double>();
+    const bool seen = row.at("area_m2").get<double>() >= 0.05 && row.at("top_points_best_scan").get<std::size_t>() >= 500 && h >= 0.3 && h <= 2.2;
+    row["observable"] = seen;
+    observable += seen;
+    observable_met += seen && row.at("one_piece").get<bool>() && std::abs(row.at("height_error_cm").get<double>()) <= 1.0;
+  }
   return {{"kind", "surfaces"}, {"truth_surfaces", rows.size()}, {"found", found_count}, {"one_piece", one_piece},
+          {"observable", observable}, {"observable_one_piece_within_1cm", observable_met},
           {"surfaces", found.size()}, {"false_surfaces", false_surfaces}, {"precision", found.empty() ? 1.0 : 1.0 - double(false_surfaces) / double(found.size())},
           {"recall", rows.empty() ? 1.0 : double(found_count) / double(rows.size())}, {"per_truth_surface", rows}};
 }
@@ -179,11 +244,15 @@ std::string surface_report(const json& m) {
     return out.str();
   }
   out << "# Horizontal surfaces against the simulator's truth\n\n" << m.at("found") << " of " << m.at("truth_surfaces") << " truth surfaces found ("
-      << m.at("one_piece") << " in one piece), " << m.at("surfaces") << " surfaces, " << m.at("false_surfaces") << " on no truth surface.\n\n"
-      << "| truth surface | type | height m | area m2 | covered | pieces | one piece | IoU | height error cm | scans |\n|---|---|---|---|---|---|---|---|---|---|\n";
+      << m.at("one_piece") << " in one piece), " << m.at("surfaces") << " surfaces, " << m.at("false_surfaces") << " on no truth surface. "
+      << "Observable (0.05 m2 or more, 0.3 to 2.2 m high, one scan with 500 laser points on its top face): " << m.at("observable")
+      << ", of them " << m.at("observable_one_piece_within_1cm") << " found in one piece with the height within 1 cm.\n\n"
+      << "| truth surface | type | height m | area m2 | top-face points (best scan) | covered | pieces | one piece | IoU | height error cm | scans |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : m.at("per_truth_surface")) {
     out << "| " << r.at("object").get<std::string>() << " | " << r.at("type").get<std::string>() << " | " << r.at("height").get<double>() << " | "
-        << r.at("area_m2").get<double>() << " | " << r.at("covered_share").get<double>() << " | " << r.at("pieces") << " | "
+        << r.at("area_m2").get<double>() << " | " << r.at("top_points") << " (" << r.at("top_points_best_scan") << ") | "
+        << r.at("covered_share").get<double>() << " | " << r.at("pieces") << " | "
         << (r.at("one_piece").get<bool>() ? "yes" : "no") << " | ";
     if (r.contains("iou"))
       out << r.at("iou").get<double>() << " | " << r.at("height_error_cm").get<double>() << " | " << r.at("scans") << " |\n";

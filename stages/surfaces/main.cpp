@@ -48,6 +48,9 @@ const semap::StageSpec& spec() {
        bool_param("drop_wall_points", true, "a plane's points with the cloud going on straight above and below them are a wall's band, not a surface's"),
        real_param("min_elevation_deg", 3.0, "deg", "a surface is seen from above, the sensor this far over it (not the laser's own height, not undersides)", 0.0, 89.0),
        real_param("merge_distance", 0.05, "m", "surfaces of different scans with points this close, at heights this close, are one", 0.0, 1.0),
+       bool_param("join_fragments", true, "clusters below min_points (from fragment_min_points) join a surface of their height they touch, never stand alone"),
+       integer_param("fragment_min_points", 50, "points", "a fragment has this many points", 3, 100000000),
+       real_param("fragment_height", 0.02, "m", "a fragment joins a surface this close to its height", 0.0, 1.0),
        real_param("thin_voxel", 0.01, "m", "a merged surface keeps one point per voxel this size (0: all)", 0.0, 1.0),
        choice_param("up", "z", {"z", "estimate"},
                     "z: the map's z axis, heights above its floor; estimate: the normal of the cloud's largest plane towards the sensor "
@@ -102,6 +105,9 @@ int main(int argc, char** argv) {
     p.min_elevation_deg = c.real("min_elevation_deg");
     p.merge_distance = c.real("merge_distance");
     p.thin_voxel = c.real("thin_voxel");
+    p.join_fragments = c.boolean("join_fragments");
+    p.fragment_min_points = std::size_t(c.integer("fragment_min_points"));
+    p.fragment_height = c.real("fragment_height");
     if (p.min_height >= p.max_height) throw semap::InputError("surfaces.min_height", "must be below surfaces.max_height");
     const bool single = ctx.has_input("cloud");
     if (single == ctx.has_input("clouds")) throw semap::InputError("--in", "give exactly one of cloud=FILE and clouds=DIR (with poses=FILE)");
@@ -148,15 +154,18 @@ int main(int argc, char** argv) {
       per_scan[i] = sf::scan_surfaces(scans[i], frame, p, scan_seed(ctx.seed(), i), int(i), reports[i]);
     });
     std::vector<sf::Surface> all;
-    std::size_t lost = 0, out_of_band = 0, sparse = 0;
+    std::size_t lost = 0, out_of_band = 0, sparse = 0, fragments = 0;
     for (std::size_t i = 0; i < scans.size(); ++i) {
       lost += reports[i].lost_cluster_sizes.size(), out_of_band += reports[i].out_of_band, sparse += reports[i].sparse + reports[i].not_from_above;
-      for (auto& s : per_scan[i]) all.push_back(std::move(s));
+      fragments += reports[i].fragments;
+      for (auto& s : per_scan[i])
+        if (!single || !s.fragment) all.push_back(std::move(s));
     }
-    const std::size_t found = all.size();
+    const std::size_t found = all.size() - (single ? 0 : fragments);
     const auto surfaces = single ? all : sf::merge_surfaces(std::move(all), frame, p);
     log.info("{} scans: {} surfaces found, {} after merging; {} outside {} to {} m, {} only outlined or not seen from above; {} clusters of 50 to {} points left "
-             "out by min_points", scans.size(), found, surfaces.size(), out_of_band, p.min_height, p.max_height, sparse, lost, p.min_points);
+             "out by min_points ({} of them kept as fragments to join a surface)", scans.size(), found, surfaces.size(), out_of_band, p.min_height, p.max_height, sparse, lost,
+             p.min_points, single ? 0 : fragments);
     if (surfaces.empty())
       log.warn("no horizontal surface{}: the output holds none", p.height_band ? fmt::format(" between {} and {} m", p.min_height, p.max_height) : std::string());
     for (std::size_t k = 0; k < surfaces.size(); ++k)

@@ -210,17 +210,21 @@ std::vector<Surface> scan_surfaces(const PointCloud& cloud, const Frame& frame, 
       for (auto i : fit.inliers)
         if (!p.drop_wall_points || !walled(i)) level.push_back(i);
       for (auto& cluster : thinned_clusters(cloud.points, level, p.cluster_tolerance)) {
-        if (cluster.size() < p.min_points) {
+        // Below min_points: Trevor et al. drop it; kept as a fragment it may join a surface of
+        // its height that passed the rule (an end of a counter a scan saw only a little of).
+        const bool fragment = cluster.size() < p.min_points;
+        if (fragment) {
           ++report.small_clusters;
           if (cluster.size() >= 50) report.lost_cluster_sizes.push_back(cluster.size());
-          continue;
+          if (!p.join_fragments || cluster.size() < p.fragment_min_points) continue;
         }
         Surface s;
+        s.fragment = fragment;
         std::vector<double> heights;
         for (auto i : cluster) heights.push_back(frame.up.dot(cloud.points[i].cast<double>())), s.points.push_back(cloud.points[i]);
         s.height = median(heights);
         if (p.height_band && (s.height < p.min_height || s.height > p.max_height)) {
-          ++report.out_of_band;
+          report.out_of_band += !fragment;
           continue;
         }
         s.normal = fit.plane.head<3>().dot(frame.up) >= 0 ? Eigen::Vector3d(fit.plane.head<3>()) : Eigen::Vector3d(-fit.plane.head<3>());
@@ -233,12 +237,8 @@ std::vector<Surface> scan_surfaces(const PointCloud& cloud, const Frame& frame, 
           cells.insert((std::uint64_t(std::int64_t(std::floor(l.x() / p.cluster_tolerance))) << 32) ^
                        std::uint64_t(std::uint32_t(std::int64_t(std::floor(l.y() / p.cluster_tolerance)))));
         }
-        if (double(cells.size()) * p.cluster_tolerance * p.cluster_tolerance < p.min_fill * s.hull_area) {
-          ++report.sparse;
-          continue;
-        }
-        if (narrow(s, frame, p.min_width)) {
-          ++report.sparse;
+        if (double(cells.size()) * p.cluster_tolerance * p.cluster_tolerance < p.min_fill * s.hull_area || narrow(s, frame, p.min_width)) {
+          report.sparse += !fragment;
           continue;
         }
         // Seen from above: the sensor over the surface at its median elevation.
@@ -250,9 +250,10 @@ std::vector<Surface> scan_surfaces(const PointCloud& cloud, const Frame& frame, 
           elevation.push_back(std::atan2(rise, across));
         }
         if (median(elevation) < p.min_elevation_deg * M_PI / 180) {
-          ++report.not_from_above;
+          report.not_from_above += !fragment;
           continue;
         }
+        report.fragments += fragment;
         found.push_back(std::move(s));
       }
     }
@@ -293,7 +294,8 @@ std::vector<Surface> merge_surfaces(std::vector<Surface> all, const Frame& frame
   std::vector<std::unique_ptr<KdTree>> trees(n);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
-      if (find(i) == find(j) || std::abs(all[i].height - all[j].height) > p.merge_distance) continue;
+      const double height_tolerance = all[i].fragment || all[j].fragment ? p.fragment_height : p.merge_distance;
+      if (find(i) == find(j) || std::abs(all[i].height - all[j].height) > height_tolerance) continue;
       Eigen::AlignedBox2d grown = boxes[i];
       grown.extend(boxes[i].min() - Eigen::Vector2d::Constant(p.merge_distance)).extend(boxes[i].max() + Eigen::Vector2d::Constant(p.merge_distance));
       if (!grown.intersects(boxes[j])) continue;
@@ -312,6 +314,7 @@ std::vector<Surface> merge_surfaces(std::vector<Surface> all, const Frame& frame
   for (std::size_t i = 0; i < n; ++i) groups[find(i)].push_back(i);
   std::vector<std::pair<std::size_t, Surface>> ordered;
   for (auto& [root_of_group, members] : groups) {
+    if (std::all_of(members.begin(), members.end(), [&](std::size_t m) { return all[m].fragment; })) continue;
     Surface merged;
     std::unordered_set<std::uint64_t> voxels;
     std::vector<double> heights;

@@ -33,6 +33,9 @@ struct Params {
                                    // bands at the laser's own height (where every tilted line meets the side
                                    // walls, normals ill-defined) and undersides are not surfaces
   double merge_distance = 0.05;    // m: surfaces with points this close (and heights this close) are one
+  bool join_fragments = true;      // clusters below min_points join a surface they touch (never stand alone)
+  std::size_t fragment_min_points = 50;  // a fragment has this many points at least
+  double fragment_height = 0.02;   // m: and lies this close to the surface's height
   double thin_voxel = 0.01;        // m: a merged surface keeps one point per voxel
 };
 
@@ -42,6 +45,7 @@ struct Surface {
   std::vector<Eigen::Vector3f> points;      // map frame
   std::vector<std::uint32_t> indices;       // into the scan's cloud (one-scan runs)
   std::vector<int> scans;                   // the scans it was seen in, ascending
+  bool fragment = false;                    // below min_points: only joins a surface, never one alone
   std::vector<Eigen::Vector2d> hull;        // convex hull in (e0, e1), counter-clockwise
   double hull_area = 0;                     // m2
   double area = 0;                          // m2 covered (2 cm cells with points)
@@ -49,6 +53,7 @@ struct Surface {
 
 struct ScanReport {
   std::size_t planes = 0, horizontal = 0, small_clusters = 0, out_of_band = 0, sparse = 0, not_from_above = 0;
+  std::size_t fragments = 0;  // small clusters kept to join a surface
   std::vector<std::size_t> lost_cluster_sizes;  // clusters of horizontal planes below min_points (what the rule loses)
 };
 
@@ -72,7 +77,8 @@ Eigen::Vector3d estimate_up(const PointCloud& cloud, const Params& params, std::
 // or lies beyond a depth step of `step` m.
 std::vector<Eigen::Vector3f> organized_normals(const PointCloud& cloud, int pixels = 6, double step = 0.03);
 
-// Every scan's surfaces merged: connected where heights and points come within merge_distance.
+// Every scan's surfaces merged: connected where heights and points come within merge_distance
+// (fragments: within fragment_height); groups of fragments alone are dropped.
 std::vector<Surface> merge_surfaces(std::vector<Surface> all, const Frame& frame, const Params& params);
 
 // Hull and areas of a surface from its points.

@@ -95,5 +95,36 @@ TEST(Surfaces, ACameraFramesUpIsTheLargestPlanesNormalTowardsTheCamera) {
   EXPECT_NEAR(up.dot((camera_from_world * Eigen::Vector3f::UnitZ()).cast<double>()), 1.0, 1e-3);
 }
 
+// Below 500 points a cluster is no surface of its own (Trevor et al.'s rule), but the end of a
+// counter that one scan saw only a little of joins the counter another scan saw whole.
+TEST(Surfaces, AFragmentJoinsTheSurfaceItTouchesAndAloneIsDropped) {
+  Rng rng(4);
+  PointCloud a, b;
+  add_level(a, 3.0, 3.6, 0.0, 0.6, 0.9, 0.02, rng);    // a counter, 961 points
+  add_level(b, 0.0, 1.0, 0.0, 0.6, 0.9, 0.02, rng);    // another one, 1581 points
+  add_level(b, 3.62, 3.8, 0.0, 0.6, 0.9, 0.02, rng);   // the first one's end: 310 points
+  add_level(b, 2.0, 2.2, 3.0, 3.6, 0.9, 0.02, rng);    // a board of the same height alone: 341 points
+  a.sensor_origin = b.sensor_origin = Eigen::Vector3f(2.0f, 1.5f, 1.2f);
+  surfaces::Params p;
+  const surfaces::Frame frame;
+  surfaces::ScanReport ra, rb;
+  auto all = surfaces::scan_surfaces(a, frame, p, 1, 0, ra);
+  for (auto& s : surfaces::scan_surfaces(b, frame, p, 2, 1, rb)) all.push_back(std::move(s));
+  EXPECT_EQ(rb.fragments, 2u);
+  const auto merged = surfaces::merge_surfaces(all, frame, p);
+  ASSERT_EQ(merged.size(), 2u);
+  const auto& far = merged[0].hull_area > 0.5 ? merged[1] : merged[0];
+  EXPECT_EQ(far.scans, (std::vector<int>{0, 1}));
+  EXPECT_NEAR(far.hull_area, 0.8 * 0.6, 0.03);
+  // Without fragments the counter keeps only what scan 0 saw.
+  p.join_fragments = false;
+  surfaces::ScanReport qa, qb;
+  auto plain = surfaces::scan_surfaces(a, frame, p, 1, 0, qa);
+  for (auto& s : surfaces::scan_surfaces(b, frame, p, 2, 1, qb)) plain.push_back(std::move(s));
+  const auto without = surfaces::merge_surfaces(plain, frame, p);
+  ASSERT_EQ(without.size(), 2u);
+  for (const auto& s : without) EXPECT_EQ(s.scans.size(), 1u);
+}
+
 }  // namespace
 }  // namespace semap
