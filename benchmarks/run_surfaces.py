@@ -87,9 +87,11 @@ def ours_mosd(scene, sets=()):
 
 
 def truth_table(m):
-    rows = ["| truth surface | height m | area m2 | covered | one piece | IoU | height error cm | scans |", "|---|---|---|---|---|---|---|---|"]
+    rows = ["| truth surface | height m | area m2 | top-face points (best scan) | observable | covered | one piece | IoU | height error cm | scans |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
     for r in m["per_truth_surface"]:
-        rows.append(f"| {r['object']} | {r['height']:.3f} | {r['area_m2']:.2f} | {r['covered_share']:.2f} | {'yes' if r['one_piece'] else 'no'} | "
+        rows.append(f"| {r['object']} | {r['height']:.3f} | {r['area_m2']:.2f} | {r['top_points']} ({r['top_points_best_scan']}) | "
+                    f"{'yes' if r['observable'] else 'no'} | {r['covered_share']:.2f} | {'yes' if r['one_piece'] else 'no'} | "
                     + (f"{r['iou']:.2f} | {r['height_error_cm']:.2f} | {r['scans']} |" if "iou" in r else "- | - | - |"))
     return rows
 
@@ -120,17 +122,25 @@ def main():
     lines += ["## 2. Against the simulator's truth", ""]
     for title, run_dir, dataset in (("default kitchen", ROOT / "runs/quickstart", "kitchen-default"), ("IAS kitchen", ROOT / "runs/ias_kitchen", "ias-kitchen")):
         m = json.loads((run_dir / "surfaces/evaluation.json").read_text())
-        lines += [f"### {title}: {m['found']} of {m['truth_surfaces']} found, {m['one_piece']} in one piece, {m['surfaces']} surfaces, {m['false_surfaces']} false", ""]
+        lines += [f"### {title}: {m['found']} of {m['truth_surfaces']} found, {m['one_piece']} in one piece, {m['surfaces']} surfaces, {m['false_surfaces']} false", "",
+                  f"Observable (0.05 m2 or more, 0.3 to 2.2 m high, 500 laser points on the top face in one scan): {m['observable']}; of them "
+                  f"{m['observable_one_piece_within_1cm']} found in one piece with the height within 1 cm. Target (every truth surface of 0.05 m2 or more): "
+                  f"{'met' if m['one_piece'] == m['truth_surfaces'] else 'not met'}.", ""]
         lines += truth_table(m) + [""]
         # What the rules lose: the paper's 500 points and 10 cm beside looser settings.
-        lines += ["What Trevor et al.'s rules lose (the same scans):", "", "| min_points | cluster_tolerance m | found | in one piece | false | found truth surfaces |", "|---|---|---|---|---|---|"]
-        for points, tolerance in ((500, 0.10), (200, 0.10), (100, 0.10), (500, 0.05)):
-            out = TMP / f"{dataset}_{points}_{int(tolerance * 100)}.h5"
-            run(BIN / "semap-surfaces", "--set", f"surfaces.min_points={points}", "--set", f"surfaces.cluster_tolerance={tolerance}", "--in",
-                f"clouds={run_dir}/preprocessed_scans", "--in", f"poses={run_dir}/registration/poses.h5", "--out", f"surfaces={out}")
+        lines += ["What Trevor et al.'s rules lose (the same scans; fragments: clusters below min_points joining a surface they touch):", "",
+                  "| min_points | cluster_tolerance m | fragments | found | in one piece | false | mean IoU of the found | found truth surfaces |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for points, tolerance, fragments in ((500, 0.10, "true"), (500, 0.10, "false"), (200, 0.10, "true"), (100, 0.10, "true"), (500, 0.05, "true")):
+            out = TMP / f"{dataset}_{points}_{int(tolerance * 100)}_{fragments}.h5"
+            run(BIN / "semap-surfaces", "--set", f"surfaces.min_points={points}", "--set", f"surfaces.cluster_tolerance={tolerance}", "--set",
+                f"surfaces.join_fragments={fragments}", "--in", f"clouds={run_dir}/preprocessed_scans", "--in", f"poses={run_dir}/registration/poses.h5",
+                "--out", f"surfaces={out}")
             e = evaluate(out, run_dir, dataset)
             names = ", ".join(r["object"] for r in e["per_truth_surface"] if r["found"])
-            lines.append(f"| {points} | {tolerance} | {e['found']} | {e['one_piece']} | {e['false_surfaces']} | {names} |")
+            ious = [r["iou"] for r in e["per_truth_surface"] if r["found"]]
+            lines.append(f"| {points} | {tolerance} | {'yes' if fragments == 'true' else 'no'} | {e['found']} | {e['one_piece']} | {e['false_surfaces']} | "
+                         f"{sum(ious) / max(1, len(ious)):.3f} | {names} |")
         lines.append("")
     lines += ["## 3. mOSD: the table against its labels", "",
               "Kinect clouds in the camera frame; semap-surfaces with configs/mosd.toml (up estimated from the largest plane, 1 cm,",
