@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package semap builds, tests and benchmarks with.
-# raptor2-utils and swi-prolog-nox are the real clients the map's OWL export is checked by.
+# raptor2-utils and swi-prolog-nox are the real clients the map's OWL export is checked by;
+# chromium renders the HTML report in a test, snakemake runs the exported workflow.
 # Idempotent: apt-get skips what is already there. Usage: scripts/install-deps.sh [--peers]
 #   --peers  also the benchmark peers (Open3D C++ and Python, pcl-tools)
 set -euo pipefail
@@ -11,7 +12,7 @@ build_packages=(
   libhdf5-dev hdf5-tools libtomlplusplus-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
   libnanoflann-dev libssl-dev liblzf-dev libembree-dev liburdfdom-dev liburdfdom-tools libtinyxml2-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  raptor2-utils swi-prolog-nox
+  raptor2-utils swi-prolog-nox chromium snakemake
 )
 peer_packages=(libopen3d-dev python3-open3d pcl-tools)
 

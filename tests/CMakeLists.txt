@@ -37,8 +37,9 @@ semap_add_test(unit_tests
   unit/explore_test.cpp
   unit/surfaces_test.cpp
   unit/slam_test.cpp
+  unit/report_test.cpp
   LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate semap_colorize semap_register semap_fronts semap_interact semap_export semap_query
-       semap_octree semap_nbv semap_explore semap_surfaces semap_slam)
+       semap_octree semap_nbv semap_explore semap_surfaces semap_slam semap_evaluate)
 
 # PCL reads what semap writes and semap reads what PCL writes (PCL only in this file).
 semap_find_pcl()

@@ -162,6 +162,13 @@ void StageContext::write_directory(const std::string& output_name, const std::st
   pending_directories_.push_back(std::move(folder));
 }
 
+void StageContext::describe_directory(const std::string& output_name, const std::string& artifact_type, std::int64_t schema_version) {
+  const fs::path folder = output(output_name);
+  Provenance p = provenance(artifact_type, schema_version);
+  p.artifact_sha256 = content_hash(folder);
+  write_file_atomically(folder / "provenance.toml", encode_sidecar(p));
+}
+
 void StageContext::commit() {
   for (auto& file : pending_) file.commit();
   for (auto& folder : pending_directories_) folder->commit();

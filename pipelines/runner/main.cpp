@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <fstream>
+#include <map>
 #include <iostream>
 #include <set>
 
@@ -117,6 +119,20 @@ int run(const Options& options) {
                              {"out", fs::absolute(out_dir).string()}, {"threads", options.threads}, {"seed", options.seed},
                              {"dry_run", options.dry_run}, {"steps", nlohmann::json::array()}};
   const fs::path manifest_path = out_dir / "manifest.json";
+  // Steps that are up to date keep the timings of their last run (the report shows them).
+  std::map<std::string, nlohmann::json> last_run;
+  if (std::ifstream previous{manifest_path}) {
+    const auto old = nlohmann::json::parse(previous, nullptr, false);
+    if (old.is_object() && old.contains("steps") && old.at("steps").is_array())
+      for (const auto& s : old.at("steps")) {
+        if (!s.is_object() || !s.contains("name") || !s.at("name").is_string()) continue;
+        if (s.contains("wall_seconds") && s.value("status", "") == "ran")
+          last_run[s.at("name").get<std::string>()] = {{"wall_seconds", s.at("wall_seconds")}, {"cpu_seconds", s.value("cpu_seconds", 0.0)},
+                                                       {"peak_rss_mb", s.value("peak_rss_mb", 0.0)}};
+        else if (s.contains("last_run") && s.at("last_run").is_object())
+          last_run[s.at("name").get<std::string>()] = s.at("last_run");
+      }
+  }
   auto save_manifest = [&] {
     if (!options.dry_run) semap::write_file_atomically(manifest_path, manifest.dump(2) + "\n");
   };
@@ -141,6 +157,7 @@ int run(const Options& options) {
     if (!will_run[i]) {
       std::fprintf(stderr, "semap-run: %-14s up to date, skipped\n", step.name.c_str());
       entry["status"] = "skipped";
+      if (const auto it = last_run.find(step.name); it != last_run.end()) entry["last_run"] = it->second;
     } else if (options.dry_run) {
       std::fprintf(stderr, "semap-run: %-14s would run (%s)\n  %s\n", step.name.c_str(), reason.c_str(), shell_join(argv).c_str());
       entry["status"] = "would_run";
@@ -179,6 +196,27 @@ int run(const Options& options) {
     save_manifest();
   }
   if (!options.dry_run) std::fprintf(stderr, "semap-run: done; outputs and manifest.json in %s\n", out_dir.string().c_str());
+  // The report of the whole run, from the manifest just written: cheap, so made every time.
+  if (!options.dry_run && !pipeline.report.empty()) {
+    const fs::path evaluate = find_stage("evaluate");
+    if (evaluate.empty()) throw semap::InputError(pipeline.file.string(), "a report needs semap-evaluate beside semap-run or on PATH");
+    const fs::path report = fs::absolute(out_dir / pipeline.report);
+    fs::path metrics = report;
+    metrics.replace_extension(".json");
+    semap::ProcessOptions process;
+    process.working_directory = out_dir;
+    process.capture_output = true;
+    const auto result = semap::run_process({evaluate.string(), "--in", "manifest=" + fs::absolute(manifest_path).string(), "--out", "report=" + report.string(),
+                                            "--out", "metrics=" + metrics.string(), "--threads", std::to_string(options.threads)},
+                                           process);
+    if (result.exit_code != 0) {
+      std::string last = result.stderr_text;  // the stage's own one-line error comes last
+      while (!last.empty() && last.back() == '\n') last.pop_back();
+      std::fprintf(stderr, "semap-run: the report failed: %s\n", last.substr(last.rfind('\n') + 1).c_str());
+      return result.exit_code == semap::kExitBadInput ? semap::kExitBadInput : semap::kExitInternal;
+    }
+    std::fprintf(stderr, "semap-run: report: %s\n", report.string().c_str());
+  }
   return exit_code;
 }
 

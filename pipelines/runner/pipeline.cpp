@@ -113,8 +113,9 @@ Pipeline load_pipeline(const fs::path& path, const Placeholders& placeholders) {
   pipeline.file = fs::absolute(path);
   pipeline.name = path.stem().string();
   if (const auto* head = root["pipeline"].as_table()) {
-    only_keys(file, *head, {"name", "config", "description"}, "[pipeline]");
+    only_keys(file, *head, {"name", "config", "description", "report"}, "[pipeline]");
     if (const auto* name = head->get("name")) pipeline.name = string_value(file, *name, "name");
+    if (const auto* report = head->get("report")) pipeline.report = string_value(file, *report, "report");
     if (const auto* config = head->get("config")) {
       pipeline.config = (pipeline.file.parent_path() / string_value(file, *config, "config")).lexically_normal();
       if (!fs::is_regular_file(*pipeline.config)) throw InputError(file, "config " + pipeline.config->string() + " not found");

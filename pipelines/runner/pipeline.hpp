@@ -24,6 +24,7 @@ struct Pipeline {
   std::string name;
   std::filesystem::path file;
   std::optional<std::filesystem::path> config;  // absolute
+  std::string report;                            // the run's HTML report, relative to the output folder ("": none)
   std::vector<Step> steps;                       // in topological order after plan()
 };
 

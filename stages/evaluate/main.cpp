@@ -6,6 +6,7 @@
 #include "articulation_metrics.hpp"
 #include "interpretation_metrics.hpp"
 #include "map_metrics.hpp"
+#include "run_report.hpp"
 #include "slam_metrics.hpp"
 #include "surface_metrics.hpp"
 #include "registration_metrics.hpp"
@@ -29,8 +30,9 @@ const semap::StageSpec& spec() {
        {"map", "map", "semap-map's map of the run (with one poses and its dataset): objects, extents, parts, the paper's queries", false},
        {"surfaces", "surfaces", "semap-surfaces' surfaces: against the dataset's truth surfaces (with one poses and its dataset) or a labelled cloud", false},
        {"slam", "slam_poses", "semap-slam's trajectory: against the dataset's true drive, beside its odometry (with one dataset)", false},
+       {"manifest", "run_manifest", "a semap-run manifest: the whole run's report (HTML) from its steps' pictures, evaluations and timings", false},
        {"labelled", "cloud", "with surfaces of that one cloud: the cloud with its labels (mOSD: 1-9 the table), the largest surface against the table", false}},
-      {{"report", "evaluation_report", "markdown: the comparison table"},
+      {{"report", "evaluation_report", "markdown: the comparison table (with --in manifest=: the run's HTML report, one self-contained file)"},
        {"metrics", "evaluation_metrics", "JSON: the table's figures and every scan's error, per run"}},
       {real_param("handle_match", 0.05, "m", "interpretation: a handle's centre this close to the truth (in the front plane) matches", 0.0, 1.0),
        real_param("knob_match", 0.04, "m", "interpretation: the same for knobs", 0.0, 1.0),
@@ -56,6 +58,12 @@ int main(int argc, char** argv) {
       const auto metrics = semap::evaluate::map_metrics({ctx.input("map"), ctx.input("poses"), ctx.inputs("dataset").front()});
       ctx.write_bytes("report", semap::evaluate::map_report(metrics), "evaluation_report", 1);
       ctx.write_bytes("metrics", metrics.dump(1) + "\n", "evaluation_metrics", 1);
+      return;
+    }
+    if (ctx.has_input("manifest")) {
+      const auto summary = semap::evaluate::run_summary(ctx.input("manifest"));
+      ctx.write_bytes("report", semap::evaluate::run_report_html(ctx.input("manifest"), summary), "run_report", 1);
+      ctx.write_bytes("metrics", summary.dump(1) + "\n", "evaluation_metrics", 1);
       return;
     }
     if (ctx.has_input("slam")) {

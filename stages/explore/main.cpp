@@ -357,6 +357,7 @@ int main(int argc, char** argv) {
       st["worst_scan_error_cm"] = worst;
     }
     ctx.write_bytes("summary", summary.dump(2) + "\n", "exploration", 1);
+    ctx.describe_directory("work", "exploration_work", 1);
     if (ctx.has_output("picture")) {
       semap::Chart by_scans{"Coverage of the observable surfaces", "scans", "coverage (%)", 0, double(max_scans), 0, 100, {}, {100 * target}};
       semap::Chart by_distance{"The same against the path driven", "distance driven (m)", "coverage (%)", 0, 1, 0, 100, {}, {100 * target}};

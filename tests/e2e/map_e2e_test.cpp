@@ -16,6 +16,7 @@
 
 #include "occupancy.hpp"
 #include "semap/common/hdf5.hpp"
+#include "semap/common/image.hpp"
 #include "semap/common/pcd_io.hpp"
 #include "semap/common/pointcloud.hpp"
 #include "test_support.hpp"
@@ -157,6 +158,54 @@ TEST_F(MapE2E, SlamKeepsTheDriveOnItsWallsAndItsPosesPlaceTheSurfaces) {
   const H5File result = H5File::open_read(dir / "blind.h5");
   EXPECT_EQ(result.string_attribute("/", "mode"), "odometry");
   EXPECT_EQ(result.read<double>("/trajectory").data, H5File::open_read(dataset / "path.h5").read<double>("/odometry").data);
+}
+
+// The run's report: one self-contained HTML file with every step's pictures and evaluations, the
+// papers' figures and the timings, rendered by a real browser (headless Chromium) with its
+// images loaded; the screenshot is kept in the build folder (test-artifacts/report.png).
+TEST_F(MapE2E, TheRunsReportRendersInChromiumWithItsPicturesAndFigures) {
+  const fs::path report = small_run() / "report.html";
+  ASSERT_TRUE(fs::exists(report));
+  const std::string html = testing::read_text(report);
+  for (const std::string section : {"id=\"papers\"", "id=\"timings\"", "id=\"step-evaluate_registration\"", "id=\"step-slam\"", "id=\"step-fronts\"", "id=\"step-evaluate_map\""})
+    EXPECT_NE(html.find(section), std::string::npos) << section;
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // nothing fetched from elsewhere
+  std::size_t images = 0;
+  for (std::size_t at = 0; (at = html.find("data:image/png;base64,", at)) != std::string::npos; ++at) ++images;
+  EXPECT_GE(images, 6u);
+  const json summary = json::parse(testing::read_text(small_run() / "report.json"));
+  EXPECT_EQ(summary.at("figures").at("handles_truth").get<int>(), json::parse(testing::read_text(small_run() / "interpretation/evaluation.json")).at("handles").at("truth").get<int>());
+  EXPECT_TRUE(summary.at("figures").contains("slam_rms_cm"));
+  EXPECT_TRUE(summary.at("figures").contains("registration_seconds"));
+  EXPECT_FALSE(summary.at("slowest_step").get<std::string>().empty());
+  EXPECT_TRUE(summary.at("missing").empty());
+
+  const fs::path artifacts = fs::path(SEMAP_BIN_DIR).parent_path() / "test-artifacts";
+  fs::create_directories(artifacts);
+  // How many pixels of the page are not white background, as Chromium draws it (the window
+  // taller than the page).
+  auto render = [&](const fs::path& page, const fs::path& shot) {
+    fs::remove(shot);
+    const auto r = run({"timeout", "120", "chromium", "--headless", "--no-sandbox", "--disable-gpu", "--user-data-dir=" + (dir / "chromium").string(),
+                        "--enable-logging=stderr", "--window-size=1200,12000", "--screenshot=" + shot.string(), "file://" + fs::absolute(page).string()});
+    EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+    EXPECT_EQ(r.stderr_text.find("Failed to load resource"), std::string::npos) << r.stderr_text;
+    EXPECT_EQ(r.stderr_text.find("Uncaught"), std::string::npos) << r.stderr_text;
+    if (!fs::exists(shot)) return std::size_t(0);
+    const std::string bytes = testing::read_text(shot);
+    const Image image = decode_png(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), shot.string());
+    std::size_t coloured = 0;
+    for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3) coloured += image.rgb[i] < 200 || image.rgb[i + 1] < 200 || image.rgb[i + 2] < 200;
+    return coloured;
+  };
+  const std::size_t with_pictures = render(report, artifacts / "report.png");
+  // The same page without its figures: the pictures drew (a broken image is an icon and its
+  // alternative text).
+  std::string stripped = html;
+  for (std::size_t at; (at = stripped.find("<figure>")) != std::string::npos;) stripped.erase(at, stripped.find("</figure>", at) + 9 - at);
+  testing::write_text(dir / "stripped.html", stripped);
+  const std::size_t text_only = render(dir / "stripped.html", dir / "stripped.png");
+  EXPECT_GT(double(with_pictures), 1.3 * double(text_only)) << with_pictures << " against " << text_only;
 }
 
 TEST_F(MapE2E, OpenedFrontsBecomeContainersWithTheirJoints) {

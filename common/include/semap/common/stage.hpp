@@ -72,6 +72,9 @@ class StageContext {
   // folder's provenance.toml is added, and the whole folder replaces the target on commit.
   void write_directory(const std::string& output_name, const std::string& artifact_type, std::int64_t schema_version,
                        const std::function<void(const std::filesystem::path&)>& fill);
+  // A folder the stage filled in place (kept to resume in, not replaced on commit): its
+  // provenance.toml, written once the folder is complete, so the runner can skip it next time.
+  void describe_directory(const std::string& output_name, const std::string& artifact_type, std::int64_t schema_version);
   void commit();
 
   // Stages that take one file or a folder of them: true for --in single=FILE --out single=FILE,
