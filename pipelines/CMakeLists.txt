@@ -1,4 +1,4 @@
-add_library(semap_runner STATIC runner/pipeline.cpp)
+add_library(semap_runner STATIC runner/pipeline.cpp runner/snakemake.cpp)
 target_include_directories(semap_runner PUBLIC runner)
 target_link_libraries(semap_runner PUBLIC semap_common PRIVATE tomlplusplus::tomlplusplus)
 add_executable(semap-run runner/main.cpp)

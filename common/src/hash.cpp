@@ -66,7 +66,8 @@ std::string content_hash(const std::filesystem::path& path) {
   for (const auto& entry : std::filesystem::recursive_directory_iterator(path)) {
     if (!entry.is_regular_file()) continue;
     const auto relative = entry.path().lexically_relative(path).generic_string();
-    if (relative == "provenance.toml") continue;
+    // Its own provenance, and hidden files: tools' bookkeeping (Snakemake's .snakemake_timestamp).
+    if (relative == "provenance.toml" || entry.path().filename().string().front() == '.') continue;
     lines.push_back(relative + "\t" + sha256_file(entry.path()) + "\n");
   }
   std::sort(lines.begin(), lines.end());

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "pipeline.hpp"
+#include "snakemake.hpp"
 #include "semap/common/atomic_file.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hash.hpp"
@@ -29,6 +30,7 @@ struct Options {
   bool dry_run = false;
   std::vector<std::string> force;
   std::string until;
+  fs::path export_snakemake;
   int threads = 0;
   std::uint64_t seed = 0;
 };
@@ -86,7 +88,26 @@ std::pair<bool, std::string> stage_status(const std::vector<std::string>& argv, 
   return {answer.at("up_to_date").get<bool>(), answer.at("reason").get<std::string>()};
 }
 
+// The pipeline as a Snakefile over many runs (datasets), instead of running it.
+int export_snakemake(const Options& options) {
+  const Pipeline pipeline = semap::runner::load_pipeline(options.pipeline_file, {fs::path(semap::runner::kDatasetToken)});
+  semap::runner::SnakemakeOptions snake;
+  for (const auto& step : pipeline.steps) {
+    snake.executables.push_back(fs::absolute(find_stage(step.stage)));
+    if (find_stage(step.stage).empty())
+      throw semap::InputError(pipeline.file.string(), "step " + step.name + ": no executable semap-" + step.stage + " beside semap-run or on PATH");
+  }
+  snake.threads = options.threads;
+  snake.seed = options.seed;
+  snake.out = fs::absolute(options.out.empty() ? fs::path("runs") : options.out);
+  semap::write_file_atomically(options.export_snakemake, semap::runner::snakefile(pipeline, snake));
+  std::fprintf(stderr, "semap-run: wrote %s (%zu rules; runs under %s/<run>)\n", options.export_snakemake.string().c_str(), pipeline.steps.size(),
+               snake.out.string().c_str());
+  return semap::kExitOk;
+}
+
 int run(const Options& options) {
+  if (!options.export_snakemake.empty()) return export_snakemake(options);
   const Pipeline pipeline = semap::runner::load_pipeline(options.pipeline_file, {options.dataset.empty() ? fs::path() : fs::absolute(options.dataset)});
   const fs::path out_dir = options.out.empty() ? fs::path("runs") / pipeline.name : options.out;
   std::vector<bool> selected(pipeline.steps.size(), true);
@@ -234,6 +255,9 @@ int main(int argc, char** argv) {
   app.add_option("--until", options.until, "run only this step and the steps it depends on");
   app.add_option("--threads", options.threads, "threads per stage (default: all cores)")->check(CLI::Range(0, 1024));
   app.add_option("--seed", options.seed, "seed for steps that do not set their own (default 0)");
+  std::string snakefile;
+  app.add_option("--export-snakemake", snakefile,
+                 "write the pipeline as a Snakefile over many runs (config: runs = {name: dataset}, out = folder) instead of running it");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -245,6 +269,7 @@ int main(int argc, char** argv) {
   options.pipeline_file = pipeline_file;
   options.dataset = dataset;
   options.out = out;
+  options.export_snakemake = snakefile;
   if (options.threads <= 0) options.threads = semap::hardware_threads();
   try {
     return run(options);

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "occupancy.hpp"
+#include "semap/common/hash.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/image.hpp"
 #include "semap/common/pcd_io.hpp"
@@ -206,6 +207,36 @@ TEST_F(MapE2E, TheRunsReportRendersInChromiumWithItsPicturesAndFigures) {
   testing::write_text(dir / "stripped.html", stripped);
   const std::size_t text_only = render(dir / "stripped.html", dir / "stripped.png");
   EXPECT_GT(double(with_pictures), 1.3 * double(text_only)) << with_pictures << " against " << text_only;
+}
+
+// The same pipeline over two datasets, once by semap-run and once as the Snakefile it exports,
+// run by Debian's snakemake with two jobs at a time: the same artifacts, byte for byte.
+TEST_F(MapE2E, TheExportedSnakefileMakesTheSameArtifactsAsSemapRun) {
+  const fs::path pipeline = testing::source_dir() / "tests/pipelines/snakemake_small.toml";
+  const fs::path a = small_run() / "kitchen-small", b = dir / "kitchen-small-2";
+  auto r = run({bin("semap-simulate").string(), "--config", (testing::source_dir() / "configs/datasets/kitchen-small.toml").string(), "--seed", "2",
+                "--out", "dataset=" + b.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  for (const auto& [name, dataset] : {std::pair{"a", a}, std::pair{"b", b}}) {
+    r = run({bin("semap-run").string(), pipeline.string(), "--dataset", dataset.string(), "--out", (dir / "semap" / name).string(), "--threads", "2"});
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  }
+  r = run({bin("semap-run").string(), pipeline.string(), "--export-snakemake", (dir / "Snakefile").string(), "--threads", "2", "--out", (dir / "snake").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  testing::write_text(dir / "runs.json", json{{"runs", {{"a", a.string()}, {"b", b.string()}}}}.dump());
+  r = run({"snakemake", "-s", (dir / "Snakefile").string(), "-j", "2", "--configfile", (dir / "runs.json").string(), "--directory", dir.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.stdout_text << r.stderr_text;
+  int compared = 0;
+  for (const std::string name : {"a", "b"})
+    for (const std::string output : {"colourised", "preprocessed_scans", "registration/poses.h5", "registration/map.pcd", "registration/evaluation.json"}) {
+      const fs::path mine = dir / "semap" / name / output, theirs = dir / "snake" / name / output;
+      ASSERT_TRUE(fs::exists(theirs)) << theirs;
+      EXPECT_EQ(content_hash(mine), content_hash(theirs)) << output << " of run " << name;
+      ++compared;
+    }
+  EXPECT_EQ(compared, 10);
+  // The two datasets differ, so their runs do.
+  EXPECT_NE(content_hash(dir / "snake/a/registration/poses.h5"), content_hash(dir / "snake/b/registration/poses.h5"));
 }
 
 TEST_F(MapE2E, OpenedFrontsBecomeContainersWithTheirJoints) {
