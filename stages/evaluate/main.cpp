@@ -33,7 +33,8 @@ const semap::StageSpec& spec() {
        {"manifest", "run_manifest", "a semap-run manifest: the whole run's report (HTML) from its steps' pictures, evaluations and timings", false},
        {"labelled", "cloud", "with surfaces of that one cloud: the cloud with its labels (mOSD: 1-9 the table), the largest surface against the table", false}},
       {{"report", "evaluation_report", "markdown: the comparison table (with --in manifest=: the run's HTML report, one self-contained file)"},
-       {"metrics", "evaluation_metrics", "JSON: the table's figures and every scan's error, per run"}},
+       {"metrics", "evaluation_metrics", "JSON: the table's figures and every scan's error, per run"},
+       {"picture", "map_picture", "PNG, with --in map=: the map's containers, counter tops and tables over the truth's, from above", false}},
       {real_param("handle_match", 0.05, "m", "interpretation: a handle's centre this close to the truth (in the front plane) matches", 0.0, 1.0),
        real_param("knob_match", 0.04, "m", "interpretation: the same for knobs", 0.0, 1.0),
        real_param("plane_margin", 0.05, "m", "interpretation: a plane's centroid this close to a truth surface's box belongs to it", 0.0, 1.0)}};
@@ -55,8 +56,13 @@ int main(int argc, char** argv) {
     if (ctx.has_input("map")) {
       if (!ctx.has_input("poses") || ctx.inputs("poses").size() != 1 || !ctx.has_input("dataset") || ctx.inputs("dataset").size() != 1)
         throw semap::InputError(ctx.input("map").string(), "evaluating a map needs the run's poses and its dataset");
-      const auto metrics = semap::evaluate::map_metrics({ctx.input("map"), ctx.input("poses"), ctx.inputs("dataset").front()});
+      const semap::evaluate::MapInputs in{ctx.input("map"), ctx.input("poses"), ctx.inputs("dataset").front()};
+      const auto metrics = semap::evaluate::map_metrics(in);
       ctx.write_bytes("report", semap::evaluate::map_report(metrics), "evaluation_report", 1);
+      if (ctx.has_output("picture")) {
+        const auto png = semap::encode_png(semap::evaluate::map_over_truth(in));
+        ctx.write_bytes("picture", std::string(png.begin(), png.end()), "map_picture", 1);
+      }
       ctx.write_bytes("metrics", metrics.dump(1) + "\n", "evaluation_metrics", 1);
       return;
     }

@@ -8,6 +8,8 @@
 #include "evaluate_common.hpp"
 #include "query.hpp"
 #include "semantic_map.hpp"
+#include "semap/common/image.hpp"
+#include "semap/common/plot.hpp"
 #include "semap/common/raw_scan.hpp"
 
 namespace semap::evaluate {
@@ -236,6 +238,50 @@ json map_metrics(const MapInputs& in) {
             {"counter_tops_and_tables", {{"equal", surfaces_equal}}}}},
           {"missing", map.missing},
           {"world_from_map", matrix_row_major(world)}};
+}
+
+Image map_over_truth(const MapInputs& in) {
+  sm::SemanticMap map = sm::read_semantic_map(in.map);
+  const Eigen::Isometry3d world = world_from_map(in.poses, in.dataset);
+  const auto truth = read_truth(in.dataset);
+  // Footprints from above: a box's corners' convex hull in x, y.
+  auto footprint = [](const std::array<Eigen::Vector3d, 8>& corners) {
+    std::vector<Eigen::Vector2d> xy;
+    for (const auto& c : corners) xy.push_back(c.head<2>());
+    return convex_hull(xy);
+  };
+  std::vector<std::vector<Eigen::Vector2d>> truth_prints, map_prints;
+  std::vector<std::uint32_t> map_colours;
+  Eigen::AlignedBox2d box;
+  for (const auto& b : truth) {
+    if (b.type != "drawer" && b.type != "door" && b.type != "counter_top" && b.type != "table" && b.type != "appliance") continue;
+    truth_prints.push_back(footprint(b.corners()));
+    for (const auto& q : truth_prints.back()) box.extend(q);
+  }
+  for (const auto& o : map.objects) {
+    const bool container = sm::is_container(o.type), surface = o.type == sm::ObjectType::CounterTop || o.type == sm::ObjectType::Table;
+    if (!container && !surface) continue;
+    TruthBox b;
+    const Eigen::Isometry3d pose = world * o.pose;
+    b.centre = pose.translation(), b.rotation = pose.linear(), b.extents = o.extents;
+    map_prints.push_back(footprint(b.corners()));
+    map_colours.push_back(surface ? palette_colour(2) : palette_colour(0));
+    for (const auto& q : map_prints.back()) box.extend(q);
+  }
+  if (box.isEmpty()) box.extend(Eigen::Vector2d::Zero()).extend(Eigen::Vector2d::Ones());
+  const double scale = std::min(200.0, 900.0 / std::max(box.sizes().maxCoeff(), 0.1));
+  const int w = int(box.sizes().x() * scale) + 40, h = int(box.sizes().y() * scale) + 40;
+  Image image = blank_image(w, h);
+  auto px = [&](const Eigen::Vector2d& q) { return Eigen::Vector2d(20 + (q.x() - box.min().x()) * scale, h - 20 - (q.y() - box.min().y()) * scale); };
+  auto outline = [&](const std::vector<Eigen::Vector2d>& polygon, std::uint32_t colour, int thickness) {
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+      const auto a = px(polygon[i]), b = px(polygon[(i + 1) % polygon.size()]);
+      draw_line(image, a.x(), a.y(), b.x(), b.y(), colour, thickness);
+    }
+  };
+  for (const auto& p : truth_prints) outline(p, 0xBBBBBB, 6);  // the truth wide and grey, the map thin over it
+  for (std::size_t k = 0; k < map_prints.size(); ++k) outline(map_prints[k], map_colours[k], 2);
+  return image;
 }
 
 std::string map_report(const json& m) {

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <string>
 
+#include "semap/common/image.hpp"
+
 namespace semap::evaluate {
 
 struct MapInputs {
@@ -15,6 +17,9 @@ struct MapInputs {
 };
 
 nlohmann::json map_metrics(const MapInputs& in);
+// From above: the truth's fronts, appliances, counter tops and tables wide in grey, the map's
+// containers (blue) and counter tops and tables (green) thin over them, in the world frame.
+Image map_over_truth(const MapInputs& in);
 std::string map_report(const nlohmann::json& metrics);
 
 }  // namespace semap::evaluate

@@ -248,7 +248,16 @@ std::string run_report_html(const fs::path& manifest_path, const json& summary) 
       if (!fs::exists(p)) continue;
       const std::string ext = p.extension().string();
       if (ext == ".png") section += figure(read_file(p), o.at("path").get<std::string>());
-      if (fs::is_directory(p) && fs::exists(p / "topdown.png")) section += figure(read_file(p / "topdown.png"), (fs::path(o.at("path").get<std::string>()) / "topdown.png").string());
+      // A folder's own pictures (a dataset's top-down view, one per interaction), not those
+      // of folders inside it (an exploration's every step).
+      if (fs::is_directory(p)) {
+        std::vector<fs::path> pictures;
+        for (const auto& entry : fs::directory_iterator(p))
+          if (entry.is_regular_file() && entry.path().extension() == ".png") pictures.push_back(entry.path());
+        std::sort(pictures.begin(), pictures.end());
+        for (const auto& picture : pictures)
+          section += figure(read_file(picture), (fs::path(o.at("path").get<std::string>()) / picture.filename()).string());
+      }
       if (ext == ".md") section += markdown_to_html(read_file(p), 2);
       // Registration: the error of every scan against the truth, drawn.
       if (ext == ".json" && name == "metrics") {
