@@ -39,6 +39,7 @@ const semap::StageSpec& spec() {
        integer_param("iterations", 1000, "iterations", "RANSAC iterations at most per plane (fewer once 99.9 % sure)", 1, 10000000),
        real_param("horizontal_deg", 10.0, "deg", "a plane this close to level is a surface", 0.1, 45.0),
        real_param("normal_deg", 30.0, "deg", "where the cloud has normals, an inlier's normal lies this close to the plane's", 1.0, 90.0),
+       real_param("grazing_deg", 5.0, "deg", "points seen this flat onto the plane are inliers by distance alone (their normals are noise)", 0.0, 45.0),
        real_param("cluster_tolerance", 0.10, "m", "a surface's points join within this (Trevor et al.: 10 cm)", 0.001, 10.0),
        integer_param("min_points", 500, "points", "a plane and a surface need this many (Trevor et al.: 500)", 3, 100000000),
        real_param("min_height", 0.3, "m", "surfaces lower than this are not reachable (the floor is not one)", -10.0, 10.0),
@@ -95,6 +96,7 @@ int main(int argc, char** argv) {
     p.noise_band = c.boolean("noise_band");
     p.horizontal_deg = c.real("horizontal_deg");
     p.normal_deg = c.real("normal_deg");
+    p.grazing_deg = c.real("grazing_deg");
     p.cluster_tolerance = c.real("cluster_tolerance");
     p.min_points = std::size_t(c.integer("min_points"));
     p.min_height = c.real("min_height");

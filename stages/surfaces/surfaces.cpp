@@ -41,9 +41,17 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
   if (remaining.size() < 3) return fit;
   const bool normals = cloud.has_normals();
   const double cos_normal = std::cos(p.normal_deg * M_PI / 180);
+  const double sin_grazing = std::sin(p.grazing_deg * M_PI / 180);
+  const Eigen::Vector3d sensor = cloud.sensor_origin.cast<double>();
   auto agrees = [&](const Eigen::Vector4d& plane, std::uint32_t i) {
     if (plane_distance(plane, cloud.points[i]) > p.distance) return false;
-    return !normals || !cloud.normals[i].allFinite() || std::abs(double(cloud.normals[i].cast<double>().dot(plane.head<3>()))) >= cos_normal;
+    if (!normals || !cloud.normals[i].allFinite()) return true;
+    // Seen at a grazing angle a point's normal is the scan lines' noise, not the surface's.
+    if (sin_grazing > 0) {
+      const Eigen::Vector3d ray = cloud.points[i].cast<double>() - sensor;
+      if (std::abs(ray.normalized().dot(plane.head<3>())) < sin_grazing) return true;
+    }
+    return std::abs(double(cloud.normals[i].cast<double>().dot(plane.head<3>()))) >= cos_normal;
   };
   const std::size_t subset_size = std::min<std::size_t>(remaining.size(), 4000);
   std::vector<std::uint32_t> subset(subset_size);

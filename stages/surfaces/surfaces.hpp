@@ -19,6 +19,7 @@ struct Params {
   int iterations = 1000;           // RANSAC iterations at most (fewer once 99.9 % sure of the largest plane)
   double horizontal_deg = 10;      // a plane this close to level is a surface
   double normal_deg = 30;          // with normals: an inlier's normal within this of the plane's
+  double grazing_deg = 5;          // points the sensor saw this close to the plane's own direction are judged by distance alone
   double cluster_tolerance = 0.10;  // m: Trevor et al.'s euclidean clustering
   std::size_t min_points = 500;    // a plane, and a surface cluster, needs this many points
   bool height_band = true;         // false when the up direction is estimated (no floor to measure from)
