@@ -46,12 +46,11 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
   auto agrees = [&](const Eigen::Vector4d& plane, std::uint32_t i) {
     if (plane_distance(plane, cloud.points[i]) > p.distance) return false;
     if (!normals || !cloud.normals[i].allFinite()) return true;
+    if (std::abs(double(cloud.normals[i].cast<double>().dot(plane.head<3>()))) >= cos_normal) return true;
     // Seen at a grazing angle a point's normal is the scan lines' noise, not the surface's.
-    if (sin_grazing > 0) {
-      const Eigen::Vector3d ray = cloud.points[i].cast<double>() - sensor;
-      if (std::abs(ray.normalized().dot(plane.head<3>())) < sin_grazing) return true;
-    }
-    return std::abs(double(cloud.normals[i].cast<double>().dot(plane.head<3>()))) >= cos_normal;
+    const Eigen::Vector3d ray = cloud.points[i].cast<double>() - sensor;
+    const double along = ray.dot(plane.head<3>());
+    return along * along < sin_grazing * sin_grazing * ray.squaredNorm();
   };
   const std::size_t subset_size = std::min<std::size_t>(remaining.size(), 4000);
   std::vector<std::uint32_t> subset(subset_size);
@@ -211,7 +210,12 @@ std::vector<Surface> scan_surfaces(const PointCloud& cloud, const Frame& frame, 
     PlaneFit fit = largest_plane(cloud, remaining, p, rng);
     if (fit.inliers.size() < p.min_points) break;
     ++report.planes;
-    if (std::abs(fit.plane.head<3>().dot(frame.up)) >= cos_level) {
+    const double up_dot = fit.plane.head<3>().dot(frame.up);
+    const double plane_height = std::abs(up_dot) > 1e-9 ? -fit.plane[3] / up_dot : 0.0;
+    if (std::abs(up_dot) >= cos_level && p.height_band && (plane_height < p.min_height - p.distance || plane_height > p.max_height + p.distance)) {
+      ++report.horizontal;
+      ++report.out_of_band;  // the floor, the ceiling: not clustered at all (the floor is most of a scan)
+    } else if (std::abs(up_dot) >= cos_level) {
       ++report.horizontal;
       // The plane's points that are no wall's, in connected parts.
       std::vector<std::uint32_t> level;

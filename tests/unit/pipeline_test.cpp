@@ -34,6 +34,20 @@ TEST_F(PipelineTest, OrdersStepsByTheirInputsAndFindsUpstream) {
   EXPECT_EQ(upstream_of(p, "b"), (std::vector<bool>{true, true, false}));
 }
 
+// Every pipeline that ships loads, and every stage it names is built (a renamed stage or a typo
+// in a pipeline file is caught here, not by a user).
+TEST_F(PipelineTest, EveryShippedPipelineLoadsAndNamesBuiltStages) {
+  int pipelines = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::source_dir() / "pipelines")) {
+    if (entry.path().extension() != ".toml") continue;
+    ++pipelines;
+    const Pipeline p = load_pipeline(entry.path(), {dir / "dataset"});
+    EXPECT_FALSE(p.steps.empty()) << entry.path();
+    for (const auto& step : p.steps) EXPECT_TRUE(std::filesystem::exists(testing::bin("semap-" + step.stage))) << entry.path() << ": " << step.stage;
+  }
+  EXPECT_GE(pipelines, 10);
+}
+
 TEST_F(PipelineTest, ErrorsNameTheFileAndTheProblem) {
   EXPECT_NE(error_of("[[steps]]\nstage = \"x\"\nout = { a = \"1\" }\nouts = 3\n").find("unknown key 'outs'"), std::string::npos);
   EXPECT_NE(error_of("[[steps]]\nstage = \"x\"\n").find("has no outputs"), std::string::npos);
