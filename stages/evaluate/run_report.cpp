@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "semap/common/atomic_file.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/image.hpp"
 #include "semap/common/plot.hpp"
@@ -16,13 +17,6 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string escape(const std::string& text) {
   std::string out;

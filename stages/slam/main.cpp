@@ -90,12 +90,9 @@ std::string scan_name(std::size_t i) {
 }
 
 semap::Image picture(const PathData& path, const std::vector<std::vector<Eigen::Vector2d>>& points, const sl::SlamResult& slam) {
-  auto to_map = [](const sl::Pose2d& pose, const Eigen::Vector2d& p) {
-    return Eigen::Vector2d(pose.x + std::cos(pose.yaw) * p.x() - std::sin(pose.yaw) * p.y(), pose.y + std::sin(pose.yaw) * p.x() + std::cos(pose.yaw) * p.y());
-  };
   std::vector<Eigen::Vector2d> cloud;
   for (std::size_t k = 0; k < points.size(); k += 3)
-    for (std::size_t i = 0; i < points[k].size(); i += 3) cloud.push_back(to_map(slam.trajectory[k], points[k][i]));
+    for (std::size_t i = 0; i < points[k].size(); i += 3) cloud.push_back(sl::to_map(slam.trajectory[k], points[k][i]));
   Eigen::AlignedBox2d box;
   for (const auto& p : slam.trajectory) box.extend(Eigen::Vector2d(p.x, p.y));
   for (const auto& p : path.odometry) box.extend(Eigen::Vector2d(p.x, p.y));

@@ -34,11 +34,6 @@ struct LineCost {
   }
 };
 
-Eigen::Vector2d to_map(const Pose2d& pose, const Eigen::Vector2d& p) {
-  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  return {pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y()};
-}
-
 // Where along a landmark's line (its direction (-sin, cos)) a map point lies.
 double along(const Landmark& landmark, const Eigen::Vector2d& p) { return -std::sin(landmark.angle) * p.x() + std::cos(landmark.angle) * p.y(); }
 
@@ -245,6 +240,11 @@ class Graph {
 }  // namespace
 
 double wrap_angle(double angle) { return std::atan2(std::sin(angle), std::cos(angle)); }
+
+Eigen::Vector2d to_map(const Pose2d& pose, const Eigen::Vector2d& p) {
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  return {pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y()};
+}
 
 Landmark line_in_map(const LineFeature& feature, const Pose2d& pose) {
   Landmark l;

@@ -64,4 +64,7 @@ Landmark line_in_map(const LineFeature& feature, const Pose2d& pose);
 
 double wrap_angle(double angle);
 
+// A point of the base frame at `pose` in the map frame.
+Eigen::Vector2d to_map(const Pose2d& pose, const Eigen::Vector2d& p);
+
 }  // namespace semap::slam

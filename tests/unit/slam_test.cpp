@@ -54,9 +54,7 @@ TEST(SlamLines, ARoomsWallsAreItsLinesAndADoorGapSplitsOne) {
   const auto points = scan_points(ranges.data(), ranges.size(), kAngleMin, kIncrement, kRangeMax, Eigen::Vector2d::Zero());
   const auto lines = extract_lines(points, LineParams{}, 7);
   // Every line's segment lies on one wall of the room, its ends within 3 cm of it.
-  auto to_map = [&](const Eigen::Vector2d& p) {
-    return Eigen::Vector2d(pose.x + std::cos(pose.yaw) * p.x() - std::sin(pose.yaw) * p.y(), pose.y + std::sin(pose.yaw) * p.x() + std::cos(pose.yaw) * p.y());
-  };
+  auto to_map = [&](const Eigen::Vector2d& p) { return slam::to_map(pose, p); };
   auto off_wall = [](const Wall& w, const Eigen::Vector2d& p) {
     const double t = std::clamp((p - w.a).dot(w.b - w.a) / (w.b - w.a).squaredNorm(), 0.0, 1.0);
     return (w.a + t * (w.b - w.a) - p).norm();
