@@ -52,3 +52,7 @@ target_link_libraries(bench_octree PRIVATE semap_octree benchmark::benchmark)
 add_executable(bench_slam bench_slam.cpp)
 target_link_libraries(bench_slam PRIVATE semap_slam benchmark::benchmark ${PCL_LIBRARIES})
 target_include_directories(bench_slam PRIVATE ${PCL_INCLUDE_DIRS})
+
+add_executable(bench_import bench_import.cpp)
+target_link_libraries(bench_import PRIVATE semap_import benchmark::benchmark ${PCL_LIBRARIES})
+target_include_directories(bench_import PRIVATE ${PCL_INCLUDE_DIRS})

@@ -2,6 +2,10 @@
 # Installs every Debian 12 package semap builds, tests and benchmarks with.
 # raptor2-utils and swi-prolog-nox are the real clients the map's OWL export is checked by;
 # chromium renders the HTML report in a test, snakemake runs the exported workflow.
+# ROS 1 bags (semap-import, semap-simulate --out bag=): Debian's rosbag_storage, tf2 and the
+# message headers; pluginlib, class_loader, rcpputils, rcutils and ament_index_cpp only because
+# rosbag/bag.h includes their headers. python3-rosbag and the Python messages are ROS's own
+# reader and writer, used by the tests as an independent client.
 # Idempotent: apt-get skips what is already there. Usage: scripts/install-deps.sh [--peers]
 #   --peers  also the benchmark peers (Open3D C++ and Python, pcl-tools)
 set -euo pipefail
@@ -13,6 +17,9 @@ build_packages=(
   libnanoflann-dev libssl-dev liblzf-dev libembree-dev liburdfdom-dev liburdfdom-tools libtinyxml2-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   raptor2-utils swi-prolog-nox chromium snakemake
+  librosbag-storage-dev libtf2-dev libsensor-msgs-dev libtf2-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+  pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev libament-index-cpp-dev libboost-filesystem-dev
+  python3-rosbag python3-sensor-msgs python3-tf2-msgs python3-geometry-msgs python3-nav-msgs
 )
 peer_packages=(libopen3d-dev python3-open3d pcl-tools)
 

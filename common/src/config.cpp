@@ -171,7 +171,7 @@ const std::vector<std::string>& known_config_sections() {
   // can hold a whole pipeline's parameters.
   static const std::vector<std::string> sections = {
       "generate_cloud", "simulate", "colorize", "preprocess", "register", "octree", "nbv",
-      "planes", "fixtures", "fronts", "interact", "surfaces", "slam", "map", "export", "query", "evaluate", "explore"};
+      "planes", "fixtures", "fronts", "interact", "surfaces", "slam", "map", "export", "query", "evaluate", "explore", "import"};
   return sections;
 }
 

@@ -3,7 +3,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "semap/common/error.hpp"
 
@@ -49,6 +51,18 @@ void draw_line(Image& image, double u0, double v0, double u1, double v1, std::ui
 void draw_circle(Image& image, double u, double v, double radius, std::uint32_t rgb, int thickness) {
   cv::Mat m = view_of(image);
   cv::circle(m, at(u, v), int(std::lround(radius)), colour(rgb), thickness);
+}
+
+bool png_rgb8_size(const std::vector<std::uint8_t>& png, int& width, int& height) {
+  // Signature, then the IHDR chunk: length, "IHDR", width and height (big-endian), bit depth, colour type.
+  static const std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (png.size() < 33 || !std::equal(signature, signature + 8, png.begin()) || std::string(png.begin() + 12, png.begin() + 16) != "IHDR") return false;
+  auto be32 = [&](std::size_t at) { return std::uint32_t(png[at]) << 24 | std::uint32_t(png[at + 1]) << 16 | std::uint32_t(png[at + 2]) << 8 | png[at + 3]; };
+  const std::uint32_t w = be32(16), h = be32(20);
+  if (png[24] != 8 || png[25] != 2 || w == 0 || h == 0 || w > 100000 || h > 100000) return false;
+  width = int(w);
+  height = int(h);
+  return true;
 }
 
 Image decode_png(const std::vector<std::uint8_t>& png, const std::string& origin) {

@@ -63,7 +63,8 @@ ImageSamples sample(const std::vector<Eigen::Vector3f>& points, const RawImage& 
 
 PointCloud colorize(const RawScan& scan, const std::vector<Image>& images, const Params& p, Report& report) {
   if (images.size() != scan.images.size()) throw InternalError("colorize: decoded images do not match the scan's");
-  if (scan.images.empty()) throw InputError("", "the scan has no images: nothing to take colour from");
+  if (scan.images.empty() && !p.geometry_without_images)
+    throw InputError("", "the scan has no images: nothing to take colour from (colorize.without_images = \"geometry\" passes the geometry on)");
   PointCloud cloud;
   std::vector<std::uint32_t> sweep_bits;
   if (scan.sweeps.size() > 256) throw InputError("", "more than 256 sweeps in one scan");
@@ -88,11 +89,12 @@ PointCloud colorize(const RawScan& scan, const std::vector<Image>& images, const
     samples[j] = sample(cloud.points, raw, images[j], scan_from_camera, p);
   });
 
-  // Averages in image order, so the result does not depend on the thread count.
-  cloud.rgb.assign(n, 0);
-  cloud.flags = std::move(sweep_bits);
   report = Report{};
   report.points = n;
+  cloud.flags = std::move(sweep_bits);
+  if (images.empty()) return cloud;  // no rgb field: "no colour", not black
+  // Averages in image order, so the result does not depend on the thread count.
+  cloud.rgb.assign(n, 0);
   std::size_t sightings = 0;
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t r = 0, g = 0, b = 0, count = 0;

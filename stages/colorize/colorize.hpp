@@ -17,6 +17,7 @@ struct Params {
   double occlusion_tolerance = 0.05;  // m: a point up to this far behind the nearest one still counts as seen
   int splat_radius = 2;               // px: each point covers this neighbourhood in the depth buffer
   double min_depth = 0.1;             // m in front of the camera
+  bool geometry_without_images = false;  // a scan with no images: its merged sweeps, no colour (else an error)
 };
 
 struct Report {

@@ -25,7 +25,9 @@ const semap::StageSpec& spec() {
        {"clouds", "colourised_scans", "with --in dataset: folder of scan_NNN.pcd, one per raw scan", false}},
       {real_param("occlusion_tolerance", 0.05, "m", "a point this far behind the nearest laser point on its pixel still counts as seen", 0.0, 10.0),
        integer_param("splat_radius", 2, "px", "neighbourhood each laser point covers in the depth buffer", 0, 50),
-       real_param("min_depth", 0.1, "m", "nearest distance in front of the camera that is coloured", 0.0, 10.0)}};
+       real_param("min_depth", 0.1, "m", "nearest distance in front of the camera that is coloured", 0.0, 10.0),
+       choice_param("without_images", "refuse", {"refuse", "geometry"},
+                    "a scan with no images (real scans without a camera): refuse it, or pass its merged sweeps on without colour")}};
   return s;
 }
 
@@ -56,6 +58,7 @@ int main(int argc, char** argv) {
     params.occlusion_tolerance = ctx.config().real("occlusion_tolerance");
     params.splat_radius = int(ctx.config().integer("splat_radius"));
     params.min_depth = ctx.config().real("min_depth");
+    params.geometry_without_images = ctx.config().string("without_images") == "geometry";
     if (ctx.single_not_folder("scan", "dataset", "cloud", "clouds")) {
       ctx.write_cloud("cloud", colorize_file(ctx.input("scan"), params), "colourised_scan", 1);
       return;

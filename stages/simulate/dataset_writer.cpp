@@ -19,8 +19,7 @@ nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
 
-void write_raw_scan(const std::filesystem::path& path, const SimulatedScan& scan, const ScanParams& params, int index,
-                    const Provenance& provenance) {
+RawScan raw_scan_of(const SimulatedScan& scan, const ScanParams& params, int index) {
   RawScan raw;
   raw.index = index;
   raw.odometry_x = scan.odometry.x;
@@ -44,6 +43,10 @@ void write_raw_scan(const std::filesystem::path& path, const SimulatedScan& scan
     out.base_from_camera = image.base_from_camera;
     out.png = encode_png(Image{cam.width, cam.height, image.rgb});
   });
+  return raw;
+}
+
+void write_raw_scan(const std::filesystem::path& path, const RawScan& raw, const Provenance& provenance) {
   H5File file = H5File::create(path);
   semap::write_raw_scan(file, raw);
   write_provenance(file, provenance);

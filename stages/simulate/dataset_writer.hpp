@@ -9,6 +9,7 @@
 
 #include "raycaster.hpp"
 #include "semap/common/provenance.hpp"
+#include "semap/common/raw_scan.hpp"
 #include "simulate.hpp"
 #include "truth.hpp"
 #include "path.hpp"
@@ -23,8 +24,9 @@ struct DatasetInfo {
   ScanParams params;
 };
 
-void write_raw_scan(const std::filesystem::path& path, const SimulatedScan& scan, const ScanParams& params, int index,
-                    const Provenance& provenance);
+// What the robot recorded at a scan pose, as the pipeline reads it (images PNG-encoded).
+RawScan raw_scan_of(const SimulatedScan& scan, const ScanParams& params, int index);
+void write_raw_scan(const std::filesystem::path& path, const RawScan& raw, const Provenance& provenance);
 void write_scan_truth(const std::filesystem::path& path, const SimulatedScan& scan, const std::vector<int>& object_of_link,
                       int index, const Provenance& provenance);
 struct Episode {

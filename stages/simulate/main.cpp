@@ -1,11 +1,14 @@
 // semap-simulate: a kitchen and the PR2's recordings of it, with exact truth.
 #include <tbb/parallel_for.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "bag_layout.hpp"
 #include "dataset_writer.hpp"
 #include "simulate_config.hpp"
 #include "episodes.hpp"
@@ -27,7 +30,8 @@ const semap::StageSpec& spec() {
       "generated kitchen (from the seed) scanned by a simulated PR2: tilting laser, colour camera, odometry; exact truth",
       {{"scene", "urdf", "URDF or xacro scene (the IAS kitchen's ias_kitchen.urdf.xml); absent: a generated kitchen", false},
        {"poses", "scan_poses", "text: one scan pose per line, 'x y yaw_deg' in the world (# comments); absent: scan_poses chosen over the free floor", false}},
-      {{"dataset", "dataset", "folder: scans/*.h5 (raw scans), truth.json, truth/*.h5 (labels), topdown.png[, scene.urdf]"}},
+      {{"dataset", "dataset", "folder: scans/*.h5 (raw scans), truth.json, truth/*.h5 (labels), topdown.png[, scene.urdf]"},
+       {"bag", "ros_bag", "the scan poses as a ROS 1 bag, the topics a PR2 publishes (docs/import.md): tf, odometry, PointCloud2 sweeps, LaserScan lines, images", false}},
       semap::simulate::simulate_params()};
   return s;
 }
@@ -132,6 +136,41 @@ std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene
   return episodes;
 }
 
+// The scans as a bag (what the robot would have published), through a temporary file: rosbag
+// writes to a path, the stage commits bytes.
+void write_bag(semap::StageContext& ctx, const std::vector<semap::simulate::SimulatedScan>& scans, const semap::simulate::ScanParams& params,
+               int first_index) {
+  namespace sim = semap::simulate;
+  std::vector<semap::RawScan> raws;
+  semap::bag::LinesOfPoints lines;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    raws.push_back(sim::raw_scan_of(scans[i], params, int(i) + first_index));
+    lines.emplace_back();
+    for (const auto& sweep : scans[i].sweeps) lines.back().push_back(sweep.line);
+  }
+  const auto& laser = params.laser;
+  semap::bag::LaserFan fan;
+  fan.beams = laser.beams;
+  fan.angle_min = -laser.fov_deg / 2 * M_PI / 180;
+  fan.angle_increment = laser.beams > 1 ? laser.fov_deg / (laser.beams - 1) * M_PI / 180 : 0.0;
+  fan.range_min = laser.min_range;
+  fan.range_max = laser.max_range;
+  fan.planar = laser.planar_fan;
+  for (int line = 0; line < laser.tilt_lines; ++line)
+    fan.tilt_rad.push_back((laser.tilt_lines > 1 ? laser.tilt_min_deg + (laser.tilt_max_deg - laser.tilt_min_deg) * line / (laser.tilt_lines - 1)
+                                                 : laser.tilt_min_deg) * M_PI / 180);
+  // Beside the target, so it is on the same disk; removed whatever happens.
+  const std::filesystem::path path = ctx.output("bag").string() + ".writing-" + std::to_string(::getpid());
+  struct Remove {
+    std::filesystem::path p;
+    ~Remove() { std::error_code ignored; std::filesystem::remove(p, ignored); }
+  } remove{path};
+  semap::bag::write_scan_bag(path, raws, lines, fan, semap::bag::BagLayout{});
+  const std::string bytes = semap::read_file(path);
+  semap::log().info("bag: {} scan poses, {:.1f} MB", raws.size(), double(bytes.size()) / 1e6);
+  ctx.write_bytes("bag", bytes, "ros_bag", 1);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -196,7 +235,7 @@ int main(int argc, char** argv) {
       const auto truth = ctx.provenance("scan_truth", 1);
       // HDF5 is not thread-safe: files are written one after the other.
       for (std::size_t i = 0; i < scans.size(); ++i) {
-        sim::write_raw_scan(dir / "scans" / scan_name(int(i) + first_index), scans[i], params, int(i) + first_index, raw);
+        sim::write_raw_scan(dir / "scans" / scan_name(int(i) + first_index), sim::raw_scan_of(scans[i], params, int(i) + first_index), raw);
         sim::write_scan_truth(dir / "truth" / scan_name(int(i) + first_index), scans[i], info.object_of_link, int(i) + first_index, truth);
       }
       const auto trajectory = ctx.provenance("gripper_trajectory", 1);
@@ -206,8 +245,8 @@ int main(int argc, char** argv) {
         const auto folder = dir / "interactions" / name;
         std::filesystem::create_directories(folder);
         std::filesystem::create_directories(dir / "truth" / "interactions");
-        sim::write_raw_scan(folder / "before.h5", episodes[i].before, params, int(i), raw);
-        sim::write_raw_scan(folder / "after.h5", episodes[i].after, params, int(i), raw);
+        sim::write_raw_scan(folder / "before.h5", sim::raw_scan_of(episodes[i].before, params, int(i)), raw);
+        sim::write_raw_scan(folder / "after.h5", sim::raw_scan_of(episodes[i].after, params, int(i)), raw);
         sim::write_trajectory(folder / "trajectory.h5", episodes[i], trajectory);
         sim::write_scan_truth(dir / "truth" / "interactions" / (std::string(name) + "_before.h5"), episodes[i].before, info.object_of_link, int(i), truth);
         sim::write_scan_truth(dir / "truth" / "interactions" / (std::string(name) + "_after.h5"), episodes[i].after, info.object_of_link, int(i), truth);
@@ -219,5 +258,6 @@ int main(int argc, char** argv) {
       sim::write_topdown(dir / "topdown.png", caster, scene, scans, drive);
       if (!urdf.empty()) semap::write_file_atomically(dir / "scene.urdf", urdf);
     });
+    if (ctx.has_output("bag")) write_bag(ctx, scans, params, first_index);
   });
 }

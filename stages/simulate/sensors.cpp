@@ -42,7 +42,9 @@ Sweep laser_sweep(const RayCaster& caster, const Eigen::Isometry3d& world_from_b
       for (int i = 0; i < count; ++i) {
         const double azimuth = (-p.fov_deg / 2 + step * (beam0 + i)) * M_PI / 180;
         // The fan is horizontal at tilt 0; a positive tilt raises it.
-        const Eigen::Vector3d dir_base(std::cos(tilt) * std::cos(azimuth), std::cos(tilt) * std::sin(azimuth), std::sin(tilt));
+        const Eigen::Vector3d dir_base =
+            p.planar_fan ? Eigen::Vector3d(std::cos(tilt) * std::cos(azimuth), std::sin(azimuth), std::sin(tilt) * std::cos(azimuth))
+                         : Eigen::Vector3d(std::cos(tilt) * std::cos(azimuth), std::cos(tilt) * std::sin(azimuth), std::sin(tilt));
         dirs[i] = (world_from_base.linear() * dir_base).cast<float>();
         noise[i] = rng.normal(0.0, p.range_sigma);  // drawn for every beam: the stream does not depend on hits
       }

@@ -20,6 +20,9 @@ struct LaserParams {
   int tilt_lines = 28;             // fan lines per sweep
   Eigen::Vector3d mount = Eigen::Vector3d(0.1, 0.0, 1.2);  // tilt centre in the base frame, m
   int sweeps = 4;                  // per scan pose, turning in place by 360 / sweeps degrees
+  // false: each line a cone at the tilt's elevation; true: the planar fan pitched about the
+  // laser's y axis, as a real tilting laser (its lines are ROS LaserScans).
+  bool planar_fan = false;
 };
 
 struct Sweep {

@@ -25,6 +25,8 @@ const std::vector<ParamSpec>& simulate_params() {
       real_param("laser_range_sigma", 0.01, "m", "range noise (standard deviation)", 0.0, 1.0),
       real_param("laser_tilt_min_deg", -45.0, "deg", "lowest fan (negative looks down)", -89.0, 89.0),
       real_param("laser_tilt_max_deg", 45.0, "deg", "highest fan", -89.0, 89.0),
+      choice_param("laser_fan", "cone", {"cone", "tilted_plane"},
+                   "cone: every beam of a line at the tilt's elevation; tilted_plane: the planar fan pitched about its y axis, as a real tilting laser (and ROS LaserScan lines)"),
       integer_param("laser_lines", 28, "lines", "fans per sweep", 1, 10000),
       real_param("laser_height", 1.2, "m", "height of the tilt centre above the floor", 0.1, 3.0),
       integer_param("sweeps", 4, "sweeps", "sweeps per pose, turning 360/sweeps degrees in place between them", 1, 360),
@@ -64,6 +66,7 @@ ScanParams scan_params(const Config& c) {
   params.laser.tilt_min_deg = c.real("laser_tilt_min_deg");
   params.laser.tilt_max_deg = c.real("laser_tilt_max_deg");
   params.laser.tilt_lines = int(c.integer("laser_lines"));
+  params.laser.planar_fan = c.string("laser_fan") == "tilted_plane";
   params.laser.mount.z() = c.real("laser_height");
   params.laser.sweeps = int(c.integer("sweeps"));
   params.images = c.boolean("images");

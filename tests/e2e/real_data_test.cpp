@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "semap/common/hdf5.hpp"
@@ -88,6 +89,70 @@ TEST_F(RealData, FindsTheTableOfTheMosdScenesAgainstItsLabels) {
     ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
     const auto m = nlohmann::json::parse(testing::read_text(metrics));
     EXPECT_GE(m.at("iou").get<double>(), 0.99) << scene;  // the plain 1 cm RANSAC plane: 0.995 and 0.983
+  }
+}
+
+
+// The same room scans through semap-import (a PCD folder and a TUM poses file with the
+// tutorial's guess), as pipelines/room_scans.toml runs them: the dataset route registers them
+// where the folder route does.
+TEST_F(RealData, PclsRoomScansImportedWithAPosesFileRegisterAsTheFolderItself) {
+  const std::string folder = "PointCloudLibrary/data/5c26bdd0591ba150b91858b5c9fe5e91cb39ae86/tutorials/";
+  const auto first = testing::mirror_file(folder + "room_scan1.pcd"), second = testing::mirror_file(folder + "room_scan2.pcd");
+  if (first.empty() || second.empty()) GTEST_SKIP() << "real-data mirror not found";
+  fs::create_directories(dir / "raw");
+  fs::copy_file(first, dir / "raw/room_scan1.pcd");
+  fs::copy_file(second, dir / "raw/room_scan2.pcd");
+  const std::string config = (testing::source_dir() / "configs/room_scans.toml").string();
+  auto stage = [&](const std::vector<std::string>& args) {
+    std::vector<std::string> argv = {testing::bin(args[0]).string(), "--config", config};
+    argv.insert(argv.end(), args.begin() + 1, args.end());
+    const auto r = testing::run(argv);
+    EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+  };
+  stage({"semap-import", "--in", "clouds=" + (dir / "raw").string(), "--in", "poses=" + (testing::source_dir() / "configs/room_scans_poses.txt").string(),
+         "--out", "dataset=" + (dir / "ds").string()});
+  stage({"semap-colorize", "--in", "dataset=" + (dir / "ds").string(), "--out", "clouds=" + (dir / "col").string()});
+  stage({"semap-preprocess", "--in", "clouds=" + (dir / "col").string(), "--out", "clouds=" + (dir / "pre_ds").string()});
+  stage({"semap-register", "--set", "method=point_to_plane", "--in", "dataset=" + (dir / "ds").string(), "--in", "clouds=" + (dir / "pre_ds").string(),
+         "--out", "poses=" + (dir / "ds.h5").string(), "--out", "cloud=" + (dir / "ds.pcd").string()});
+  stage({"semap-preprocess", "--in", "clouds=" + (dir / "raw").string(), "--out", "clouds=" + (dir / "pre").string()});
+  stage({"semap-register", "--set", "method=point_to_plane", "--in", "clouds=" + (dir / "pre").string(), "--in",
+         "initial=" + (testing::source_dir() / "configs/register/room_scans_initial.toml").string(), "--out", "poses=" + (dir / "folder.h5").string(),
+         "--out", "cloud=" + (dir / "folder.pcd").string()});
+  auto second_pose = [&](const fs::path& file) {
+    const auto m = H5File::open_read(file).read<double>("/map_from_scan").data;
+    return rigid_from_row_major(std::vector<double>(m.begin() + 16, m.end()), file.string());
+  };
+  const Eigen::Isometry3d difference = second_pose(dir / "ds.h5").inverse() * second_pose(dir / "folder.h5");
+  EXPECT_LT(difference.translation().norm(), 0.01);
+  EXPECT_LT(std::abs(Eigen::AngleAxisd(difference.linear()).angle()) * 180 / M_PI, 0.2);
+}
+
+// Single real clouds as single-scan datasets (pipelines/real_cloud.toml): an mOSD Kinect frame
+// (organized and coloured: its own camera image) and PCL's plane test cloud run through
+// colorize, preprocess, register, planes and surfaces.
+TEST_F(RealData, AnMosdFrameAndPclsPlaneCloudRunAsSingleScanDatasets) {
+  const auto mosd = testing::mirror_file("PointCloudLibrary/data/5c26bdd0591ba150b91858b5c9fe5e91cb39ae86/segmentation/mOSD/learn/learn0.pcd");
+  const auto plane = testing::mirror_file("PointCloudLibrary/pcl/1fdb03883eab28f642e938d9bf4d317903212cb4/test/sac_plane_test.pcd");
+  if (mosd.empty() || plane.empty()) GTEST_SKIP() << "real-data mirror not found";
+  for (const auto& cloud : {mosd, plane}) {
+    const fs::path out = dir / cloud.stem();
+    const auto r = testing::run({testing::bin("semap-run").string(), (testing::source_dir() / "pipelines/real_cloud.toml").string(), "--dataset",
+                                 cloud.string(), "--out", out.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const RawScan scan = read_raw_scan(out / "dataset/scans/scan_000.h5");
+    const H5File planes = H5File::open_read(out / "planes.h5");
+    EXPECT_GE(planes.read<double>("/area").data.size(), 1u) << cloud;
+    const auto areas = H5File::open_read(out / "surfaces.h5").read<double>("/area").data;
+    ASSERT_GE(areas.size(), 1u) << cloud;
+    if (cloud == mosd) {
+      EXPECT_EQ(scan.images.size(), 1u);  // the Kinect's own pixels, intrinsics fitted
+      EXPECT_NEAR(scan.images[0].fx, 525, 30);
+      EXPECT_GT(*std::max_element(areas.begin(), areas.end()), 0.4);  // the table: measured 0.53 m2
+    } else {
+      EXPECT_TRUE(scan.images.empty());
+    }
   }
 }
 

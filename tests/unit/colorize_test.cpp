@@ -81,6 +81,12 @@ TEST(Colorize, AnImageOfTheWrongSizeOrNoImageIsAnInputError) {
   EXPECT_THROW(colorize(scan, {split_image(32, 48)}, Params{}, report), InputError);
   scan.images.clear();
   EXPECT_THROW(colorize(scan, {}, Params{}, report), InputError);  // no images: a clear error, not a black cloud
+  Params geometry;
+  geometry.geometry_without_images = true;  // unless asked for the geometry alone: no colour field at all
+  const PointCloud cloud = colorize(scan, {}, geometry, report);
+  ASSERT_EQ(cloud.size(), 1u);
+  EXPECT_FALSE(cloud.has_rgb());
+  EXPECT_EQ(cloud.flags.at(0) & kFlagColourSeen, 0u);
 }
 
 }  // namespace
