@@ -74,6 +74,26 @@ def difference(a, b):
     return math.sqrt(sum(v * v for v in t)) * 100, angle
 
 
+def wall_seconds(run_dir, step):
+    """A step's wall seconds from the manifest, from its last run when it was up to date."""
+    entry = step_seconds(run_dir, step)
+    return entry.get("wall_seconds", entry.get("last_run", {}).get("wall_seconds", float("nan")))
+
+
+def open3d_fitness(matrix):
+    """Open3D's evaluate_registration of room_scan2 onto room_scan1 (an independent judge of
+    every result): (fitness, inlier RMSE cm) at 5 cm and at 15 cm."""
+    import numpy
+    import open3d
+    first = open3d.io.read_point_cloud(str(ROOM / "room_scan1.pcd"))
+    second = open3d.io.read_point_cloud(str(ROOM / "room_scan2.pcd"))
+    out = []
+    for radius in (0.05, 0.15):
+        r = open3d.pipelines.registration.evaluate_registration(second, first, radius, numpy.array(matrix))
+        out.append((r.fitness, r.inlier_rmse * 100))
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--repetitions", type=int, default=5)
@@ -137,18 +157,27 @@ def main():
               "room_scan2 placed in room_scan1's frame from the tutorial's guess (x 179.4 cm, y 72.0 cm, yaw 39.71 deg): semap-import",
               "with `configs/room_scans_poses.txt`, colorize (geometry: no camera), preprocess, each registration variant",
               "(`pipelines/room_scans.toml`); PCL's tutorial as published (its parameters, bench_import's `pcl_ndt_tutorial`).",
-              "Fitness and RMSE as semap-evaluate measures them (share of the scan within 15 cm of the other after registration).", "",
-              "| run | x cm | y cm | yaw deg | fitness | RMSE cm | from PCL's NDT cm / deg | seconds |", "|---|---|---|---|---|---|---|---|"]
+              "Fitness and RMSE as semap-evaluate measures them (share of the scan within the overlap radius of the other after",
+              "registration), and every result judged alike by Open3D's `evaluate_registration` (share of room_scan2's points within",
+              "5 cm / 15 cm of room_scan1, their RMSE).", "",
+              "| run | x cm | y cm | yaw deg | semap fitness | semap RMSE cm | Open3D fitness 5 cm / 15 cm | Open3D RMSE cm 5 / 15 | from PCL's NDT cm / deg | seconds |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for name in ("icp", "planar_icp", "point_to_plane", "gicp"):
         m = map_from_scan(room_run / f"{name}.h5")
         x, y, yaw = xy_yaw(m)
         cm, deg = difference(ndt_m, m)
         c = comparison[name]
-        seconds = step_seconds(room_run, name)["wall_seconds"]
-        lines.append(f"| semap {name} | {x * 100:.1f} | {y * 100:.1f} | {yaw:.2f} | {c['fitness'][1]:.3f} | {c['rmse_m'][1] * 100:.2f} | {cm:.1f} / {deg:.2f} | {seconds:.2f} |")
-    x, y, yaw = xy_yaw(ndt_m)
-    lines.append(f"| PCL NDT tutorial | {x * 100:.1f} | {y * 100:.1f} | {yaw:.2f} | (PCL's score {ndt['fitness_score']:.3f}, converged {int(ndt['converged'])}) | | 0 / 0 | "
-                 f"{ndt['real_time'] / 1000:.2f} |")
+        seconds = wall_seconds(room_run, name)
+        (f5, r5), (f15, r15) = open3d_fitness(m)
+        lines.append(f"| semap {name} | {x * 100:.1f} | {y * 100:.1f} | {yaw:.2f} | {c['fitness'][1]:.3f} | {c['rmse_m'][1] * 100:.2f} | {f5:.3f} / {f15:.3f} | "
+                     f"{r5:.2f} / {r15:.2f} | {cm:.1f} / {deg:.2f} | {seconds:.2f} |")
+    guess = [[math.cos(0.6931), -math.sin(0.6931), 0, 1.79387], [math.sin(0.6931), math.cos(0.6931), 0, 0.720047], [0, 0, 1, 0], [0, 0, 0, 1]]
+    for title, m, extra, seconds in (("PCL NDT tutorial", ndt_m, f"PCL's score {ndt['fitness_score']:.3f}, converged {int(ndt['converged'])}", f"{ndt['real_time'] / 1000:.2f}"),
+                                     ("the tutorial's guess", guess, "", "")):
+        x, y, yaw = xy_yaw(m)
+        cm, deg = difference(ndt_m, m)
+        (f5, r5), (f15, r15) = open3d_fitness(m)
+        lines.append(f"| {title} | {x * 100:.1f} | {y * 100:.1f} | {yaw:.2f} | {extra} | | {f5:.3f} / {f15:.3f} | {r5:.2f} / {r15:.2f} | {cm:.1f} / {deg:.2f} | {seconds} |")
     lines.append("")
 
     lines += ["## 6. Real clouds as single-scan datasets (pipelines/real_cloud.toml)", "",
@@ -160,7 +189,7 @@ def main():
         out = RUN / "real" / cloud.stem
         run(BIN / "semap-run", "pipelines/real_cloud.toml", "--dataset", cloud, "--out", out)
         manifest = json.loads((out / "manifest.json").read_text())
-        total = sum(s["wall_seconds"] for s in manifest["steps"])
+        total = sum(wall_seconds(out, s["name"]) for s in manifest["steps"])
         info = subprocess.run(["h5dump", "-A", "-d", "/sweeps/0/points", str(out / "dataset/scans/scan_000.h5")], capture_output=True, text=True).stdout
         points = int(re.search(r"SIMPLE \{ \( (\d+), 3", info).group(1))
         intr = subprocess.run(["h5dump", "-d", "/images/0/intrinsics", str(out / "dataset/scans/scan_000.h5")], capture_output=True, text=True)
@@ -170,7 +199,7 @@ def main():
         plane_areas = [float(v) for row in re.findall(r"\(\d+\):([^\n]*)", planes) for v in row.replace(",", " ").split()]
         surface_areas = [float(v) for row in re.findall(r"\(\d+\):([^\n]*)", surfaces) for v in row.replace(",", " ").split()]
         lines.append(f"| {cloud.name} | {points} | {fx.group(1) if fx and intr.returncode == 0 else 'none'} | {len(plane_areas)} | {len(surface_areas)} | "
-                     f"{max(surface_areas) if surface_areas else 0:.2f} | {step_seconds(out, 'import')['wall_seconds']:.2f} | {total:.1f} |")
+                     f"{max(surface_areas) if surface_areas else 0:.2f} | {wall_seconds(out, 'import'):.2f} | {total:.1f} |")
     lines.append("")
     (ROOT / "benchmarks/results/import.md").write_text("\n".join(lines))
     print("\n".join(lines))

@@ -148,13 +148,9 @@ RawScan raw_scan_from_cloud(const std::filesystem::path& cloud_path, const Eigen
       for (int c = 0; c < 3; ++c) pixels.rgb[3 * i + std::size_t(c)] = std::uint8_t((cloud.rgb[i] >> (16 - 8 * c)) & 255);
     image.width = pixels.width;
     image.height = pixels.height;
-    if (camera.fx > 0 && camera.fy > 0) {
-      image.fx = camera.fx, image.fy = camera.fy, image.cx = camera.cx, image.cy = camera.cy;
-      have = true;
-    } else {
-      have = fit_intrinsics(cloud, image);
-      if (!have) log().warn("{}: organized and coloured, but not a pinhole image in its own frame: no image", cloud_path.string());
-    }
+    // The pixels are the cloud's own projection: its intrinsics are fitted, whatever camera is configured.
+    have = fit_intrinsics(cloud, image);
+    if (!have) log().warn("{}: organized and coloured, but not a pinhole image in its own frame: no image", cloud_path.string());
     if (have) image.png = encode_png(pixels);
   }
   if (have) scan.images.push_back(std::move(image));

@@ -25,7 +25,8 @@ struct CameraOptions {
 // part (x, y, yaw); its height, roll and pitch move the points, so nothing of the pose is lost.
 // The image is `<stem>.png` or `<stem>.jpg` beside the cloud, seen from the cloud's own frame
 // (an optical frame: z forward, x right, y down) with the given intrinsics; without one, an
-// organized cloud with colour gives its pixels and the intrinsics fitted to its points.
+// organized cloud with colour gives its pixels and the intrinsics fitted to its points (the
+// configured ones are for images beside the clouds).
 RawScan raw_scan_from_cloud(const std::filesystem::path& cloud_path, const Eigen::Isometry3d& world_from_cloud, std::int64_t index,
                             const CameraOptions& camera);
 

@@ -1,6 +1,7 @@
 // semap-preprocess: filtered scan with normals and curvature (Blodow et al. IV-A).
 #include "preprocess.hpp"
 #include "semap/common/atomic_file.hpp"
+#include "semap/common/error.hpp"
 #include "semap/common/log.hpp"
 #include "semap/common/progress.hpp"
 #include "semap/common/pcd_io.hpp"
@@ -46,7 +47,11 @@ int main(int argc, char** argv) {
 
     auto process = [&](const std::filesystem::path& path) {
       pp::Report report;
-      semap::PointCloud output = pp::run(semap::read_pcd(path), params, report);
+      const semap::PointCloud input = semap::read_pcd(path);
+      // Nothing to preprocess is a bad input, not an empty result that fails later stages.
+      if (input.empty()) throw semap::InputError(path.string(), "has no points");
+      semap::PointCloud output = pp::run(input, params, report);
+      if (report.non_finite == report.input_points) throw semap::InputError(path.string(), "has no finite point (every coordinate NaN or infinite)");
       semap::log().info("{}: {} points in, {} non-finite, {} after voxel grid, {} outliers (mean distance > {:.4f} m), "
                         "{} without normal, {} out",
                         path.filename().string(), report.input_points, report.non_finite, report.after_voxel, report.outliers,

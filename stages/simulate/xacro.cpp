@@ -181,6 +181,8 @@ class Expander {
         if (!name) throw InputError(file.string(), "line " + std::to_string(e->GetLineNum()) + ": <include> without filename");
         fs::path included = resolve_finds(name, file);
         if (included.is_relative()) included = file.parent_path() / included;
+        if (!fs::exists(included))
+          throw InputError(file.string(), "line " + std::to_string(e->GetLineNum()) + ": includes " + included.string() + ", which is not there");
         auto doc = load(included);
         tinyxml2::XMLElement* root = doc->RootElement();
         inline_includes(root, included, depth + 1);

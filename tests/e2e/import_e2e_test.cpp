@@ -136,6 +136,10 @@ TEST_F(ImportE2E, PcdScansLandWhereTheirTumOr4x4PosesPutThem) {
   a.width = 4;
   a.sensor_origin = {0, 0, 0.3f};
   testing::write_text(dir / "clouds/a.pcd", encode_pcd(a, PcdFormat::Ascii));
+  // Its camera image beside it, with the intrinsics from the config.
+  Image picture = blank_image(4, 3, 0x102030);
+  const auto png = encode_png(picture);
+  testing::write_text(dir / "clouds/a.png", std::string(png.begin(), png.end()));
   // An organized coloured cloud in a camera's optical frame: its own image, intrinsics fitted.
   PointCloud b;
   b.width = 32;
@@ -165,9 +169,14 @@ TEST_F(ImportE2E, PcdScansLandWhereTheirTumOr4x4PosesPutThem) {
   testing::write_text(dir / "tum.txt", tum);
   testing::write_text(dir / "matrices.txt", matrices);
   for (const std::string poses : {"tum", "matrices"}) {
-    const auto r = run({bin("semap-import"), "--in", "clouds=" + (dir / "clouds").string(), "--in", "poses=" + (dir / (poses + ".txt")).string(),
-                        "--out", "dataset=" + (dir / poses).string()});
+    const auto r = run({bin("semap-import"), "--set", "import.camera_fx=3", "--set", "import.camera_fy=3", "--set", "import.camera_cx=1.5", "--in",
+                        "clouds=" + (dir / "clouds").string(), "--in", "poses=" + (dir / (poses + ".txt")).string(), "--out", "dataset=" + (dir / poses).string()});
     ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const RawScan with_png = read_raw_scan(dir / poses / "scans/scan_000.h5");
+    ASSERT_EQ(with_png.images.size(), 1u);
+    EXPECT_EQ(with_png.images[0].png, png);
+    EXPECT_DOUBLE_EQ(with_png.images[0].fx, 3.0);
+    EXPECT_DOUBLE_EQ(with_png.images[0].cx, 1.5);
     const PointCloud* clouds[2] = {&a, &b};
     const Eigen::Isometry3d* truth[2] = {&pose_a, &pose_b};
     for (int s = 0; s < 2; ++s) {
@@ -244,6 +253,9 @@ TEST_F(ImportE2E, BadBagsCloudsAndPosesFilesAreRefusedWithOneLine) {
   testing::write_text(dir / "clouds/two.pcd", "# .PCD v0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
   refuse({"--in", clouds}, "two.pcd", "x");
   refuse({"--in", clouds, "--in", "bag=" + (dir / "no_tf.bag").string()}, "--in", "give one of bag=FILE or clouds=DIR");
+  testing::write_text(dir / "clouds/two.pcd", encode_pcd(c, PcdFormat::Binary));
+  testing::write_text(dir / "clouds/one.png", "an image without intrinsics");
+  refuse({"--in", clouds}, "one.png", "no intrinsics");
 }
 
 }  // namespace
