@@ -84,6 +84,12 @@ TEST_F(ImportE2E, TheSimulatorsBagImportsAsTheRawScansItWroteDirectly) {
     // Clouds carry the float points as they are; lines carry float ranges and angles.
     expect_same_scans(sim / "sim", dir / points, points == "clouds" ? 0.0 : 1e-4);
   }
+  // The scan pose estimate from the odometry topic instead of tf: the same poses.
+  ASSERT_EQ(run({bin("semap-import"), "--set", "import.pose_topic=/base_odometry/odom", "--in", "bag=" + (sim / "sim.bag").string(), "--out",
+                 "dataset=" + (dir / "odometry_topic").string()})
+                .exit_code,
+            0);
+  expect_same_scans(sim / "sim", dir / "odometry_topic", 0.0);
   // The same bag imported again: byte-identical files.
   ASSERT_EQ(run({bin("semap-import"), "--in", "bag=" + (sim / "sim.bag").string(), "--out", "dataset=" + (dir / "again").string()}).exit_code, 0);
   EXPECT_EQ(sha256_file(dir / "clouds/scans/scan_001.h5"), sha256_file(dir / "again/scans/scan_001.h5"));
