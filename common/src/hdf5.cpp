@@ -139,10 +139,13 @@ std::vector<std::string> H5File::list(const std::string& group) const {
   Handle g(H5Gopen2(hid_t(id_), group.c_str(), H5P_DEFAULT), H5Gclose);
   if (!g.valid()) throw InputError(path_.string(), group + " is not a group");
   H5G_info_t info;
-  H5Gget_info(g.get(), &info);
+  // A corrupt file can make these fail or claim absurd counts (found by fuzz_hdf5): an input
+  // error, not a length_error or a loop over a billion links.
+  if (H5Gget_info(g.get(), &info) < 0 || info.nlinks > 1000000) throw InputError(path_.string(), "group " + group + " cannot be read (corrupt)");
   std::vector<std::string> names;
   for (hsize_t i = 0; i < info.nlinks; ++i) {
     const ssize_t size = H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (size < 0 || size > 4096) throw InputError(path_.string(), "a link name in group " + group + " cannot be read (corrupt)");
     std::string name(std::size_t(size), '\0');
     H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), std::size_t(size) + 1, H5P_DEFAULT);
     names.push_back(name);

@@ -2,12 +2,13 @@
 // files from many sources break, each given to the stage that reads it. Every case: exit code 2,
 // one line that names the file, the earlier output untouched and nothing else written beside
 // it; the cases whose header declares a huge size run with 1 GB of address space, so a size is
-// checked before it is allocated. The corpus is written to build/test-artifacts/bad_inputs/
+// checked before it is allocated. The inputs the fuzzers found (fuzz/regressions/) are cases too. The corpus is written to build/test-artifacts/bad_inputs/
 // (the fuzzers' seeds).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
+#include <tuple>
 
 #include "semap/common/hdf5.hpp"
 #include "semap/common/image.hpp"
@@ -239,6 +240,16 @@ std::vector<Case> write_corpus(const fs::path& d) {
     fs::create_directories(d / "drive_with_nan");
     fs::copy_file(d / "drive_with_nan.h5", d / "drive_with_nan/path.h5", fs::copy_options::overwrite_existing);
     cases.push_back({"drive_with_nan/path.h5", "semap-slam", "dataset", {}, "poses"});
+  }
+  // What the fuzzers found (fuzz/regressions/): kept as cases of the stage that reads them.
+  for (const auto& [kind, stage, port, output] : {std::tuple{"hdf5", "semap-colorize", "scan", "cloud"}, {"urdf", "semap-simulate", "scene", "dataset"}}) {
+    const fs::path folder = testing::source_dir() / "fuzz/regressions" / kind;
+    if (!fs::exists(folder)) continue;
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      const std::string name = "fuzz_" + entry.path().filename().string() + (std::string(kind) == "hdf5" ? ".h5" : ".urdf");
+      fs::copy_file(entry.path(), d / name, fs::copy_options::overwrite_existing);
+      cases.push_back({name, stage, port, {}, output, true});
+    }
   }
   return cases;
 }
