@@ -21,11 +21,11 @@ cp $bad/*.pcd $work/pcd/; cp $bad/*.h5 $work/hdf5/; cp $bad/*.toml configs/*.tom
 cp $bad/*.urdf* $work/urdf/
 for d in fuzz/regressions/*/; do [[ -d $d ]] && cp "$d"* "$work/$(basename "$d")/" 2>/dev/null || true; done
 run() {
-  # libhdf5 asks malloc for what a corrupt header claims (17 GB seen) and never touches it: the
-  # resident limit stays 2 GB, single allocations may be larger (docs/hardening.md).
-  local malloc_limit=2048
-  [[ $1 == hdf5 ]] && malloc_limit=65536
-  LSAN_OPTIONS=suppressions=fuzz/lsan.supp build-fuzz/bin/fuzz_$1 -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=$malloc_limit -timeout=25 -print_final_stats=1 \
+  # libhdf5 asks malloc for what a corrupt header claims (17 GB seen); a stage never touches it,
+  # but ASan's shadow would. As under a memory limit, allocations over 1 GB return NULL and
+  # libhdf5 reports the file corrupt (docs/hardening.md).
+  LSAN_OPTIONS=suppressions=fuzz/lsan.supp ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=1024:suppressions=fuzz/asan.supp \
+    build-fuzz/bin/fuzz_$1 -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=65536 -timeout=25 -print_final_stats=1 \
     -artifact_prefix=build-fuzz/findings/$1- $work/$1 >build-fuzz/$1.log 2>&1 || true
 }
 shift $(( $# < 2 ? $# : 2 ))
@@ -48,8 +48,8 @@ done
     log=build-fuzz/$h.log
     [[ -f $log ]] || continue
     ran=$(grep -o 'Done [0-9]* runs in [0-9]* second' $log | grep -o 'in [0-9]*' | grep -o '[0-9]*' || echo "stopped")
-    execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' $log | grep -o '[0-9]*$' || echo 0)
-    rate=$(grep -o 'stat::average_exec_per_sec: [0-9]*' $log | grep -o '[0-9]*$' || echo 0)
+    execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' $log | grep -o '[0-9]*$' || echo 0)
+    rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' $log | grep -o '[0-9]*$' || echo 0)
     cov=$(grep -o 'cov: [0-9]*' $log | tail -1 | grep -o '[0-9]*$' || echo 0)
     files=$(ls $work/$h | wc -l)
     found=$(ls build-fuzz/findings | grep -c "^$h-" || true)
