@@ -77,7 +77,7 @@ RawScan read_raw_scan(const std::filesystem::path& path, bool with_images) {
   const auto odometry = file.read<double>("/odometry").data;
   if (odometry.size() != 3) throw InputError(name, "dataset /odometry is not [3]");
   for (double v : odometry)
-    if (!std::isfinite(v)) throw InputError(name, "/odometry is not finite");
+    if (!std::isfinite(v)) throw InputError(name, "odometry is not finite");
   scan.odometry_x = odometry[0];
   scan.odometry_y = odometry[1];
   scan.odometry_yaw = odometry[2];
