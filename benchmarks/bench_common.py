@@ -41,6 +41,12 @@ def step_seconds(run_dir, step):
     return [s for s in manifest["steps"] if s["name"] == step][0]
 
 
+def step_wall_seconds(run_dir, step):
+    """A step's wall seconds from the manifest, from its last run when it was up to date."""
+    entry = step_seconds(run_dir, step)
+    return entry.get("wall_seconds", entry.get("last_run", {}).get("wall_seconds", float("nan")))
+
+
 def forced_step_timing(runner, run_dir, step, threads, repetitions):
     """Runs `runner` (a semap-run command line) with the step forced, `repetitions` times:
     (median wall seconds, largest peak memory in MB) of that step from the manifest."""

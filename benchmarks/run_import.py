@@ -21,7 +21,7 @@ import subprocess
 import time
 from pathlib import Path
 
-from bench_common import ROOT, benchmark_rows, fetch_data, forced_step_timing, machine, step_seconds
+from bench_common import ROOT, benchmark_rows, fetch_data, forced_step_timing, machine, step_wall_seconds as wall_seconds
 
 BIN = ROOT / "build/bin"
 RUN = Path("/tmp/semap_import_bench")
@@ -72,12 +72,6 @@ def difference(a, b):
     t = [sum(a[k][i] * (b[k][3] - a[k][3]) for k in range(3)) for i in range(3)]
     angle = math.degrees(math.acos(max(-1.0, min(1.0, (r[0][0] + r[1][1] + r[2][2] - 1) / 2))))
     return math.sqrt(sum(v * v for v in t)) * 100, angle
-
-
-def wall_seconds(run_dir, step):
-    """A step's wall seconds from the manifest, from its last run when it was up to date."""
-    entry = step_seconds(run_dir, step)
-    return entry.get("wall_seconds", entry.get("last_run", {}).get("wall_seconds", float("nan")))
 
 
 def open3d_fitness(matrix):
