@@ -8,6 +8,7 @@ add_library(semap_common STATIC
   src/hdf5.cpp
   src/image.cpp
   src/log.cpp
+  src/memory.cpp
   src/pcd_io.cpp
   src/plot.cpp
   src/pointcloud.cpp

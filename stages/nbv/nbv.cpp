@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "occupancy.hpp"
+#include "semap/common/memory.hpp"
 #include "semap/common/random.hpp"
 
 namespace semap::nbv {
@@ -82,6 +83,10 @@ Costmaps costmaps(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d
   m.nx = std::max(1, int(std::ceil((x1 - m.origin_x) / p.cell)));
   m.ny = std::max(1, int(std::ceil((y1 - m.origin_y) / p.cell)));
   const std::size_t cells = std::size_t(m.nx) * std::size_t(m.ny);
+  // The three float stacks and the byte maps, before any is allocated.
+  require_memory(std::uint64_t(cells) * (3 * sizeof(float) * std::uint64_t(m.orientations) + 4), "nbv.cell",
+                 "costmaps of " + std::to_string(m.orientations) + " x " + std::to_string(m.ny) + " x " + std::to_string(m.nx) + " cells",
+                 "a larger cell or fewer orientations need less");
   // Occupied voxels (every one at the finest resolution), obstacles for the base and the floor.
   std::vector<Eigen::Vector3d> occupied;
   std::vector<std::uint8_t> blocked(cells, 0), floor(cells, 0);

@@ -2,11 +2,14 @@
 // sweep's laser centre, and the fringe voxels the next best view looks for (Blodow et al. IV-B1).
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "occupancy.hpp"
 #include "semap/common/artifacts.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/log.hpp"
+#include "semap/common/memory.hpp"
 #include "semap/common/raw_scan.hpp"
 #include "semap/common/stage.hpp"
 #include "semap/common/text.hpp"
@@ -62,14 +65,19 @@ int main(int argc, char** argv) {
         points += rays.points.size();
         sweeps.push_back(std::move(rays));
       }
-      if (parallel)
-        all.push_back(std::move(sweeps));
-      else
-        oc::insert_scan_octomap(tree, sweeps);
+      all.push_back(std::move(sweeps));
       ++scans;
     }
-    if (parallel) oc::insert_scans(tree, all);
     if (scans == 0) throw semap::InputError(poses_path.string(), "no registered scan to insert");
+    const std::uint64_t needed = oc::insertion_bytes(tree, all);
+    semap::require_memory(needed, "octree.resolution",
+                          fmt::format("the octree of {} scans ({} points) at {} m", scans, points, tree.getResolution()),
+                          "a coarser resolution needs about its cube less");
+    log.info("octree memory estimate {:.0f} MB", double(needed) / (1 << 20));
+    if (parallel)
+      oc::insert_scans(tree, all);
+    else
+      for (const auto& sweeps : all) oc::insert_scan_octomap(tree, sweeps);
     oc::FringeParams fringe_params;
     fringe_params.min_unknown_neighbours = int(c.integer("min_unknown_neighbours"));
     fringe_params.min_height = c.real("min_height");

@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iostream>
+#include <sstream>
 #include <string>
 #include <atomic>
 #include <cmath>
 #include <limits>
 #include <tuple>
+
+#include <Eigen/Geometry>
 
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
@@ -14,6 +18,7 @@
 #include <tbb/parallel_for.h>
 
 #include "semap/common/error.hpp"
+#include "semap/common/log.hpp"
 
 namespace semap::octree {
 namespace {
@@ -159,6 +164,29 @@ void insert_scans(octomap::OcTree& tree, const std::vector<std::vector<SweepRays
   tree.prune();
 }
 
+std::uint64_t insertion_bytes(const octomap::OcTree& tree, const std::vector<std::vector<SweepRays>>& scans, std::size_t max_grid_voxels) {
+  // An OcTreeNode (value and children pointer) with malloc's overhead, plus its share of the
+  // parent's 8-pointer children array when rays leave most siblings empty: measured about 70
+  // bytes per leaf on the default kitchen at 1 to 5 cm (docs/octree.md).
+  constexpr double kBytesPerLeaf = 72;
+  const double resolution = tree.getResolution();
+  Eigen::AlignedBox3d box;
+  double ray_voxels = 0;
+  for (const auto& scan : scans)
+    for (const auto& sweep : scan) {
+      box.extend(sweep.origin);
+      for (const auto& p : sweep.points) {
+        box.extend(p.cast<double>());
+        ray_voxels += (p.cast<double>() - sweep.origin).norm() / resolution + 1;
+      }
+    }
+  if (box.isEmpty()) return 0;
+  const Eigen::Vector3d cells = (box.sizes() / resolution).array().floor() + 1;
+  const double box_voxels = cells.prod();
+  const double grid = box_voxels <= double(max_grid_voxels) ? box_voxels * (1 + 1 + sizeof(float)) : 0;
+  return std::uint64_t(grid + std::min(box_voxels, ray_voxels) * kBytesPerLeaf);
+}
+
 void insert_scan_octomap(octomap::OcTree& tree, const std::vector<SweepRays>& sweeps) {
   for (const auto& sweep : sweeps) {
     octomap::Pointcloud cloud;
@@ -221,7 +249,13 @@ std::unique_ptr<octomap::OcTree> read_octree(const std::filesystem::path& path) 
     std::getline(in, first);
     if (first.rfind("# Octomap OcTree file", 0) != 0) throw InputError(path.string(), "not an OctoMap OcTree file");
   }
+  // OctoMap reports its reading on std::cerr: into the stage's log (debug), so that a bad input
+  // found later is still one line.
+  std::ostringstream chatter;
+  std::streambuf* const cerr_buffer = std::cerr.rdbuf(chatter.rdbuf());
   std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(path.string()));
+  std::cerr.rdbuf(cerr_buffer);
+  if (!chatter.str().empty()) log().debug("{}: {}", path.string(), one_line(chatter.str()));
   if (!dynamic_cast<octomap::OcTree*>(tree.get())) throw InputError(path.string(), "not an OctoMap OcTree (another tree type, or a damaged file)");
   return std::unique_ptr<octomap::OcTree>(static_cast<octomap::OcTree*>(tree.release()));
 }

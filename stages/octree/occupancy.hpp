@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -67,6 +68,12 @@ void insert_scan(octomap::OcTree& tree, const std::vector<SweepRays>& sweeps);
 // tree built once from the grid at the end. The same log-odds floats as updateNode's, voxel for
 // voxel; a box too large for memory (`max_grid_voxels`) or a tree not empty goes the first way.
 void insert_scans(octomap::OcTree& tree, const std::vector<std::vector<SweepRays>>& scans, std::size_t max_grid_voxels = std::size_t(1) << 30);
+// What inserting `scans` into an empty tree holds at its peak, in bytes: the dense grid (when
+// insert_scans takes it) and the tree's leaves before pruning, one per distinct voxel the rays
+// cross (at most the rays' voxel steps, at most the key box). An estimate, to refuse a job that
+// cannot fit before OctoMap allocates it voxel by voxel.
+std::uint64_t insertion_bytes(const octomap::OcTree& tree, const std::vector<std::vector<SweepRays>>& scans,
+                              std::size_t max_grid_voxels = std::size_t(1) << 30);
 // OctoMap's own insertPointCloud, sweep by sweep (the peer, and the reference for agreement).
 void insert_scan_octomap(octomap::OcTree& tree, const std::vector<SweepRays>& sweeps);
 

@@ -112,5 +112,50 @@ TEST_F(WholeJob, KilledAtRandomPointsResumesToTheUninterruptedArtifacts) {
   expect_no_temporary_files(dir / "resumed");
 }
 
+// Each long step on its own: its command (the manifest's) killed with SIGKILL at a seeded random
+// point of its run (5 to 60 % of its time), for every step that takes 0.4 s or more; each time the step's outputs
+// are still the uninterrupted run's, and the runner's next run, forced through every killed step,
+// ends with every artifact equal to the uninterrupted run's and no temporary file anywhere.
+TEST_F(WholeJob, EachLongStepKilledPartWayLeavesItsOutputsAndTheNextRunResumes) {
+  const auto expected = outputs(reference());
+  const fs::path run_dir = dir / "steps_killed";
+  fs::copy(reference(), run_dir, fs::copy_options::recursive);
+  const auto manifest = nlohmann::json::parse(testing::read_text(reference() / "manifest.json"));
+  std::mt19937 random(20261217);
+  std::uniform_real_distribution<double> fraction(0.05, 0.6);
+  std::vector<std::string> forced;
+  int killed = 0, long_steps = 0;
+  for (const auto& step : manifest.at("steps")) {
+    const double seconds = step.value("wall_seconds", 0.0);
+    if (step.value("status", "") != "ran" || seconds < 0.4) continue;
+    const std::string name = step.at("name").get<std::string>();
+    SCOPED_TRACE(name);
+    ++long_steps;
+    ProcessOptions options;
+    options.capture_output = true;
+    options.working_directory = run_dir;
+    ChildProcess child({"/bin/sh", "-c", "exec " + step.at("command").get<std::string>()}, options);
+    std::this_thread::sleep_for(std::chrono::duration<double>(fraction(random) * seconds));
+    child.kill(SIGKILL);
+    const bool was_running = child.wait().signal == SIGKILL;
+    killed += was_running;
+    if (was_running) forced.push_back(name);
+    // Killed or finished first, its outputs are the uninterrupted run's (a finished run made the
+    // same bytes; a killed one committed nothing).
+    for (const auto& [port, o] : step.at("outputs").items())
+      EXPECT_EQ(content_hash(run_dir / o.at("path").get<std::string>()), o.at("sha256").get<std::string>()) << name << " " << port;
+  }
+  EXPECT_GE(long_steps, 8);
+  EXPECT_GE(2 * killed, long_steps) << "too few steps were still running when killed";
+  std::vector<std::string> argv = job(run_dir, 2);
+  argv.push_back("--force");
+  argv.insert(argv.end(), forced.begin(), forced.end());
+  const auto r = testing::run(argv);
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  for (const auto& name : forced) EXPECT_NE(r.stderr_text.find(name), std::string::npos);
+  EXPECT_EQ(outputs(run_dir), expected);
+  expect_no_temporary_files(run_dir);
+}
+
 }  // namespace
 }  // namespace semap
