@@ -25,6 +25,8 @@ const semap::StageSpec& spec() {
        real_param("point_normal_deg", 25.0, "deg", "a point can belong to a plane along an axis within this normal angle", 1.0, 44.9),
        real_param("distance", 0.025, "m", "inlier distance to a plane", 0.001, 1.0),
        real_param("outline_band", 0.01, "m", "a horizontal surface's outline from its inliers this close to it (not its edge faces); 0: all", 0.0, 1.0),
+       choice_param("outline_ends", "half_density", {"half_density", "extreme"},
+                    "a horizontal surface ends where its points' density halves (range noise spreads an edge's points past it) or at its extreme points"),
        integer_param("min_inliers", 500, "points", "a plane needs this many inliers before clustering", 3, 100000000),
        real_param("cluster_tolerance", 0.10, "m", "connected parts of a plane: points this close join", 0.001, 10.0),
        integer_param("min_cluster", 500, "points", "points per connected part of a plane", 3, 100000000),
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
     params.point_normal_deg = c.real("point_normal_deg");
     params.distance = c.real("distance");
     params.outline_band = c.real("outline_band");
+    params.half_density_ends = c.string("outline_ends") == "half_density";
     params.min_inliers = std::size_t(c.integer("min_inliers"));
     params.cluster_tolerance = c.real("cluster_tolerance");
     params.min_cluster = std::size_t(c.integer("min_cluster"));

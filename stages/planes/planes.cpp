@@ -94,6 +94,42 @@ std::uint64_t cell_key(const Eigen::Vector2d& q, double cell) {
   return (std::uint64_t(ix + (1 << 30)) << 32) ^ std::uint64_t(iy + (1 << 30));
 }
 
+// Where a horizontal surface ends along one direction: where its points' density has fallen
+// to half its level inside. Range noise runs along the beams, which cross a surface's edges
+// nearly horizontally, so an edge's points spread about 2 cm past it (1 cm noise at 1 m from a
+// laser 0.3 m above the top); a symmetric blur of a step keeps its half level at the step.
+// `along` holds the points' coordinates; an end that is no blurred step (a turned table's
+// corner, too few points) stays at the extreme point. Returns {low end, high end}.
+std::pair<double, double> half_density_ends(std::vector<double> along) {
+  // The density at a position: the points within a 2 cm window around it (wide enough to
+  // smooth over scan lines and sampling, narrow beside the spread), looked at every 2.5 mm.
+  constexpr double kWindow = 0.02, kStep = 0.0025, kPlateauFrom = 0.03, kPlateauTo = 0.13, kLongestTail = 0.025;
+  constexpr double kMinPlateau = 16;  // points per window for the level to mean anything
+  std::sort(along.begin(), along.end());
+  const double lo = along.front(), hi = along.back();
+  if (hi - lo < 2 * kPlateauTo) return {lo, hi};
+  auto density = [&](double at) {
+    return double(std::upper_bound(along.begin(), along.end(), at + kWindow / 2) - std::lower_bound(along.begin(), along.end(), at - kWindow / 2));
+  };
+  // Distance in from the extreme at which the density halves, or 0.
+  auto inset = [&](double extreme, double inward) {
+    std::vector<double> plateau;
+    for (double d = kPlateauFrom; d <= kPlateauTo; d += kStep) plateau.push_back(density(extreme + inward * d));
+    std::nth_element(plateau.begin(), plateau.begin() + std::ptrdiff_t(plateau.size() / 2), plateau.end());
+    const double level = plateau[plateau.size() / 2];
+    if (level < kMinPlateau) return 0.0;
+    double before = density(extreme);
+    if (before >= level / 2) return 0.0;
+    for (double d = kStep; d <= kLongestTail + 1e-9; d += kStep) {
+      const double now = density(extreme + inward * d);
+      if (now >= level / 2) return d - kStep * (now - level / 2) / std::max(now - before, 1e-9);
+      before = now;
+    }
+    return 0.0;  // no blurred step: the extreme stays
+  };
+  return {lo + inset(lo, 1.0), hi - inset(hi, -1.0)};
+}
+
 struct Candidate {
   Plane plane;
   std::size_t source = 0;  // the slab (one offset along one axis) it is a connected part of
@@ -331,6 +367,27 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
         for (std::size_t j = 0; j < projected.size(); ++j)
           if (plane_distance(part_plane, c.plane.inliers[j]) <= params.outline_band) face.push_back(projected[j]);
         if (face.size() >= 3) projected.swap(face);
+      }
+      if (k == 2 && params.half_density_ends) {
+        // Its ends along the room's two horizontal directions where the face's density halves.
+        std::array<std::pair<double, double>, 2> ends;
+        for (int a = 0; a < 2; ++a) {
+          std::vector<double> along;
+          along.reserve(projected.size());
+          for (const auto& q : projected) along.push_back(set.axes.col(a).dot(frame.from_plane(q)));
+          ends[std::size_t(a)] = half_density_ends(std::move(along));
+        }
+        std::vector<Eigen::Vector2d> inside;
+        for (const auto& q : projected) {
+          const Eigen::Vector3d w = frame.from_plane(q);
+          bool keep = true;
+          for (int a = 0; a < 2; ++a) {
+            const double s = set.axes.col(a).dot(w);
+            keep &= s >= ends[std::size_t(a)].first && s <= ends[std::size_t(a)].second;
+          }
+          if (keep) inside.push_back(q);
+        }
+        if (inside.size() >= 3) projected.swap(inside);
       }
       c.plane.hull = convex_hull(std::move(projected));
       c.plane.area = polygon_area(c.plane.hull);

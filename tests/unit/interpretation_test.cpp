@@ -221,5 +221,34 @@ TEST(Planes, AllPointsOnOnePlaneGiveOnePlaneAndNoRoom) {
   EXPECT_NEAR(set.planes[0].area, 4.0, 0.1);
 }
 
+// Range noise runs along the beams, which cross a horizontal surface nearly horizontally: a
+// table top whose points are spread 6 mm (sigma) along x ends where its density halves, not
+// where its farthest points lie (about 2 cm past); its y ends, not spread, stay where they are.
+TEST(Planes, AHorizontalSurfaceEndsWhereItsDensityHalvesNotWhereItsNoiseReaches) {
+  PointCloud c;
+  Rng rng(3);
+  testing::add_rectangle(c, {0, 0, 0.75}, {1.2, 0, 0}, {0, 0.8, 0}, {0, 0, 1}, 0.007, 0, rng, 0.001);
+  for (auto& p : c.points) p.x() += float(rng.normal(0, 0.006));
+  auto extents = [&](bool half_density) {
+    planes::Params params;
+    params.half_density_ends = half_density;
+    planes::Report report;
+    const auto set = planes::find_planes(c, params, 1, report);
+    EXPECT_EQ(set.planes.size(), 1u);
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = -lo;
+    const PlaneFrame frame = set.planes.at(0).frame(set.up());
+    for (const auto& q : set.planes.at(0).hull) {
+      const Eigen::Vector3d w = frame.from_plane(q);
+      lo = lo.cwiseMin(w.head<2>()), hi = hi.cwiseMax(w.head<2>());
+    }
+    return Eigen::Vector2d(hi - lo);
+  };
+  const Eigen::Vector2d extreme = extents(false), half = extents(true);
+  EXPECT_GT(extreme.x(), 1.2 + 0.025);  // about 3 sigma past each end
+  EXPECT_NEAR(half.x(), 1.2, 0.01);
+  EXPECT_NEAR(half.y(), 0.8, 0.006);
+  EXPECT_NEAR(extreme.y(), 0.8, 0.006);
+}
+
 }  // namespace
 }  // namespace semap
