@@ -72,7 +72,7 @@ def main():
         code, peak, estimate, _ = octree_at(out, octree_cmd, res)
         budget.append(f"| {res:.2f} | {code} | {estimate:.0f} | {peak:.0f} |")
     code, _, _, err = octree_at(out, octree_cmd, 0.01, {"SEMAP_MEMORY_LIMIT": "8G"})
-    refusal = err.strip().splitlines()[-1] if err.strip() else ""
+    refusal = next((l for l in err.splitlines() if "error:" in l), "")
     text = f"""# Load: the large generated kitchen through the whole job
 
 - date: {datetime.date.today().isoformat()}

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "semap/common/atomic_file.hpp"
@@ -100,6 +101,50 @@ std::string metrics_kind(const json& m) {
   if (m.contains("handles") && m.contains("planes")) return "interpretation";
   if (m.contains("type_right")) return "articulation";
   return "";
+}
+
+// What a step's section shows and how to read it, by its stage (and an evaluation's kind).
+std::string section_prose(const std::string& stage, const std::string& evaluates) {
+  static const std::map<std::string, std::string> by_stage = {
+      {"simulate", "The dataset the simulated PR2 recorded: its scan poses over the scene from above. The truth the evaluations compare "
+                   "with is kept beside the scans; no stage before the evaluations reads it."},
+      {"import", "A recording brought in as a dataset of raw scans: sweeps, images and the pose estimate of every scan."},
+      {"colorize", "Every scan's points coloured from the camera images that saw them (occlusion tested against the scan's own depth)."},
+      {"preprocess", "Scans cleaned (statistical outliers) with normals and curvature estimated: what registration and interpretation use."},
+      {"register", "The scans in one map frame: sweeps of a pose aligned to each other, each scan to the map, then a pose graph over all "
+                   "overlapping pairs. Its accuracy is in the registration evaluation below."},
+      {"octree", "Registered scans ray cast into an occupancy octree: occupied, free and unknown voxels, and the fringe (free next to "
+                 "unknown) that the next best view looks for."},
+      {"nbv", "The next best view (Blodow et al. IV-B): the costmap stack, one panel per heading, brighter where a view from there sees "
+              "more fringe and occupied voxels and zero where the robot cannot stand; then the sampled views over a top-down map, the "
+              "best ranked first."},
+      {"explore", "The exploration loop, planner against its baselines: coverage of the truth surface after every scan and against the "
+                  "distance driven."},
+      {"slam", "Feature SLAM (Trevor et al.): wall lines from the base laser, a factor graph of odometry and line measurements; the "
+               "optimised trajectory and the walls from above."},
+      {"surfaces", "Horizontal surfaces of every scan, merged in the map: one colour per surface from above, as Trevor et al.'s figure 7."},
+      {"planes", "The map's planes along the room's main directions, labelled floor, ceiling, wall, counter top, table, shelf or front."},
+      {"fixtures", "Handles and knobs: clusters standing 2.5 to 10 cm in front of the fronts."},
+      {"fronts", "Door and drawer front hypotheses: rectangles on the front planes split by colour, edges and fixtures."},
+      {"interact", "Every front the robot opened (Algorithm 1): the gripper trajectory and the joint fitted to it, one picture each."},
+      {"map", "The semantic map: furniture objects with their parts, joints and extents."},
+      {"export", "The map as OWL-DL for KnowRob, URDF and JSON."},
+      {"query", "The paper's queries answered over the map."}};
+  static const std::map<std::string, std::string> by_evaluation = {
+      {"registration", "Registration against the simulator's truth: every scan's pose error relative to the first scan, which anchors the map."},
+      {"interpretation", "Planes, handles and knobs, and fronts against the truth boxes: found, missed and false, with their errors."},
+      {"articulation", "Every opened front's fitted joint against the truth: type, axis and limits."},
+      {"map", "The semantic map against the truth: containers and their types, extents, handles on the right front, and the paper's "
+              "queries answered on the map and on the truth's own objects."},
+      {"surfaces", "Horizontal surfaces against the model's: found, in one piece, height error, and which the sensor could not see."},
+      {"slam", "The SLAM trajectory against the truth, beside odometry alone."},
+      {"labelled_surface", "The supporting surface found in a labelled real cloud against its points labelled table (IoU)."}};
+  if (stage == "evaluate") {
+    const auto it = by_evaluation.find(evaluates);
+    return it == by_evaluation.end() ? std::string() : it->second;
+  }
+  const auto it = by_stage.find(stage);
+  return it == by_stage.end() ? std::string() : it->second;
 }
 
 }  // namespace
@@ -231,7 +276,9 @@ std::string run_report_html(const fs::path& manifest_path, const json& summary) 
   if (f.contains("slam_rms_cm"))
     row("SLAM trajectory error, RMS", "-", fmt::format("{:.2f} cm (odometry {:.2f} cm)", f.at("slam_rms_cm").get<double>(), f.at("odometry_rms_cm").get<double>()));
   papers += "</table>\n";
-  body += "<h2 id=\"papers\">The papers' figures beside this run's</h2>\n" + papers;
+  body += "<h2 id=\"papers\">The papers' figures beside this run's</h2>\n<p>What Blodow et al. (IROS 2011) and Trevor et al. report for their "
+          "kitchens beside what this run measured against its truth; a row appears when the run has the step that measures it.</p>\n" +
+          papers;
 
   std::string contents = "<li><a href=\"#papers\">The papers' figures</a></li>\n";
   for (const auto& s : manifest.at("steps")) {
@@ -274,6 +321,11 @@ std::string run_report_html(const fs::path& manifest_path, const json& summary) 
       }
     }
     if (section.empty()) continue;
+    std::string evaluates;
+    for (const auto& step : summary.at("steps"))
+      if (step.at("name") == s.value("name", "")) evaluates = step.value("evaluates", "");
+    const std::string prose = section_prose(s.value("stage", ""), evaluates);
+    if (!prose.empty()) section = "<p>" + escape(prose) + "</p>\n" + section;
     const std::string name = s.value("name", ""), id = "step-" + name;
     contents += "<li><a href=\"#" + escape(id) + "\">" + escape(name) + "</a></li>\n";
     body += "<h2 id=\"" + escape(id) + "\">" + escape(name) + " <small>(semap-" + escape(s.value("stage", "")) + ")</small></h2>\n" + section;

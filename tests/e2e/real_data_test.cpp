@@ -156,5 +156,43 @@ TEST_F(RealData, AnMosdFrameAndPclsPlaneCloudRunAsSingleScanDatasets) {
   }
 }
 
+// The paper's own kitchen (its authors' IAS kitchen model) through the whole job of
+// pipelines/ias_kitchen.toml: the run's report carries the papers' figures beside the run's,
+// every row filled from this run's evaluations, and the findings a user relies on hold: every
+// front opened has its container of the right type, the joints are right, the handles are found
+// without false ones, registration within 1 cm.
+TEST_F(RealData, TheIasKitchensRunReportsThePapersFiguresBesideItsOwn) {
+  const auto urdf = testing::mirror_file(
+      "christian-rauch/tum-ros-pkg-code/f38da8990102358c709aa39ea735f1e86236d4d4/kitchen_model/ias_kitchen_defs/kitchen/ias_kitchen.urdf.xml");
+  if (urdf.empty()) GTEST_SKIP() << "the IAS kitchen model is not in the data mirror";
+  const auto r = testing::run({testing::bin("semap-run").string(), (testing::source_dir() / "pipelines/ias_kitchen.toml").string(), "--dataset",
+                               urdf.parent_path().parent_path().string(), "--out", (dir / "ias").string(), "--threads", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("report: "), std::string::npos);
+  const std::string html = testing::read_text(dir / "ias/report.html");
+  const auto figures = nlohmann::json::parse(testing::read_text(dir / "ias/report.json")).at("figures");
+  // Every row of the papers' table, with the paper's figure and this run's.
+  for (const char* paper : {"17 of 18", "360 s (512 s for plain ICP)", "every opened front", "3 of 3", "missed a sideboard"})
+    EXPECT_NE(html.find(paper), std::string::npos) << paper;
+  EXPECT_NE(html.find(std::to_string(figures.at("handles_found").get<int>()) + " of 22, " + std::to_string(figures.at("handles_false").get<int>()) +
+                      " false"),
+            std::string::npos);
+  EXPECT_NE(html.find("SLAM trajectory error"), std::string::npos);
+  EXPECT_GE(figures.at("handles_found").get<int>(), 20);
+  EXPECT_EQ(figures.at("handles_false").get<int>(), 0);
+  EXPECT_EQ(figures.at("joints_right").get<int>(), figures.at("interactions").get<int>());
+  EXPECT_EQ(figures.at("interactions").get<int>(), 22);
+  EXPECT_LT(figures.at("registration_worst_cm").get<double>(), 1.0);
+  EXPECT_LT(figures.at("slam_rms_cm").get<double>(), figures.at("odometry_rms_cm").get<double>());
+  EXPECT_EQ(figures.at("surfaces_observable_met").get<int>(), figures.at("surfaces_observable").get<int>());
+  // The map's containers: every truth front's, of the right type.
+  const auto map = nlohmann::json::parse(testing::read_text(dir / "ias/map/evaluation.json")).at("containers");
+  EXPECT_EQ(map.at("matched"), map.at("truth_fronts"));
+  EXPECT_EQ(map.at("type_right"), map.at("truth_fronts"));
+  // Each step's section says what it shows (the papers' table, registration, the map).
+  EXPECT_NE(html.find("What Blodow et al. (IROS 2011) and Trevor et al. report"), std::string::npos);
+  EXPECT_NE(html.find("Registration against the simulator's truth"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace semap
