@@ -8,6 +8,7 @@
 #include "evaluate_common.hpp"
 #include "query.hpp"
 #include "semantic_map.hpp"
+#include "surface_metrics.hpp"
 #include "semap/common/image.hpp"
 #include "semap/common/plot.hpp"
 #include "semap/common/raw_scan.hpp"
@@ -187,11 +188,17 @@ json map_metrics(const MapInputs& in) {
   // in its footprint.
   const auto map_answers = query::answer(map, "", query::Params{});
   const auto truth_answers = query::answer(truth_objects, "", query::Params{});
+  // What the laser saw of each: a surface no scan saw from above cannot be in any map.
+  const auto top_points = top_face_points_best_scan(in.dataset);
   json surfaces = json::array();
-  bool surfaces_equal = true;
+  bool surfaces_equal = true, observable_equal = true;
+  int observable_surfaces = 0, observable_within = 0;
   for (const auto& ts : truth_answers.surfaces) {
     const auto& t = truth_objects.objects[std::size_t(ts.object)];
     json row = {{"truth", t.name}, {"truth_type", sm::to_string(t.type)}, {"truth_answer", ts.storage_below ? "CounterTop" : "Table"}};
+    const auto seen = top_points.find(t.name);
+    row["top_face_points"] = seen == top_points.end() ? 0 : seen->second;
+    row["observable"] = row["top_face_points"].get<std::size_t>() >= kObservableTopPoints;
     for (const auto& ms : map_answers.surfaces) {
       const auto& m = map.objects[std::size_t(ms.object)];
       const Eigen::Vector3d q = t.pose.inverse() * m.pose.translation();
@@ -205,7 +212,14 @@ json map_metrics(const MapInputs& in) {
       row["width_error_cm"] = (size.y() - true_size.y()) * 100;
       row["height_error_cm"] = ((m.pose * Eigen::Vector3d(0, 0, m.extents.z() / 2)).z() - (t.pose * Eigen::Vector3d(0, 0, t.extents.z() / 2)).z()) * 100;
     }
-    surfaces_equal &= row.contains("map_answer") && row["map_answer"] == row["truth_answer"];
+    const bool equal = row.contains("map_answer") && row["map_answer"] == row["truth_answer"];
+    surfaces_equal &= equal;
+    if (row["observable"].get<bool>()) {
+      ++observable_surfaces;
+      observable_equal &= equal;
+      observable_within += row.contains("depth_error_cm") && std::abs(row["depth_error_cm"].get<double>()) <= 2 &&
+                           std::abs(row["width_error_cm"].get<double>()) <= 2;
+    }
     surfaces.push_back(row);
   }
   // The other two queries, answers as truth fronts.
@@ -235,7 +249,8 @@ json map_metrics(const MapInputs& in) {
           {"queries",
            {{"doors_with_two_or_more_handles", {{"map", map_several}, {"truth", truth_several}, {"equal", map_several == truth_several}}},
             {"containers_with_handle_and_knob", {{"map", map_knob}, {"truth", truth_knob}, {"equal", map_knob == truth_knob}}},
-            {"counter_tops_and_tables", {{"equal", surfaces_equal}}}}},
+            {"counter_tops_and_tables", {{"equal", surfaces_equal}, {"equal_where_observable", observable_equal}}}}},
+          {"observable_surfaces", {{"truth", observable_surfaces}, {"within_2cm", observable_within}}},
           {"missing", map.missing},
           {"world_from_map", matrix_row_major(world)}};
 }
@@ -310,10 +325,18 @@ std::string map_report(const json& m) {
   out += "\n| truth surface | its answer | map surface | map's answer | depth / width / height error cm |\n|---|---|---|---|---|\n";
   for (const auto& s : m.at("surfaces"))
     out += fmt::format("| {} | {} | {} | {} | {} |\n", s.at("truth").get<std::string>(), s.at("truth_answer").get<std::string>(),
-                       s.contains("map") ? s.at("map").get<std::string>() : "not found", s.contains("map_answer") ? s.at("map_answer").get<std::string>() : "-",
+                       s.contains("map")           ? s.at("map").get<std::string>()
+                       : s.value("observable", true) ? std::string("not found")
+                                                     : fmt::format("not found: never seen from above ({} laser points on its top)", s.value("top_face_points", 0)),
+                       s.contains("map_answer") ? s.at("map_answer").get<std::string>() : "-",
                        s.contains("depth_error_cm") ? fmt::format("{:.1f} / {:.1f} / {:.1f}", s.at("depth_error_cm").get<double>(),
                                                                   s.at("width_error_cm").get<double>(), s.at("height_error_cm").get<double>())
                                                     : "-");
+  if (m.contains("observable_surfaces"))
+    out += fmt::format("\nCounter tops and tables the laser saw from above ({} points or more on the top in one scan): {}, of them {} with depth and width "
+                       "within 2 cm; the counter-top-or-table query over them is {} the truth's.\n",
+                       kObservableTopPoints, m.at("observable_surfaces").at("truth").get<int>(), m.at("observable_surfaces").at("within_2cm").get<int>(),
+                       m.at("queries").at("counter_tops_and_tables").value("equal_where_observable", false) ? "as" : "not as");
   out += "\n## Containers\n\n| object | type | truth front | truth type | centre error cm | width / height error cm | depth m |\n|---|---|---|---|---|---|---|\n";
   for (const auto& r : m.at("containers").at("rows")) {
     if (r.at("truth").is_null()) {

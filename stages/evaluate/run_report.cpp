@@ -225,8 +225,10 @@ json run_summary(const fs::path& manifest_path) {
         figures["joints_right"] = m.at("type_right"), figures["interactions"] = m.at("interactions");
       } else if (kind == "map") {
         int equal = 0, queries = 0;
-        for (const auto& [name, q] : m.at("queries").items()) equal += q.value("equal", false), ++queries;
-        figures["queries_equal"] = equal, figures["queries"] = queries;
+        int equal_observable = 0;
+        for (const auto& [name, q] : m.at("queries").items())
+          equal += q.value("equal", false), equal_observable += q.value("equal_where_observable", q.value("equal", false)), ++queries;
+        figures["queries_equal"] = equal, figures["queries"] = queries, figures["queries_equal_where_observable"] = equal_observable;
       } else if (kind == "surfaces" && !figures.contains("surfaces_found")) {
         figures["surfaces_found"] = m.at("found"), figures["surfaces_truth"] = m.at("truth_surfaces");
         figures["surfaces_observable"] = m.value("observable", 0), figures["surfaces_observable_met"] = m.value("observable_one_piece_within_1cm", 0);
@@ -264,7 +266,9 @@ std::string run_report_html(const fs::path& manifest_path, const json& summary) 
   if (f.contains("joints_right"))
     row("joint type of the opened fronts", "every opened front", fmt::format("{} of {}", f.at("joints_right").get<int>(), f.at("interactions").get<int>()));
   if (f.contains("queries"))
-    row("the paper's queries as on the truth", "3 of 3", fmt::format("{} of {}", f.at("queries_equal").get<int>(), f.at("queries").get<int>()));
+    row("the paper's queries as on the truth", "3 of 3",
+        fmt::format("{} of {} ({} of {} over the surfaces the laser saw from above)", f.at("queries_equal").get<int>(), f.at("queries").get<int>(),
+                    f.value("queries_equal_where_observable", f.at("queries_equal").get<int>()), f.at("queries").get<int>()));
   if (f.contains("surfaces_found")) {
     std::string lost;
     for (const auto& n : f.at("surfaces_not_found")) lost += (lost.empty() ? "" : ", ") + n.get<std::string>();

@@ -130,6 +130,26 @@ std::vector<std::vector<std::size_t>> top_face_points(const fs::path& dataset, c
 
 }  // namespace
 
+std::map<std::string, std::size_t> top_face_points_best_scan(const fs::path& dataset) {
+  std::ifstream in(dataset / "truth.json");
+  if (!in) throw InputError((dataset / "truth.json").string(), "cannot be read");
+  const json truth = json::parse(in, nullptr, false);
+  if (truth.is_discarded() || !truth.contains("surfaces")) throw InputError((dataset / "truth.json").string(), "has no surfaces");
+  std::vector<std::vector<Eigen::Vector2d>> polygons;
+  for (const auto& t : truth.at("surfaces")) {
+    polygons.emplace_back();
+    for (const auto& q : t.at("polygon")) polygons.back().emplace_back(q.at(0).get<double>(), q.at(1).get<double>());
+  }
+  const auto counts = top_face_points(dataset, truth, polygons);
+  std::map<std::string, std::size_t> best;
+  for (std::size_t t = 0; t < counts.size(); ++t) {
+    std::size_t most = 0;
+    for (const auto c : counts[t]) most = std::max(most, c);
+    best[truth.at("surfaces")[t].at("object").get<std::string>()] = most;
+  }
+  return best;
+}
+
 json surface_metrics(const fs::path& surfaces, const fs::path& poses, const fs::path& dataset) {
   const Eigen::Isometry3d world_from = world_from_map(poses, dataset);
   const auto found = read_surfaces(surfaces, world_from);
@@ -197,7 +217,8 @@ json surface_metrics(const fs::path& surfaces, const fs::path& poses, const fs::
   for (auto& row : rows) {
     found_count += row.at("found").get<bool>(), one_piece += row.at("one_piece").get<bool>();
     const double h = row.at("height").get<double>();
-    const bool seen = row.at("area_m2").get<double>() >= 0.05 && row.at("top_points_best_scan").get<std::size_t>() >= 500 && h >= 0.3 && h <= 2.2;
+    const bool seen = row.at("area_m2").get<double>() >= 0.05 && row.at("top_points_best_scan").get<std::size_t>() >= kObservableTopPoints && h >= 0.3 &&
+                      h <= 2.2;
     row["observable"] = seen;
     observable += seen;
     observable_met += seen && row.at("one_piece").get<bool>() && std::abs(row.at("height_error_cm").get<double>()) <= 1.0;
