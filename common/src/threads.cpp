@@ -2,10 +2,13 @@
 
 #include <omp.h>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include <atomic>
 #include <opencv2/core.hpp>
+#include <exception>
 #include <thread>
+#include <vector>
 
 namespace semap {
 namespace {
@@ -27,5 +30,18 @@ ThreadLimit::ThreadLimit(int threads) : threads_(threads > 0 ? threads : hardwar
 }
 
 ThreadLimit::~ThreadLimit() { current_limit = 0; }
+
+void parallel_for_each_index(std::size_t n, const std::function<void(std::size_t)>& body) {
+  std::vector<std::exception_ptr> errors(n);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+    try {
+      body(i);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
 
 }  // namespace semap

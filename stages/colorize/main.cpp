@@ -9,6 +9,7 @@
 #include "semap/common/pcd_io.hpp"
 #include "semap/common/progress.hpp"
 #include "semap/common/stage.hpp"
+#include "semap/common/threads.hpp"
 
 namespace {
 
@@ -66,11 +67,12 @@ int main(int argc, char** argv) {
     const auto scans = ctx.folder_files("dataset", "scans", ".h5");
     ctx.write_directory("clouds", "colourised_scans", 1, [&](const fs::path& dir) {
       semap::Progress progress("colorize", scans.size());
-      for (const auto& scan : scans) {
-        semap::write_file_atomically(dir / (scan.stem().string() + ".pcd"),
-                                     semap::encode_pcd(colorize_file(scan, params), semap::PcdFormat::BinaryCompressed));
+      // Scans side by side keep both cores busy through each one's reading and encoding.
+      semap::parallel_for_each_index(scans.size(), [&](std::size_t i) {
+        semap::write_file_atomically(dir / (scans[i].stem().string() + ".pcd"),
+                                     semap::encode_pcd(colorize_file(scans[i], params), semap::PcdFormat::BinaryCompressed));
         progress.advance();
-      }
+      });
     });
   });
 }

@@ -6,6 +6,7 @@
 #include "semap/common/progress.hpp"
 #include "semap/common/pcd_io.hpp"
 #include "semap/common/stage.hpp"
+#include "semap/common/threads.hpp"
 
 namespace {
 
@@ -65,10 +66,11 @@ int main(int argc, char** argv) {
     const auto clouds = ctx.folder_files("clouds", "", ".pcd");
     ctx.write_directory("clouds", "preprocessed_scans", 1, [&](const std::filesystem::path& dir) {
       semap::Progress progress("preprocess", clouds.size());
-      for (const auto& cloud : clouds) {
-        semap::write_file_atomically(dir / cloud.filename(), semap::encode_pcd(process(cloud), semap::PcdFormat::BinaryCompressed));
+      // Two scans at a time keep both cores busy through each one's reading and encoding.
+      semap::parallel_for_each_index(clouds.size(), [&](std::size_t i) {
+        semap::write_file_atomically(dir / clouds[i].filename(), semap::encode_pcd(process(clouds[i]), semap::PcdFormat::BinaryCompressed));
         progress.advance();
-      }
+      });
     });
   });
 }
