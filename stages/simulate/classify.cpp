@@ -108,6 +108,22 @@ void classify(Scene& scene) {
       link.type = board_type(scene, boxes, l);
     }
   }
+  // 4. A solid block's free top is a support surface too (the IAS model's 0.555 m "cuboid"):
+  // 0.05 m2 or more, in the band a robot reaches, with nothing standing on most of it.
+  for (std::size_t l = 0; l < scene.links.size(); ++l) {
+    Link& link = scene.links[l];
+    if (link.type != ObjectType::None || on_front[l] || link.visuals.empty() || boxes[l].isEmpty()) continue;
+    const Eigen::AlignedBox3d& box = boxes[l];
+    const Eigen::Vector3d size = box.sizes();
+    if (size.z() <= 0.06 || std::min(size.x(), size.y()) < 0.15 || size.x() * size.y() < 0.05 || box.max().z() < 0.3 || box.max().z() > 2.2) continue;
+    double covered = 0;
+    for (std::size_t o = 0; o < scene.links.size(); ++o) {
+      if (o == l || boxes[o].isEmpty() || std::abs(boxes[o].min().z() - box.max().z()) > 0.03) continue;
+      const Eigen::Vector2d lo = box.min().head<2>().cwiseMax(boxes[o].min().head<2>()), hi = box.max().head<2>().cwiseMin(boxes[o].max().head<2>());
+      if ((hi.array() > lo.array()).all()) covered += (hi - lo).prod();
+    }
+    if (covered < 0.5 * size.x() * size.y()) link.type = ObjectType::Shelf;
+  }
 }
 
 void enclose_in_room(Scene& scene, double margin, double height) {

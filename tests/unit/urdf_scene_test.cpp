@@ -141,6 +141,26 @@ TEST(IasKitchen, ExpandsToTheModelsLinksJointsAndHandles) {
   EXPECT_EQ(count[ObjectType::CounterTop], 4);
   EXPECT_EQ(count[ObjectType::Table], 1);
   EXPECT_EQ(count[ObjectType::Wall], 2);
+  // Seven shelves: the rack's three boards, the wall shelf's three and the free top of the
+  // 0.555 m cuboid block (a support surface too, whatever its link says).
+  EXPECT_EQ(count[ObjectType::Shelf], 7);
+  EXPECT_EQ(loaded.scene.links[loaded.scene.find_link("cuboid_top_link")].type, ObjectType::Shelf);
+}
+
+// A solid block's free top is a support surface; a block with a board on it is not (the board is).
+TEST_F(UrdfTest, ABlocksFreeTopIsASupportSurface) {
+  testing::write_text(dir / "s.urdf",
+                      "<robot name=\"s\"><link name=\"room\"/>"
+                      "<link name=\"block\"><visual><origin xyz=\"0 0 0.3\"/><geometry><box size=\"0.5 0.8 0.6\"/></geometry></visual></link>"
+                      "<link name=\"base\"><visual><origin xyz=\"2 0 0.4\"/><geometry><box size=\"0.5 0.8 0.8\"/></geometry></visual></link>"
+                      "<link name=\"board\"><visual><origin xyz=\"2 0 0.815\"/><geometry><box size=\"0.5 0.8 0.03\"/></geometry></visual></link>"
+                      "<joint name=\"a\" type=\"fixed\"><parent link=\"room\"/><child link=\"block\"/></joint>"
+                      "<joint name=\"b\" type=\"fixed\"><parent link=\"room\"/><child link=\"base\"/></joint>"
+                      "<joint name=\"c\" type=\"fixed\"><parent link=\"room\"/><child link=\"board\"/></joint></robot>");
+  const UrdfScene loaded = load_urdf_scene(dir / "s.urdf");
+  EXPECT_EQ(loaded.scene.links[loaded.scene.find_link("block")].type, ObjectType::Shelf);
+  EXPECT_EQ(loaded.scene.links[loaded.scene.find_link("base")].type, ObjectType::None);
+  EXPECT_NE(loaded.scene.links[loaded.scene.find_link("board")].type, ObjectType::None);
 }
 
 TEST_F(UrdfTest, IasExpansionPassesCheckUrdf) {
