@@ -17,6 +17,7 @@
 #include "semap/common/plot.hpp"
 #include "semap/common/raw_scan.hpp"
 #include "semap/common/stage.hpp"
+#include "semap/common/threads.hpp"
 #include "surfaces.hpp"
 
 namespace fs = std::filesystem;
@@ -126,6 +127,7 @@ int main(int argc, char** argv) {
       names.push_back(ctx.input("cloud").stem().string());
     } else {
       const auto poses = semap::read_scan_poses(ctx.input("poses"));
+      std::vector<std::size_t> pose_of;
       for (std::size_t i = 0; i < poses.names.size(); ++i) {
         if (!poses.registered[i]) {
           log.warn("{}: not registered, left out", poses.names[i]);
@@ -133,14 +135,20 @@ int main(int argc, char** argv) {
         }
         const fs::path file = ctx.input("clouds") / (poses.names[i] + ".pcd");
         if (!fs::is_regular_file(file)) throw semap::InputError(file.string(), "no cloud for scan " + poses.names[i] + " of the poses");
-        semap::PointCloud cloud = semap::read_pcd(file);
+        pose_of.push_back(i);
+        names.push_back(poses.names[i]);
+      }
+      // Read side by side: each cloud's decoding is single-threaded.
+      scans.resize(pose_of.size());
+      semap::parallel_for_each_index(pose_of.size(), [&](std::size_t k) {
+        const std::size_t i = pose_of[k];
+        semap::PointCloud cloud = semap::read_pcd(ctx.input("clouds") / (poses.names[i] + ".pcd"));
         const Eigen::Isometry3f m = poses.map_from_scan[i].cast<float>();
         for (auto& q : cloud.points) q = m * q;
         for (auto& n : cloud.normals) n = m.linear() * n;
         cloud.sensor_origin = m * cloud.sensor_origin;
-        scans.push_back(std::move(cloud));
-        names.push_back(poses.names[i]);
-      }
+        scans[k] = std::move(cloud);
+      });
       if (scans.empty()) throw semap::InputError(ctx.input("poses").string(), "no registered scan");
     }
     Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
