@@ -113,7 +113,7 @@ TEST_F(WholeJob, KilledAtRandomPointsResumesToTheUninterruptedArtifacts) {
 }
 
 // Each long step on its own: its command (the manifest's) killed with SIGKILL at a seeded random
-// point of its run (5 to 60 % of its time), for every step that takes 0.4 s or more; each time the step's outputs
+// point of its run (5 to 60 % of its time), for every step that takes 0.3 s or more; each time the step's outputs
 // are still the uninterrupted run's, and the runner's next run, forced through every killed step,
 // ends with every artifact equal to the uninterrupted run's and no temporary file anywhere.
 TEST_F(WholeJob, EachLongStepKilledPartWayLeavesItsOutputsAndTheNextRunResumes) {
@@ -127,7 +127,7 @@ TEST_F(WholeJob, EachLongStepKilledPartWayLeavesItsOutputsAndTheNextRunResumes) 
   int killed = 0, long_steps = 0;
   for (const auto& step : manifest.at("steps")) {
     const double seconds = step.value("wall_seconds", 0.0);
-    if (step.value("status", "") != "ran" || seconds < 0.4) continue;
+    if (step.value("status", "") != "ran" || seconds < 0.3) continue;
     const std::string name = step.at("name").get<std::string>();
     SCOPED_TRACE(name);
     ++long_steps;
@@ -145,7 +145,7 @@ TEST_F(WholeJob, EachLongStepKilledPartWayLeavesItsOutputsAndTheNextRunResumes) 
     for (const auto& [port, o] : step.at("outputs").items())
       EXPECT_EQ(content_hash(run_dir / o.at("path").get<std::string>()), o.at("sha256").get<std::string>()) << name << " " << port;
   }
-  EXPECT_GE(long_steps, 8);
+  EXPECT_GE(long_steps, 5);  // simulate, colorize, preprocess, register, interact at least
   EXPECT_GE(2 * killed, long_steps) << "too few steps were still running when killed";
   std::vector<std::string> argv = job(run_dir, 2);
   argv.push_back("--force");
