@@ -59,7 +59,9 @@ TEST(MemoryBudget, AnOctreeTooFineForTheMemoryLimitIsRefusedAndTheEarlierOctreeK
   EXPECT_EQ(hash_of("octree/map.ot"), before);
 }
 
-#if defined(__has_feature)
+#if defined(__SANITIZE_ADDRESS__)  // GCC's
+#define SEMAP_UNDER_ASAN 1
+#elif defined(__has_feature)  // clang's
 #if __has_feature(address_sanitizer)
 #define SEMAP_UNDER_ASAN 1
 #endif
