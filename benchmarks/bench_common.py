@@ -41,10 +41,15 @@ def step_seconds(run_dir, step):
     return [s for s in manifest["steps"] if s["name"] == step][0]
 
 
+def step_timing(entry):
+    """(wall s, cpu s, peak MB) of a manifest step entry, from its last run when it was up to date."""
+    src = entry if "wall_seconds" in entry else entry.get("last_run", {})
+    return src.get("wall_seconds", float("nan")), src.get("cpu_seconds", float("nan")), src.get("peak_rss_mb", float("nan"))
+
+
 def step_wall_seconds(run_dir, step):
     """A step's wall seconds from the manifest, from its last run when it was up to date."""
-    entry = step_seconds(run_dir, step)
-    return entry.get("wall_seconds", entry.get("last_run", {}).get("wall_seconds", float("nan")))
+    return step_timing(step_seconds(run_dir, step))[0]
 
 
 def forced_step_timing(runner, run_dir, step, threads, repetitions):

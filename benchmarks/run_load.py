@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_common import ROOT, machine  # noqa: E402
+from bench_common import ROOT, machine, step_timing  # noqa: E402
 
 BIN = ROOT / "build" / "bin"
 
@@ -29,12 +29,6 @@ def run_job(out, threads):
 
 def step_of(manifest, name):
     return [s for s in manifest["steps"] if s["name"] == name][0]
-
-
-def timing(entry):
-    """(wall s, cpu s, peak MB) of a step, from its last run when it was up to date."""
-    src = entry if "wall_seconds" in entry else entry.get("last_run", {})
-    return src.get("wall_seconds", float("nan")), src.get("cpu_seconds", float("nan")), src.get("peak_rss_mb", float("nan"))
 
 
 def octree_at(out, command, resolution, env_extra=None):
@@ -62,7 +56,7 @@ def main():
     total = [0.0, 0.0]
     rows = []
     for s in manifest["steps"]:
-        wall, cpu, peak = timing(s)
+        wall, cpu, peak = step_timing(s)
         rows.append(f"| {s['name']} | {s['stage']} | {wall:.1f} | {cpu:.1f} | {peak:.0f} |")
         total[0] += wall
         total[1] = max(total[1], peak)

@@ -300,11 +300,16 @@ int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<
                                 spec.params, sets);
 
     if (status) {
-      const auto records = hash_inputs(inputs);
+      // A missing output settles it without hashing the inputs (a dataset is hundreds of MB).
       std::string reason;
-      for (const auto& [name, path] : outputs) {
-        reason = staleness(path, spec, config, seed, records);
-        if (!reason.empty()) break;
+      for (const auto& [name, path] : outputs)
+        if (reason.empty() && !fs::exists(path)) reason = path.string() + " does not exist";
+      if (reason.empty()) {
+        const auto records = hash_inputs(inputs);
+        for (const auto& [name, path] : outputs) {
+          reason = staleness(path, spec, config, seed, records);
+          if (!reason.empty()) break;
+        }
       }
       nlohmann::json answer = {{"up_to_date", reason.empty()}, {"reason", reason}, {"config_hash", config.hash()}};
       std::cout << answer.dump() << "\n";
