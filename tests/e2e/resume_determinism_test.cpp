@@ -94,14 +94,20 @@ TEST_F(WholeJob, IsByteIdenticalRunToRunAndAgreesWithinTolerancesAtOneThread) {
 
 TEST_F(WholeJob, KilledAtRandomPointsResumesToTheUninterruptedArtifacts) {
   const auto expected = outputs(reference());
-  std::mt19937 random(20261216);  // seeded: the same kill points on every run of the test
-  std::uniform_int_distribution<int> delay_ms(300, 9000);
+  // Kill points as fractions of the uninterrupted job's time on this machine, so a faster or
+  // slower machine still kills part-way; seeded, the same fractions on every run of the test.
+  // Five kills of at most a fifth each cannot together outrun the job (a killed step restarts).
+  double job_seconds = 0;
+  for (const auto& step : nlohmann::json::parse(testing::read_text(reference() / "manifest.json")).at("steps"))
+    job_seconds += step.at("wall_seconds").get<double>();
+  std::mt19937 random(20261216);
+  std::uniform_real_distribution<double> fraction(0.03, 0.2);
   int killed = 0;
   for (int attempt = 0; attempt < 5; ++attempt) {
     ProcessOptions options;
     options.capture_output = true;
     ChildProcess child(job(dir / "resumed", 2), options);
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(random)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(1000 * job_seconds * fraction(random))));
     child.kill(SIGKILL);  // the runner's stages die with it (PR_SET_PDEATHSIG)
     killed += child.wait().signal == SIGKILL;
   }
