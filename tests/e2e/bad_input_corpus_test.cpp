@@ -23,20 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 using testing::bin;
 
-// ASan reserves terabytes of address space at start: a stage built with it cannot run under
-// `ulimit -v`, so the memory-bound cases are left to the normal build.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAddressSanitizer = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kAddressSanitizer = true;
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
-#else
-constexpr bool kAddressSanitizer = false;
-#endif
-
 struct Case {
   std::string name;    // the corpus file's name
   std::string stage;   // the executable that reads it
@@ -277,7 +263,7 @@ TEST(BadInputCorpus, EveryCaseExitsTwoWithOneLineNamingTheFileAndWritesNothing) 
   const fs::path out_dir = fs::path(SEMAP_TEST_TMP) / "bad_input_outputs";
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    if (c.limit_memory && kAddressSanitizer) continue;
+    if (c.limit_memory && testing::kAddressSanitizer) continue;  // run under ulimit -v: left to the normal build
     fs::remove_all(out_dir);
     fs::create_directories(out_dir);
     // An earlier output in place: it must survive the failed run byte for byte.

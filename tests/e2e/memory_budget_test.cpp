@@ -59,20 +59,10 @@ TEST(MemoryBudget, AnOctreeTooFineForTheMemoryLimitIsRefusedAndTheEarlierOctreeK
   EXPECT_EQ(hash_of("octree/map.ot"), before);
 }
 
-#if defined(__SANITIZE_ADDRESS__)  // GCC's
-#define SEMAP_UNDER_ASAN 1
-#elif defined(__has_feature)  // clang's
-#if __has_feature(address_sanitizer)
-#define SEMAP_UNDER_ASAN 1
-#endif
-#endif
-
 // The system's own limit, not only semap's variable: an address-space limit (ulimit -v), as a
 // batch system sets one. ASan reserves terabytes of address space and cannot start under it.
 TEST(MemoryBudget, TheAddressSpaceLimitIsReadAsWhatIsAvailable) {
-#ifdef SEMAP_UNDER_ASAN
-  GTEST_SKIP() << "AddressSanitizer cannot run under ulimit -v";
-#endif
+  if (testing::kAddressSanitizer) GTEST_SKIP() << "AddressSanitizer cannot run under ulimit -v";
   expect_refused(run_step("octree", "ulimit -v 1000000;", "--set resolution=0.01"), "octree.resolution");
 }
 

@@ -12,6 +12,21 @@
 
 namespace semap::testing {
 
+// Whether this build (tests and stages alike) has AddressSanitizer: it reserves terabytes of
+// address space at start, so nothing built with it runs under `ulimit -v`. GCC says so with
+// __SANITIZE_ADDRESS__, clang through __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kAddressSanitizer = true;
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+
 // build/bin, where every semap executable is.
 inline std::filesystem::path bin(const std::string& program) { return std::filesystem::path(SEMAP_BIN_DIR) / program; }
 inline std::filesystem::path source_dir() { return SEMAP_SOURCE_DIR; }
