@@ -43,8 +43,8 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
   const double cos_normal = std::cos(p.normal_deg * M_PI / 180);
   const double sin_grazing = std::sin(p.grazing_deg * M_PI / 180);
   const Eigen::Vector3d sensor = cloud.sensor_origin.cast<double>();
-  auto agrees = [&](const Eigen::Vector4d& plane, std::uint32_t i) {
-    if (plane_distance(plane, cloud.points[i]) > p.distance) return false;
+  // Whether point i's normal agrees with a plane it lies within `distance` of.
+  auto normal_agrees = [&](const Eigen::Vector4d& plane, std::uint32_t i) {
     if (!normals || !cloud.normals[i].allFinite()) return true;
     if (std::abs(double(cloud.normals[i].cast<double>().dot(plane.head<3>()))) >= cos_normal) return true;
     // Seen at a grazing angle a point's normal is the scan lines' noise, not the surface's.
@@ -52,9 +52,19 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
     const double along = ray.dot(plane.head<3>());
     return along * along < sin_grazing * sin_grazing * ray.squaredNorm();
   };
+  auto agrees = [&](const Eigen::Vector4d& plane, std::uint32_t i) {
+    return plane_distance(plane, cloud.points[i]) <= p.distance && normal_agrees(plane, i);
+  };
   const std::size_t subset_size = std::min<std::size_t>(remaining.size(), 4000);
   std::vector<std::uint32_t> subset(subset_size);
   for (std::size_t k = 0; k < subset_size; ++k) subset[k] = remaining[k * remaining.size() / subset_size];
+  // The subset's coordinates side by side in doubles: the hypotheses' distance test (most of the
+  // stage's time) then reads them in order, the same arithmetic as plane_distance.
+  std::vector<double> xs(subset_size), ys(subset_size), zs(subset_size);
+  for (std::size_t k = 0; k < subset_size; ++k) {
+    const Eigen::Vector3d q = cloud.points[subset[k]].cast<double>();
+    xs[k] = q.x(), ys[k] = q.y(), zs[k] = q.z();
+  }
   std::size_t best = 0;
   Eigen::Vector4d best_plane = Eigen::Vector4d::Zero();
   double needed = p.iterations;
@@ -66,7 +76,11 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
     if (n.norm() < 1e-9) continue;
     const Eigen::Vector4d plane(n.normalized().x(), n.normalized().y(), n.normalized().z(), -n.normalized().dot(a));
     std::size_t count = 0;
-    for (auto i : subset) count += agrees(plane, i);
+    for (std::size_t k = 0; k < subset_size; ++k) {
+      if (std::abs(plane[0] * xs[k] + plane[1] * ys[k] + plane[2] * zs[k] + plane[3]) <= p.distance) count += normal_agrees(plane, subset[k]);
+      // A hypothesis that can no longer beat the best is done (the same best either way).
+      if ((k & 255) == 255 && count + (subset_size - 1 - k) <= best) break;
+    }
     if (count > best) {
       best = count, best_plane = plane;
       const double w = double(count) / double(subset_size);
