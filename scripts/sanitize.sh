@@ -12,7 +12,7 @@ ninja -C build-asan
 export LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp
 export UBSAN_OPTIONS=print_stacktrace=1
 if [[ "${1:-}" == "--all" ]]; then
-  ctest --test-dir build-asan --output-on-failure -j2 --timeout 1500
+  ctest --test-dir build-asan --output-on-failure -j2
 else
   build-asan/bin/unit_tests --gtest_brief=1
   build-asan/bin/pcl_compat_tests --gtest_brief=1

@@ -9,12 +9,19 @@ target_compile_definitions(semap_test_support PUBLIC
   SEMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SEMAP_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 
+# A test's time limit: the whole-job tests take about three times as long under the sanitizers.
+if(SEMAP_SANITIZE)
+  set(SEMAP_TEST_TIMEOUT 1500)
+else()
+  set(SEMAP_TEST_TIMEOUT 300)
+endif()
+
 # semap_add_test(NAME SOURCES... [LIBS libs...])
 function(semap_add_test name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE semap_test_support GTest::gtest_main ${T_LIBS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SEMAP_TEST_TIMEOUT})
 endfunction()
 
 semap_add_test(unit_tests
