@@ -44,7 +44,7 @@ const semap::StageSpec& spec() {
        {"summary", "exploration", "JSON: per strategy and run, every scan's pose, coverage, fringe, distance and registration error; scans to the target"},
        {"picture", "coverage_picture", "PNG: coverage against scans and against distance driven, per strategy", false}},
       {{"strategies", ParamType::String, std::string("nbv,nearest_frontier,random,most_fringe"), "",
-        "comma-separated: nbv (the paper), nbv_visible (its terms from what the laser model sees), nearest_frontier (Yamauchi 1997), random, most_fringe (no overlap term)", std::nullopt, std::nullopt, {}},
+        "comma-separated: nbv (the paper), nbv_visible (its terms from what the laser model sees), nbv_unknown (the unknown space the laser model's rays cross), nearest_frontier (Yamauchi 1997), random, most_fringe (no overlap term)", std::nullopt, std::nullopt, {}},
        integer_param("runs", 3, "runs", "runs per strategy, each from its own random first pose (the same for every strategy)", 1, 100),
        integer_param("max_scans", 15, "scans", "the scan budget of a run", 1, 500),
        integer_param("min_fringe", 100, "voxels", "a run ends when fewer fringe voxels remain (the authors' code: 100)", 0, 100000000),
@@ -259,7 +259,11 @@ int main(int argc, char** argv) {
           gather(raw, dir / "map/dataset/scans");
           gather(truth, dir / "map/dataset/truth");
           gather(clouds, dir / "map/preprocessed");
-          const std::string score = strategies[s] == ex::Strategy::MostFringe ? "fringe" : strategies[s] == ex::Strategy::VisibleNextBestView ? "visible" : "";
+          const std::string score = strategies[s] == ex::Strategy::MostFringe            ? "fringe"
+                                    : strategies[s] == ex::Strategy::VisibleNextBestView ? "visible"
+                                    : strategies[s] == ex::Strategy::UnknownNextBestView ? "unknown"
+                                    : strategies[s] == ex::Strategy::SurfaceNextBestView ? "surface"
+                                                                                         : "";
           semap::write_file_atomically(dir / "map.toml", map_pipeline(stages_config, score));
           run_pipeline(runner, dir / "map.toml", dir / "map", ctx.threads());
           // What this scan brought: coverage, fringe left, the new scan's registration.

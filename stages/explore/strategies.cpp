@@ -14,16 +14,20 @@ namespace semap::explore {
 Strategy parse_strategy(const std::string& name) {
   if (name == "nbv") return Strategy::NextBestView;
   if (name == "nbv_visible") return Strategy::VisibleNextBestView;
+  if (name == "nbv_unknown") return Strategy::UnknownNextBestView;
+  if (name == "nbv_surface") return Strategy::SurfaceNextBestView;
   if (name == "most_fringe") return Strategy::MostFringe;
   if (name == "nearest_frontier") return Strategy::NearestFrontier;
   if (name == "random") return Strategy::Random;
-  throw InputError("explore.strategies", "unknown strategy '" + name + "' (known: nbv, nbv_visible, most_fringe, nearest_frontier, random)");
+  throw InputError("explore.strategies", "unknown strategy '" + name + "' (known: nbv, nbv_visible, nbv_unknown, nbv_surface, most_fringe, nearest_frontier, random)");
 }
 
 std::string to_string(Strategy strategy) {
   switch (strategy) {
     case Strategy::NextBestView: return "nbv";
     case Strategy::VisibleNextBestView: return "nbv_visible";
+    case Strategy::UnknownNextBestView: return "nbv_unknown";
+    case Strategy::SurfaceNextBestView: return "nbv_surface";
     case Strategy::MostFringe: return "most_fringe";
     case Strategy::NearestFrontier: return "nearest_frontier";
     case Strategy::Random: return "random";
@@ -125,6 +129,8 @@ std::vector<Candidate> candidates(Strategy strategy, const Navigation& nav, cons
   switch (strategy) {
     case Strategy::NextBestView: return ranked_views(nav, distances, views, earlier, params.min_move, "next best view");
     case Strategy::VisibleNextBestView: return ranked_views(nav, distances, views, earlier, params.min_move, "next best view by what it sees");
+    case Strategy::UnknownNextBestView: return ranked_views(nav, distances, views, earlier, params.min_move, "next best view by unknown space seen");
+    case Strategy::SurfaceNextBestView: return ranked_views(nav, distances, views, earlier, params.min_move, "next best view by unseen surface");
     case Strategy::MostFringe: return ranked_views(nav, distances, views, earlier, params.min_move, "most fringe view");
     case Strategy::Random: {
       std::vector<Candidate> out;

@@ -3,6 +3,8 @@
 // fringe voxels and ranked views, all in the map frame):
 //   nbv               the paper's next best view: semap-nbv's views, best first
 //   nbv_visible       the same ranked by min(fringe, occupied voxels the laser model sees) x entropy
+//   nbv_unknown       the same ranked by the unknown space the laser model's rays cross x entropy
+//   nbv_surface       the same counting only unknown voxels beside occupied ones (surfaces going on)
 //   most_fringe       semap-nbv ranking by fringe voxels seen (C = C_F, no overlap term)
 //   nearest_frontier  Yamauchi 1997: the closest place (by path) beside free-unknown boundary
 //   random            a random navigable place
@@ -18,7 +20,7 @@
 
 namespace semap::explore {
 
-enum class Strategy { NextBestView, VisibleNextBestView, MostFringe, NearestFrontier, Random };
+enum class Strategy { NextBestView, VisibleNextBestView, UnknownNextBestView, SurfaceNextBestView, MostFringe, NearestFrontier, Random };
 Strategy parse_strategy(const std::string& name);  // InputError naming "explore.strategies"
 std::string to_string(Strategy strategy);
 

@@ -30,9 +30,11 @@ const semap::StageSpec& spec() {
        real_param("laser_height", 1.2, "m", "the views' laser height", 0.1, 3.0),
        integer_param("samples", 100, "views", "views sampled with probability proportional to the cost", 1, 100000),
        real_param("max_range", 8.0, "m", "the laser model's range", 0.5, 100.0),
-       choice_param("score", "entropy", {"entropy", "fringe", "visible"},
-                    "views by reward C x entropy (the paper); by fringe voxels seen with C = C_F (a baseline without the overlap term); or by "
-                    "min(fringe, occupied voxels the laser model sees) x entropy (the paper's terms, occlusion-aware)")}};
+       choice_param("score", "entropy", {"entropy", "fringe", "visible", "unknown", "surface"},
+                    "views by reward C x entropy (the paper); by fringe voxels seen with C = C_F (a baseline without the overlap term); by "
+                    "min(fringe, occupied voxels the laser model sees) x entropy (the paper's terms, occlusion-aware); or by the unknown "
+                    "voxels the laser model's rays cross x the entropy of unknown and occupied seen (volumetric information gain); or the same "
+                    "counting only unknown voxels beside an occupied one (where seen surfaces go on)")}};
   return s;
 }
 
@@ -85,11 +87,11 @@ int main(int argc, char** argv) {
     });
     ctx.write_hdf5("views", "views", 1, [&](semap::H5File& file) {
       std::vector<double> pose, reward, entropy, score;
-      std::vector<std::int32_t> fringe_seen, occupied_seen;
+      std::vector<std::int32_t> fringe_seen, occupied_seen, unknown_seen;
       for (const auto& v : views) {
         pose.insert(pose.end(), {v.x, v.y, v.yaw});
         reward.push_back(v.reward), entropy.push_back(v.entropy), score.push_back(v.score);
-        fringe_seen.push_back(v.fringe_seen), occupied_seen.push_back(v.occupied_seen);
+        fringe_seen.push_back(v.fringe_seen), occupied_seen.push_back(v.occupied_seen), unknown_seen.push_back(v.unknown_seen);
       }
       const std::uint64_t m = views.size();
       file.write("/pose", pose, {m, 3});
@@ -98,6 +100,7 @@ int main(int argc, char** argv) {
       file.write("/score", score, {m});
       file.write("/fringe_seen", fringe_seen, {m});
       file.write("/occupied_seen", occupied_seen, {m});
+      file.write("/unknown_seen", unknown_seen, {m});  // 0 unless nbv.score is unknown or surface
     });
     auto png = [](const semap::Image& image) {
       const auto bytes = semap::encode_png(image);

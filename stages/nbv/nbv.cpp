@@ -157,6 +157,28 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
   }
   std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> fringe_keys;
   for (const auto& f : fringe) fringe_keys.insert(tree.coordToKey(f.x(), f.y(), f.z()));
+  // "surface": the unknown voxels beside an occupied one, where a seen surface may go on unseen.
+  std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> surface_unknown;
+  if (p.score == "surface") {
+    const double resolution = tree.getResolution();
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      // A pruned leaf is a block of voxels: the voxels on the outside of its six faces.
+      const int n = std::max(1, int(std::lround(it.getSize() / resolution)));
+      const double low_x = it.getX() - it.getSize() / 2 + resolution / 2, low_y = it.getY() - it.getSize() / 2 + resolution / 2,
+                   low_z = it.getZ() - it.getSize() / 2 + resolution / 2;
+      for (int a = -1; a <= n; ++a)
+        for (int b = -1; b <= n; ++b)
+          for (int c = -1; c <= n; ++c) {
+            const int outside = (a < 0 || a >= n) + (b < 0 || b >= n) + (c < 0 || c >= n);
+            if (outside != 1) continue;  // face neighbours only
+            const double z = low_z + c * resolution;
+            if (z < 0 || z > p.unknown_max_height) continue;
+            const octomap::OcTreeKey key = tree.coordToKey(low_x + a * resolution, low_y + b * resolution, z);
+            if (!tree.search(key)) surface_unknown.insert(key);
+          }
+    }
+  }
   const std::size_t cells = std::size_t(m.nx) * std::size_t(m.ny);
   std::vector<View> views(picked.size());
   tbb::parallel_for(std::size_t(0), picked.size(), [&](std::size_t v) {
@@ -169,7 +191,8 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
     view.reward = m.cost[i];
     // The laser model: a fan of beams, tilted over the lines; each ray stops at the first
     // occupied voxel and counts the fringe voxels it passes.
-    std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> seen_fringe, seen_occupied;
+    std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> seen_fringe, seen_occupied, seen_unknown;
+    const bool count_unknown = p.score == "unknown", count_surface = p.score == "surface";
     const octomap::point3d origin(float(view.x), float(view.y), float(p.laser_height));
     for (int l = 0; l < p.lines; ++l) {
       const double tilt = (p.lines > 1 ? p.tilt_min_deg + (p.tilt_max_deg - p.tilt_min_deg) * l / (p.lines - 1) : 0) * M_PI / 180;
@@ -183,16 +206,24 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
           if (fringe_keys.count(key)) seen_fringe.insert(key);
           const auto* node = tree.search(key);
           if (node && tree.isNodeOccupied(node)) seen_occupied.insert(key), stopped = true;
+          if (!node && count_unknown) {
+            const double z = tree.keyToCoord(key[2]);
+            if (z >= 0 && z <= p.unknown_max_height) seen_unknown.insert(key);
+          }
+          if (!node && count_surface && surface_unknown.count(key)) seen_unknown.insert(key);
         });
       }
     }
     view.fringe_seen = int(seen_fringe.size());
     view.occupied_seen = int(seen_occupied.size());
-    const double n = double(view.fringe_seen + view.occupied_seen);
-    for (double c : {double(view.fringe_seen), double(view.occupied_seen)})
+    view.unknown_seen = int(seen_unknown.size());
+    // The entropy of what the view sees: new (fringe, or unknown space for "unknown") against known surface.
+    const double fresh = count_unknown || count_surface ? double(view.unknown_seen) : double(view.fringe_seen), n = fresh + double(view.occupied_seen);
+    for (double c : {fresh, double(view.occupied_seen)})
       if (c > 0) view.entropy -= (c / n) * std::log(c / n);
     view.score = p.score == "fringe"    ? double(view.fringe_seen)
                  : p.score == "visible" ? std::min(view.fringe_seen, view.occupied_seen) * view.entropy
+                 : count_unknown || count_surface ? view.unknown_seen * view.entropy
                                         : view.reward * view.entropy;
     views[v] = view;
   });

@@ -33,8 +33,11 @@ struct Params {
   // "entropy": the paper's reward C x H; "fringe": a baseline that samples by C_F alone and
   // ranks by the fringe voxels seen (no overlap term: views need not see known surface);
   // "visible": the paper's terms from what the laser model actually sees, min(n_f, n_o) x H (the
-  // kernel's C counts fringe behind furniture too).
+  // kernel's C counts fringe behind furniture too); "unknown": the unknown voxels (0 to
+  // unknown_max_height) the laser model's rays cross before they hit a surface, x the entropy
+  // of unknown and occupied seen (volumetric information gain, with the paper's overlap term).
   std::string score = "entropy";
+  double unknown_max_height = 2.2;  // m: unknown space above this (the ceiling's) is not counted
 };
 
 struct Costmaps {
@@ -54,7 +57,7 @@ Costmaps costmaps(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d
 struct View {
   double x = 0, y = 0, yaw = 0;
   double reward = 0, entropy = 0, score = 0;
-  int fringe_seen = 0, occupied_seen = 0;
+  int fringe_seen = 0, occupied_seen = 0, unknown_seen = 0;
 };
 
 // Sampled views (deterministic for a seed), ranked by score, best first.

@@ -76,5 +76,33 @@ TEST(Nbv, CostIsZeroWhereTheRobotCannotStandAndTheBestViewLooksAtTheFringe) {
   for (std::size_t i = 0; i < views.size(); ++i) EXPECT_EQ(again[i].score, views[i].score);
 }
 
+// Volumetric gain: the unknown space the rays cross, and of it the voxels beside a seen surface.
+TEST(Nbv, UnknownAndSurfaceScoresLookAtTheUnseenHalfAndCountNestedSets) {
+  const Room room = half_seen_room();
+  Params p;
+  p.score = "unknown";
+  const Costmaps m = costmaps(room.tree, room.fringe, p);
+  const auto unknown = rank_views(room.tree, room.fringe, m, p, 1);
+  p.score = "surface";
+  const auto surface = rank_views(room.tree, room.fringe, m, p, 1);
+  ASSERT_FALSE(unknown.empty());
+  ASSERT_EQ(surface.size(), unknown.size());  // the same sampled views, ranked another way
+  for (const auto* views : {&unknown, &surface}) {
+    for (std::size_t i = 1; i < views->size(); ++i) EXPECT_GE((*views)[i - 1].score, (*views)[i].score);
+    EXPECT_GT(views->front().unknown_seen, 0);
+    // The laser's blind quarter behind it does not face the unknown east.
+    EXPECT_GT(std::cos(views->front().yaw), -std::cos(M_PI / 4)) << views->front().yaw;
+  }
+  std::size_t compared = 0;
+  for (const auto& s : surface)
+    for (const auto& u : unknown)
+      if (s.x == u.x && s.y == u.y && s.yaw == u.yaw) {
+        EXPECT_LE(s.unknown_seen, u.unknown_seen);  // beside a surface is a part of all unknown
+        EXPECT_EQ(s.occupied_seen, u.occupied_seen);
+        ++compared;
+      }
+  EXPECT_EQ(compared, surface.size());
+}
+
 }  // namespace
 }  // namespace semap::nbv
