@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 cmake -G Ninja -S . -B build-asan -DSEMAP_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEMAP_BUILD_BENCHMARKS=OFF >/dev/null
 ninja -C build-asan
 # Leaks inside Debian's libraries on their error paths are theirs (fuzz/lsan.supp).
-export LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp
+export LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0  # the used-suppression table would be more stderr lines
 export UBSAN_OPTIONS=print_stacktrace=1
 if [[ "${1:-}" == "--all" ]]; then
   ctest --test-dir build-asan --output-on-failure -j2

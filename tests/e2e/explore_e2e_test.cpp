@@ -74,8 +74,10 @@ TEST(ExploreE2E, EveryStrategyDrivesScansGainsCoverageAndResumes) {
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   EXPECT_EQ(testing::read_text(explored() / "summary.json"), before);
   // Nothing was computed again.
-  for (const char* manifest : {"scan/manifest.json", "map/manifest.json"})
-    for (const auto& step : json::parse(testing::read_text(scan / manifest)).at("steps")) EXPECT_EQ(step.at("status"), "skipped") << manifest;
+  for (const char* manifest : {"scan/manifest.json", "map/manifest.json"}) {
+    const json steps = json::parse(testing::read_text(scan / manifest)).at("steps");  // a copy: the loop must not read a freed temporary
+    for (const auto& step : steps) EXPECT_EQ(step.at("status"), "skipped") << manifest;
+  }
 }
 
 class ExploreBadInput : public testing::TempDirTest {};

@@ -98,8 +98,8 @@ TEST_F(WholeJob, KilledAtRandomPointsResumesToTheUninterruptedArtifacts) {
   // slower machine still kills part-way; seeded, the same fractions on every run of the test.
   // Five kills of at most a fifth each cannot together outrun the job (a killed step restarts).
   double job_seconds = 0;
-  for (const auto& step : nlohmann::json::parse(testing::read_text(reference() / "manifest.json")).at("steps"))
-    job_seconds += step.at("wall_seconds").get<double>();
+  const auto manifest = nlohmann::json::parse(testing::read_text(reference() / "manifest.json"));  // kept: the loop reads into it
+  for (const auto& step : manifest.at("steps")) job_seconds += step.at("wall_seconds").get<double>();
   std::mt19937 random(20261216);
   std::uniform_real_distribution<double> fraction(0.03, 0.2);
   int killed = 0;
