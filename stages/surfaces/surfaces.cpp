@@ -1,5 +1,6 @@
 #include "surfaces.hpp"
 
+#include <array>
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -75,11 +76,20 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
     const Eigen::Vector3d n = (b - a).cross(c - a);
     if (n.norm() < 1e-9) continue;
     const Eigen::Vector4d plane(n.normalized().x(), n.normalized().y(), n.normalized().z(), -n.normalized().dot(a));
+    // In blocks: the distance test without branches (the compiler vectorises it), then the
+    // normal test for the few points near the plane; a hypothesis that can no longer beat the
+    // best is done (the same best either way).
     std::size_t count = 0;
-    for (std::size_t k = 0; k < subset_size; ++k) {
-      if (std::abs(plane[0] * xs[k] + plane[1] * ys[k] + plane[2] * zs[k] + plane[3]) <= p.distance) count += normal_agrees(plane, subset[k]);
-      // A hypothesis that can no longer beat the best is done (the same best either way).
-      if ((k & 255) == 255 && count + (subset_size - 1 - k) <= best) break;
+    constexpr std::size_t kBlock = 256;
+    std::array<std::uint8_t, kBlock> near;
+    const double pa = plane[0], pb = plane[1], pc = plane[2], pd = plane[3], distance = p.distance;
+    for (std::size_t from = 0; from < subset_size; from += kBlock) {
+      const std::size_t n_block = std::min(kBlock, subset_size - from);
+      const double *x = xs.data() + from, *y = ys.data() + from, *z = zs.data() + from;
+      for (std::size_t j = 0; j < n_block; ++j) near[j] = std::abs(pa * x[j] + pb * y[j] + pc * z[j] + pd) <= distance;
+      for (std::size_t j = 0; j < n_block; ++j)
+        if (near[j]) count += normal_agrees(plane, subset[from + j]);
+      if (count + (subset_size - from - n_block) <= best) break;
     }
     if (count > best) {
       best = count, best_plane = plane;
