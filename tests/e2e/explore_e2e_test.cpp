@@ -80,6 +80,33 @@ TEST(ExploreE2E, EveryStrategyDrivesScansGainsCoverageAndResumes) {
   }
 }
 
+class ExploreDeterminism : public testing::TempDirTest {};
+
+// The loop from scratch twice with the same seed and threads: the same summary byte for byte; at
+// one thread the same poses chosen, coverage and errors within 1 % (parallel sums may move the
+// last digits of what the stages measure).
+TEST_F(ExploreDeterminism, TheSameSeedAndThreadsGiveTheSameSummaryAndOneThreadTheSameScans) {
+  auto explore = [&](const std::string& name, int threads) {
+    auto argv = explore_command(dir / name, {"explore.strategies=nbv", "explore.max_scans=2"});
+    argv.insert(argv.end(), {"--threads", std::to_string(threads)});
+    const auto r = run(argv);
+    EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+    return testing::read_text(dir / name / "summary.json");
+  };
+  const std::string first = explore("first", 2);
+  EXPECT_EQ(explore("again", 2), first);
+  const auto a = json::parse(first).at("strategies").at("nbv").at("runs").at(0).at("scans");
+  const auto b = json::parse(explore("one_thread", 1)).at("strategies").at("nbv").at("runs").at(0).at("scans");
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE(i);
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR(a[i].at("pose")[k].get<double>(), b[i].at("pose")[k].get<double>(), 1e-6);
+    EXPECT_NEAR(a[i].at("coverage").get<double>(), b[i].at("coverage").get<double>(), 0.01 * a[i].at("coverage").get<double>());
+    EXPECT_NEAR(a[i].at("error_cm").get<double>(), b[i].at("error_cm").get<double>(), 0.05);
+  }
+}
+
 class ExploreBadInput : public testing::TempDirTest {};
 
 TEST_F(ExploreBadInput, AnUnknownStrategyOrAMissingConfigIsRefusedWithNothingWritten) {
