@@ -44,7 +44,7 @@ const semap::StageSpec& spec() {
        {"summary", "exploration", "JSON: per strategy and run, every scan's pose, coverage, fringe, distance and registration error; scans to the target"},
        {"picture", "coverage_picture", "PNG: coverage against scans and against distance driven, per strategy", false}},
       {{"strategies", ParamType::String, std::string("nbv,nearest_frontier,random,most_fringe"), "",
-        "comma-separated: nbv (the paper), nbv_visible (its terms from what the laser model sees), nbv_unknown (the unknown space the laser model's rays cross), nearest_frontier (Yamauchi 1997), random, most_fringe (no overlap term)", std::nullopt, std::nullopt, {}},
+        "comma-separated: nbv (the paper), nbv_visible (its terms from what the laser model sees), nbv_unknown (the unknown space the laser model's rays cross), nbv_surface (only the unknown beside seen surfaces), nearest_frontier (Yamauchi 1997), random, most_fringe (no overlap term)", std::nullopt, std::nullopt, {}},
        integer_param("runs", 3, "runs", "runs per strategy, each from its own random first pose (the same for every strategy)", 1, 100),
        integer_param("max_scans", 15, "scans", "the scan budget of a run", 1, 500),
        integer_param("min_fringe", 100, "voxels", "a run ends when fewer fringe voxels remain (the authors' code: 100)", 0, 100000000),

@@ -217,7 +217,7 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
     view.fringe_seen = int(seen_fringe.size());
     view.occupied_seen = int(seen_occupied.size());
     view.unknown_seen = int(seen_unknown.size());
-    // The entropy of what the view sees: new (fringe, or unknown space for "unknown") against known surface.
+    // The entropy of what the view sees: new (fringe, or the unknown counted) against known surface.
     const double fresh = count_unknown || count_surface ? double(view.unknown_seen) : double(view.fringe_seen), n = fresh + double(view.occupied_seen);
     for (double c : {fresh, double(view.occupied_seen)})
       if (c > 0) view.entropy -= (c / n) * std::log(c / n);

@@ -35,7 +35,8 @@ struct Params {
   // "visible": the paper's terms from what the laser model actually sees, min(n_f, n_o) x H (the
   // kernel's C counts fringe behind furniture too); "unknown": the unknown voxels (0 to
   // unknown_max_height) the laser model's rays cross before they hit a surface, x the entropy
-  // of unknown and occupied seen (volumetric information gain, with the paper's overlap term).
+  // of unknown and occupied seen (volumetric information gain, with the paper's overlap term);
+  // "surface": the same counting only unknown voxels face-adjacent to an occupied one.
   std::string score = "entropy";
   double unknown_max_height = 2.2;  // m: unknown space above this (the ceiling's) is not counted
 };

@@ -1,9 +1,9 @@
 #include "surfaces.hpp"
 
-#include <array>
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
