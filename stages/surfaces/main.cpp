@@ -128,6 +128,7 @@ int main(int argc, char** argv) {
     } else {
       const auto poses = semap::read_scan_poses(ctx.input("poses"));
       std::vector<std::size_t> pose_of;
+      std::vector<fs::path> files;
       for (std::size_t i = 0; i < poses.names.size(); ++i) {
         if (!poses.registered[i]) {
           log.warn("{}: not registered, left out", poses.names[i]);
@@ -136,13 +137,14 @@ int main(int argc, char** argv) {
         const fs::path file = ctx.input("clouds") / (poses.names[i] + ".pcd");
         if (!fs::is_regular_file(file)) throw semap::InputError(file.string(), "no cloud for scan " + poses.names[i] + " of the poses");
         pose_of.push_back(i);
+        files.push_back(file);
         names.push_back(poses.names[i]);
       }
       // Read side by side: each cloud's decoding is single-threaded.
       scans.resize(pose_of.size());
       semap::parallel_for_each_index(pose_of.size(), [&](std::size_t k) {
         const std::size_t i = pose_of[k];
-        semap::PointCloud cloud = semap::read_pcd(ctx.input("clouds") / (poses.names[i] + ".pcd"));
+        semap::PointCloud cloud = semap::read_pcd(files[k]);
         const Eigen::Isometry3f m = poses.map_from_scan[i].cast<float>();
         for (auto& q : cloud.points) q = m * q;
         for (auto& n : cloud.normals) n = m.linear() * n;

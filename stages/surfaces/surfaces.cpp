@@ -53,9 +53,6 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
     const double along = ray.dot(plane.head<3>());
     return along * along < sin_grazing * sin_grazing * ray.squaredNorm();
   };
-  auto agrees = [&](const Eigen::Vector4d& plane, std::uint32_t i) {
-    return plane_distance(plane, cloud.points[i]) <= p.distance && normal_agrees(plane, i);
-  };
   const std::size_t subset_size = std::min<std::size_t>(remaining.size(), 4000);
   std::vector<std::uint32_t> subset(subset_size);
   for (std::size_t k = 0; k < subset_size; ++k) subset[k] = remaining[k * remaining.size() / subset_size];
@@ -102,7 +99,7 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
   for (int round = 0; round < 2; ++round) {
     std::vector<std::uint32_t> in;
     for (auto i : remaining)
-      if (agrees(best_plane, i) && plane_distance(best_plane, cloud.points[i]) <= band) in.push_back(i);
+      if (plane_distance(best_plane, cloud.points[i]) <= band && normal_agrees(best_plane, i)) in.push_back(i);  // band <= distance
     if (in.size() < 3) break;
     fit.inliers = std::move(in);
     if (round == 1) break;
