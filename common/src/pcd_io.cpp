@@ -280,6 +280,7 @@ PointCloud read_pcd(const std::filesystem::path& path) {
   const int icurv = field_index(h, "curvature");
   const int ilabel = field_index(h, "label");
   const int iflags = field_index(h, "flags");
+  const int icount = field_index(h, "point_count");
   if (irgb >= 0 && h.fields[irgb].size != 4) throw InputError(file, "field " + h.fields[irgb].name + " must have SIZE 4");
   if (ilabel >= 0 && (h.fields[ilabel].type == 'F' || h.fields[ilabel].size > 4)) throw InputError(file, "field label must be an integer of at most 4 bytes");
 
@@ -296,6 +297,7 @@ PointCloud read_pcd(const std::filesystem::path& path) {
   if (icurv >= 0) cloud.curvature.resize(n);
   if (ilabel >= 0) cloud.labels.resize(n);
   if (iflags >= 0 && h.fields[iflags].type != 'F') cloud.flags.resize(n);
+  if (icount >= 0 && h.fields[icount].type != 'F') cloud.counts.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     cloud.points[i] = Eigen::Vector3f(float(as_number(layout.at(i, h.fields[ix]), h.fields[ix])),
                                       float(as_number(layout.at(i, h.fields[iy]), h.fields[iy])),
@@ -308,6 +310,7 @@ PointCloud read_pcd(const std::filesystem::path& path) {
     if (icurv >= 0) cloud.curvature[i] = float(as_number(layout.at(i, h.fields[icurv]), h.fields[icurv]));
     if (ilabel >= 0) cloud.labels[i] = std::uint32_t(as_number(layout.at(i, h.fields[ilabel]), h.fields[ilabel]));
     if (!cloud.flags.empty()) cloud.flags[i] = std::uint32_t(as_number(layout.at(i, h.fields[iflags]), h.fields[iflags]));
+    if (!cloud.counts.empty()) cloud.counts[i] = std::uint32_t(as_number(layout.at(i, h.fields[icount]), h.fields[icount]));
   }
   return cloud;
 }
@@ -352,6 +355,7 @@ std::string encode_pcd(const PointCloud& cloud, PcdFormat format) {
   if (!cloud.curvature.empty()) columns.push_back({"curvature", 'F', [&](std::size_t i) { return float_bits(cloud.curvature[i]); }});
   if (cloud.has_labels()) columns.push_back({"label", 'U', [&](std::size_t i) { return cloud.labels[i]; }});
   if (!cloud.flags.empty()) columns.push_back({"flags", 'U', [&](std::size_t i) { return cloud.flags[i]; }});
+  if (!cloud.counts.empty()) columns.push_back({"point_count", 'U', [&](std::size_t i) { return cloud.counts[i]; }});
 
   const bool organized = cloud.height > 1 && std::size_t(cloud.width) * cloud.height == n;
   std::string header = "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS";

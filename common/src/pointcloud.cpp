@@ -1,7 +1,7 @@
 #include "semap/common/pointcloud.hpp"
 
 #include <cmath>
-#include <unordered_set>
+#include <unordered_map>
 
 #include "semap/common/error.hpp"
 
@@ -18,6 +18,7 @@ PointCloud PointCloud::subset(const std::vector<std::size_t>& keep) const {
   if (!curvature.empty()) for (std::size_t i : keep) out.curvature.push_back(curvature[i]);
   if (has_labels()) for (std::size_t i : keep) out.labels.push_back(labels[i]);
   if (!flags.empty()) for (std::size_t i : keep) out.flags.push_back(flags[i]);
+  if (!counts.empty()) for (std::size_t i : keep) out.counts.push_back(counts[i]);
   out.width = std::uint32_t(out.points.size());
   out.height = 1;
   return out;
@@ -34,11 +35,12 @@ void PointCloud::check_consistent() const {
   check(curvature.size(), "curvatures");
   check(labels.size(), "labels");
   check(flags.size(), "flags");
+  check(counts.size(), "counts");
 }
 
 void PointCloud::append(const PointCloud& other) {
   if (has_rgb() != other.has_rgb() || has_normals() != other.has_normals() || curvature.empty() != other.curvature.empty() ||
-      has_labels() != other.has_labels() || flags.empty() != other.flags.empty())
+      has_labels() != other.has_labels() || flags.empty() != other.flags.empty() || counts.empty() != other.counts.empty())
     if (!empty() && !other.empty()) throw InternalError("appending a point cloud with other attributes");
   if (empty()) {
     const Eigen::Vector3f origin = sensor_origin;
@@ -54,6 +56,7 @@ void PointCloud::append(const PointCloud& other) {
   curvature.insert(curvature.end(), other.curvature.begin(), other.curvature.end());
   labels.insert(labels.end(), other.labels.begin(), other.labels.end());
   flags.insert(flags.end(), other.flags.begin(), other.flags.end());
+  counts.insert(counts.end(), other.counts.begin(), other.counts.end());
   width = std::uint32_t(points.size());
   height = 1;
 }
@@ -68,7 +71,7 @@ std::uint64_t voxel_key(const Eigen::Vector3f& point, double voxel) {
 }
 
 struct VoxelSampler::Occupied {
-  std::unordered_set<std::uint64_t> keys;
+  std::unordered_map<std::uint64_t, std::size_t> kept;  // voxel -> index of its point in cloud_
 };
 
 VoxelSampler::VoxelSampler(double voxel) : voxel_(voxel), occupied_(std::make_unique<Occupied>()) {
@@ -78,12 +81,32 @@ VoxelSampler::~VoxelSampler() = default;
 
 void VoxelSampler::add(const PointCloud& cloud) {
   std::vector<std::size_t> keep;
+  std::vector<std::uint32_t> kept_counts;
+  const std::size_t base = cloud_.size();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     if (!p.allFinite()) continue;
-    if (occupied_->keys.insert(voxel_key(p, voxel_)).second) keep.push_back(i);
+    const std::uint32_t weight = cloud.counts.empty() ? 1u : cloud.counts[i];
+    const auto [at, inserted] = occupied_->kept.try_emplace(voxel_key(p, voxel_), base + keep.size());
+    if (inserted) {
+      keep.push_back(i);
+      kept_counts.push_back(weight);
+    } else if (at->second >= base) {
+      kept_counts[at->second - base] += weight;
+    } else {
+      cloud_.counts[at->second] += weight;
+    }
   }
-  cloud_.append(cloud.subset(keep));
+  PointCloud part = cloud.subset(keep);
+  part.counts = std::move(kept_counts);
+  cloud_.append(part);
+}
+
+PointCloud VoxelSampler::take() {
+  occupied_->kept.clear();
+  PointCloud out = std::move(cloud_);
+  cloud_ = PointCloud();
+  return out;
 }
 
 PointCloud voxel_sample(const PointCloud& cloud, double voxel) {

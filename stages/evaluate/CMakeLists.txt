@@ -1,2 +1,2 @@
 semap_add_stage(evaluate registration_metrics.cpp interpretation_metrics.cpp articulation_metrics.cpp map_metrics.cpp surface_metrics.cpp slam_metrics.cpp run_report.cpp)
-target_link_libraries(semap_evaluate PUBLIC nlohmann_json::nlohmann_json semap_fronts semap_query)
+target_link_libraries(semap_evaluate PUBLIC nlohmann_json::nlohmann_json semap_fronts semap_query semap_surfaces)

@@ -15,6 +15,7 @@
 #include "semap/common/hdf5.hpp"
 #include "semap/common/pcd_io.hpp"
 #include "semap/common/raw_scan.hpp"
+#include "surface_file.hpp"
 
 namespace semap::evaluate {
 namespace fs = std::filesystem;
@@ -33,28 +34,16 @@ struct Found {
 };
 
 std::vector<Found> read_surfaces(const fs::path& path, const Eigen::Isometry3d& world_from_map) {
-  const H5File file = H5File::open_read(path);
-  check_schema(file, "surfaces");
-  const auto height = file.read<double>("/height").data, area = file.read<double>("/area").data, hull = file.read<double>("/hull").data;
-  const auto hull_offsets = file.read<std::int64_t>("/hull_offsets").data, index_offsets = file.read<std::int64_t>("/index_offsets").data;
-  const auto scan_offsets = file.read<std::int64_t>("/scan_offsets").data;
-  const auto indices = file.read<std::uint32_t>("/indices").data;
-  const auto frame = file.read<double>("/frame").data;
-  const std::size_t n = height.size();
-  if (hull_offsets.size() != n + 1 || index_offsets.size() != n + 1 || scan_offsets.size() != n + 1 || frame.size() != 9)
-    throw InputError(path.string(), "offsets or frame do not fit its surfaces");
-  const Eigen::Vector3d e0(frame[0], frame[1], frame[2]), e1(frame[3], frame[4], frame[5]), up(frame[6], frame[7], frame[8]);
-  std::vector<Found> out(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    out[k].height = height[k] + world_from_map.translation().dot(up);
-    out[k].area = area[k];
-    out[k].scans = std::size_t(scan_offsets[k + 1] - scan_offsets[k]);
-    for (auto i = hull_offsets[k]; i < hull_offsets[k + 1]; ++i) {
-      const Eigen::Vector3d map = hull[std::size_t(2 * i)] * e0 + hull[std::size_t(2 * i + 1)] * e1 + height[k] * up;
-      out[k].hull.push_back((world_from_map * map).head<2>());
-    }
-    if (index_offsets[k + 1] > std::int64_t(indices.size())) throw InputError(path.string(), "/index_offsets run past /indices");
-    out[k].indices.assign(indices.begin() + index_offsets[k], indices.begin() + index_offsets[k + 1]);
+  const auto stored = surfaces::read_surface_file(path);
+  std::vector<Found> out;
+  for (const auto& s : stored.surfaces) {
+    Found f;
+    f.height = s.height + world_from_map.translation().dot(stored.frame.up);
+    f.area = s.area;
+    f.scans = s.scans.size();
+    for (const auto& q : s.hull) f.hull.push_back((world_from_map * stored.corner(s, q)).head<2>());
+    f.indices = s.indices;
+    out.push_back(std::move(f));
   }
   return out;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <tuple>
 
 #include "semap/common/error.hpp"
 #include "semap/common/geometry.hpp"
@@ -54,6 +55,31 @@ struct Builder {
 
 bool grown_overlap(const Eigen::Vector2d& lo_a, const Eigen::Vector2d& hi_a, const Eigen::Vector2d& lo_b, const Eigen::Vector2d& hi_b, double d) {
   return lo_a.x() - d <= hi_b.x() && lo_b.x() - d <= hi_a.x() && lo_a.y() - d <= hi_b.y() && lo_b.y() - d <= hi_a.y();
+}
+
+// A horizontal surface's box from its outline along the room's directions (lo, hi in e0, e1)
+// at `height`: depth along the shorter side, width along the longer, z up whichever way the
+// face looks; the slab lies below a top, above a ceiling.
+std::pair<Eigen::Isometry3d, Eigen::Vector3d> horizontal_box(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double height, bool facing_up,
+                                                             const Eigen::Vector3d& e0, const Eigen::Vector3d& e1, const Eigen::Vector3d& up,
+                                                             double thickness) {
+  const Eigen::Vector2d mid = (lo + hi) / 2, size = hi - lo;
+  const Eigen::Vector3d centre = mid.x() * e0 + mid.y() * e1 + height * up;
+  const bool first_short = size.x() <= size.y();
+  const Eigen::Isometry3d pose = box_pose(centre + (facing_up ? -1.0 : 1.0) * thickness / 2 * up, first_short ? e0 : e1, up);
+  return {pose, {first_short ? size.x() : size.y(), first_short ? size.y() : size.x(), thickness}};
+}
+
+// A box's outline along e0, e1 (its corners' extremes).
+std::pair<Eigen::Vector2d, Eigen::Vector2d> outline_along(const MapObject& o, const Eigen::Vector3d& e0, const Eigen::Vector3d& e1) {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = Eigen::Vector2d::Constant(-1e9);
+  for (int corner = 0; corner < 4; ++corner) {
+    const Eigen::Vector3d local((corner & 1 ? 0.5 : -0.5) * o.extents.x(), (corner & 2 ? 0.5 : -0.5) * o.extents.y(), 0);
+    const Eigen::Vector3d w = o.pose * local;
+    const Eigen::Vector2d a(e0.dot(w), e1.dot(w));
+    lo = lo.cwiseMin(a), hi = hi.cwiseMax(a);
+  }
+  return {lo, hi};
 }
 
 }  // namespace
@@ -132,24 +158,6 @@ std::size_t snap_edges(std::vector<Eigen::Vector2d>& low, std::vector<Eigen::Vec
   return moved;
 }
 
-// The room's horizontal main directions, refined from the walls' fitted normals: the axes of
-// the normal sphere are a few tenths of a degree off (the walls' own normals are within
-// hundredths), which adds 2 cm to a 2.5 m counter's depth. Walls vote by their inliers with
-// four-fold symmetry (a wall and its perpendicular one agree).
-std::pair<Eigen::Vector3d, Eigen::Vector3d> room_directions(const planes::PlaneSet& set) {
-  const Eigen::Vector3d e0 = set.axes.col(0), e1 = set.axes.col(1);
-  double c = 0, s = 0;
-  for (const auto& p : set.planes) {
-    if (p.label != planes::Label::Wall) continue;
-    const Eigen::Vector3d n = p.coefficients.head<3>();
-    const double angle = std::atan2(n.dot(e1), n.dot(e0)), weight = double(p.inliers.size());
-    c += weight * std::cos(4 * angle), s += weight * std::sin(4 * angle);
-  }
-  if (c == 0 && s == 0) return {e0, e1};
-  const double turn = std::atan2(s, c) / 4;
-  return {std::cos(turn) * e0 + std::sin(turn) * e1, std::cos(turn) * e1 - std::sin(turn) * e0};
-}
-
 SemanticMap assemble_map(const Inputs& in, const Params& params) {
   Builder b;
   b.map.timepoint = params.timepoint;
@@ -161,7 +169,7 @@ SemanticMap assemble_map(const Inputs& in, const Params& params) {
   // Planes: structure and horizontal surfaces, boxes behind their faces.
   std::vector<int> counter_tops;
   if (in.planes) {
-    const auto [e0, e1] = room_directions(*in.planes);
+    const auto [e0, e1] = in.planes->room_directions();
     for (const auto& p : in.planes->planes) {
       ObjectType type;
       switch (p.label) {
@@ -190,12 +198,7 @@ SemanticMap assemble_map(const Inputs& in, const Params& params) {
           const Eigen::Vector2d a(e0.dot(w), e1.dot(w));
           alo = alo.cwiseMin(a), ahi = ahi.cwiseMax(a);
         }
-        const Eigen::Vector2d mid = (alo + ahi) / 2, size = ahi - alo;
-        const Eigen::Vector3d centre = mid.x() * e0 + mid.y() * e1 + up.dot(face) * up;
-        const bool first_short = size.x() <= size.y();
-        const double along_normal = normal.dot(up) >= 0 ? -1.0 : 1.0;  // the slab lies below a top, above a ceiling
-        pose = box_pose(centre + along_normal * params.surface_thickness / 2 * up, first_short ? e0 : e1, up);
-        extents = {first_short ? size.x() : size.y(), first_short ? size.y() : size.x(), params.surface_thickness};
+        std::tie(pose, extents) = horizontal_box(alo, ahi, up.dot(face), normal.dot(up) >= 0, e0, e1, up, params.surface_thickness);
       } else {
         pose = box_pose(face - normal * params.surface_thickness / 2, normal, up);
         extents = {params.surface_thickness, hi.x() - lo.x(), hi.y() - lo.y()};
@@ -342,6 +345,58 @@ SemanticMap assemble_map(const Inputs& in, const Params& params) {
       const int parent = claimed != knob_owner.end() ? claimed->second : k >= 0 ? front_object[std::size_t(k)] : -1;
       const int id = b.add(ObjectType::ControlKnob, box_pose(knob.centre, plane_normal(knob.front), up), {d, d, d}, parent, "knob");
       b.map.objects[std::size_t(id)].joint.type = parent >= 0 ? JointType::Fixed : JointType::None;
+    }
+  }
+
+  // Horizontal surfaces found across the scans (semap-surfaces): one the planes gave already (at
+  // its height, overlapping its outline) is confirmed by it; any other joins the map, a counter
+  // top where a container stands under it, a table at table height and at least table depth
+  // (a shelf board of an open shelf is as high, and shallower), else a shelf.
+  if (in.surfaces) {
+    const auto& file = *in.surfaces;
+    const auto [e0, e1] = in.planes ? in.planes->room_directions() : std::pair<Eigen::Vector3d, Eigen::Vector3d>(file.frame.e0, file.frame.e1);
+    double floor = 0;  // the map frame's floor unless the planes found one
+    for (const auto& o : b.map.objects)
+      if (o.type == ObjectType::Floor) floor = up.dot(o.pose.translation()) + o.extents.z() / 2;
+    const std::size_t before = b.map.objects.size();
+    for (std::size_t k = 0; k < file.surfaces.size(); ++k) {
+      const auto& s = file.surfaces[k];
+      if (s.hull.size() < 3) continue;
+      Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = Eigen::Vector2d::Constant(-1e9);
+      double height = 0;
+      for (const auto& q : s.hull) {
+        const Eigen::Vector3d w = file.corner(s, q);
+        const Eigen::Vector2d a(e0.dot(w), e1.dot(w));
+        lo = lo.cwiseMin(a), hi = hi.cwiseMax(a), height += up.dot(w) / double(s.hull.size());
+      }
+      const std::string seen = "surface " + std::to_string(k) + " of the scans (" + std::to_string(s.scans.size()) + " scans)";
+      int same = -1;
+      for (std::size_t i = 0; i < before && same < 0; ++i) {
+        const auto& o = b.map.objects[i];
+        if (!is_horizontal_surface(o.type) || std::abs(up.dot(o.pose.translation()) + o.extents.z() / 2 - height) > params.surface_match_height) continue;
+        const auto [olo, ohi] = outline_along(o, e0, e1);
+        if (grown_overlap(lo, hi, olo, ohi, 0.0)) same = int(i);
+      }
+      if (same >= 0) {
+        b.map.objects[std::size_t(same)].evidence += "; " + seen;
+        continue;
+      }
+      int containers_under = 0;
+      for (std::size_t i = 0; i < before; ++i) {
+        const auto& o = b.map.objects[i];
+        if (!is_container(o.type) || o.parent >= 0) continue;
+        const double container_top = up.dot(o.pose.translation()) + o.extents.z() / 2;
+        const Eigen::Vector2d c(e0.dot(o.pose.translation()), e1.dot(o.pose.translation()));
+        containers_under += container_top <= height + 0.01 && height - container_top <= params.kitchenette_reach && (c.array() >= lo.array() - 0.05).all() &&
+                            (c.array() <= hi.array() + 0.05).all();
+      }
+      const double above_floor = height - floor;
+      const bool table_like = above_floor >= params.table_min_height && above_floor <= params.table_max_height && (hi - lo).minCoeff() >= params.table_min_depth;
+      const ObjectType type = containers_under > 0 ? ObjectType::CounterTop : table_like ? ObjectType::Table : ObjectType::Shelf;
+      const auto [pose, extents] = horizontal_box(lo, hi, height, true, e0, e1, up, params.surface_thickness);
+      const int id = b.add(type, pose, extents, -1,
+                           seen + (containers_under > 0 ? ", containers under it" : type == ObjectType::Table ? ", at table height" : "") + "; no plane of the map");
+      if (type == ObjectType::CounterTop) counter_tops.push_back(id);
     }
   }
 

@@ -14,6 +14,7 @@
 #include "fronts.hpp"
 #include "plane_set.hpp"
 #include "semantic_map.hpp"
+#include "surface_file.hpp"
 
 namespace semap::semantic_map {
 
@@ -37,6 +38,9 @@ struct Params {
   double knob_reach = 0.3;          // m: control knobs this far above a bottom-hinged door make it an oven
   double kitchenette_reach = 1.0;   // m: a container under a counter top's outline with its top at most this far below it is in its kitchenette
   double min_depth = 0.05;          // m: a container measured shallower has no depth (its front stays alone)
+  double surface_match_height = 0.05;  // m: a surface of the scans this close to a plane's top height, overlapping it, is that plane
+  double table_min_height = 0.5, table_max_height = 1.0;  // m above the floor: a surface of the scans with no container under it is a table
+  double table_min_depth = 0.45;   // m: and at least this deep (shelf boards are about 0.35 m)
   std::int64_t timepoint = 0;       // unix seconds of the recording
 };
 
@@ -45,6 +49,7 @@ struct Inputs {
   const fixtures::FixtureSet* fixtures = nullptr;
   const std::vector<fronts::Hypothesis>* hypotheses = nullptr;
   const std::vector<Opening>* openings = nullptr;
+  const surfaces::SurfaceFile* surfaces = nullptr;  // semap-surfaces' surfaces in the map's frame
 };
 
 SemanticMap assemble_map(const Inputs& inputs, const Params& params);

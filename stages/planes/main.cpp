@@ -24,7 +24,7 @@ const semap::StageSpec& spec() {
        real_param("plane_angle_eps", 0.025, "rad", "a plane's normal may tilt this far from its main direction", 0.0, 0.5),
        real_param("point_normal_deg", 25.0, "deg", "a point can belong to a plane along an axis within this normal angle", 1.0, 44.9),
        real_param("distance", 0.025, "m", "inlier distance to a plane", 0.001, 1.0),
-       real_param("outline_band", 0.01, "m", "a horizontal surface's outline from its inliers this close to it (not its edge faces); 0: all", 0.0, 1.0),
+       real_param("outline_band", 0.005, "m", "a horizontal surface's outline from its inliers this close to it (not its edge faces); 0: all", 0.0, 1.0),
        choice_param("outline_ends", "half_density", {"half_density", "extreme"},
                     "a horizontal surface ends where its points' density halves (range noise spreads an edge's points past it) or at its extreme points"),
        integer_param("min_inliers", 500, "points", "a plane needs this many inliers before clustering", 3, 100000000),

@@ -1,6 +1,7 @@
 #include "plane_set.hpp"
 
 #include <array>
+#include <cmath>
 
 #include "semap/common/artifacts.hpp"
 #include "semap/common/error.hpp"
@@ -20,6 +21,20 @@ Label parse_label(const std::string& name) {
   for (std::size_t i = 0; i < kLabelNames.size(); ++i)
     if (name == kLabelNames[i]) return Label(i);
   throw InputError(name, "not a plane label (floor, ceiling, wall, counter_top, table, shelf, underside, front)");
+}
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> room_directions(const Eigen::Matrix3d& axes, const std::vector<Plane>& planes) {
+  const Eigen::Vector3d e0 = axes.col(0), e1 = axes.col(1);
+  double c = 0, s = 0;
+  for (const auto& p : planes) {
+    if (p.label != Label::Wall) continue;
+    const Eigen::Vector3d n = p.coefficients.head<3>();
+    const double angle = std::atan2(n.dot(e1), n.dot(e0)), weight = double(p.inliers.size());
+    c += weight * std::cos(4 * angle), s += weight * std::sin(4 * angle);
+  }
+  if (c == 0 && s == 0) return {e0, e1};
+  const double turn = std::atan2(s, c) / 4;
+  return {std::cos(turn) * e0 + std::sin(turn) * e1, std::cos(turn) * e1 - std::sin(turn) * e0};
 }
 
 std::vector<int> PlaneSet::with_label(Label label) const {

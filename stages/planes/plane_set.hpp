@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "semap/common/geometry.hpp"
@@ -32,6 +33,12 @@ struct Plane {
                                    label == Label::Table || label == Label::Shelf || label == Label::Underside; }
 };
 
+// The room's horizontal main directions: the axes' two horizontal columns turned to fit the
+// walls' fitted normals. The axes from the normal sphere are a few tenths of a degree off (the
+// walls' own normals are within hundredths), which adds 2 cm to a 2.5 m counter's depth. Walls
+// vote by their inliers with four-fold symmetry (a wall and its perpendicular one agree).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> room_directions(const Eigen::Matrix3d& axes, const std::vector<Plane>& planes);
+
 struct PlaneSet {
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns: two horizontal main directions, then up
   std::size_t cloud_points = 0;                        // size of the cloud the indices refer to
@@ -39,6 +46,8 @@ struct PlaneSet {
   std::vector<Plane> planes;
   Eigen::Vector3d up() const { return axes.col(2); }
   std::vector<int> with_label(Label label) const;
+  // The room's horizontal main directions, the axes refined by the walls (room_directions).
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> room_directions() const { return planes::room_directions(axes, planes); }
 };
 
 void write_plane_set(H5File& file, const PlaneSet& set);

@@ -98,18 +98,24 @@ std::uint64_t cell_key(const Eigen::Vector2d& q, double cell) {
 // to half its level inside. Range noise runs along the beams, which cross a surface's edges
 // nearly horizontally, so an edge's points spread about 2 cm past it (1 cm noise at 1 m from a
 // laser 0.3 m above the top); a symmetric blur of a step keeps its half level at the step.
-// `along` holds the points' coordinates; an end that is no blurred step (a turned table's
-// corner, too few points) stays at the extreme point. Returns {low end, high end}.
-std::pair<double, double> half_density_ends(std::vector<double> along) {
+// `along` holds the points' coordinates and the measured points each stands for (a sampled
+// map's counts: the density of the first points alone is flat up to the last voxel a stray
+// point reached); an end that is no blurred step (a turned table's corner, too few points)
+// stays at the extreme point. Returns {low end, high end}.
+std::pair<double, double> half_density_ends(std::vector<std::pair<double, double>> along) {
   // The density at a position: the points within a 2 cm window around it (wide enough to
   // smooth over scan lines and sampling, narrow beside the spread), looked at every 2.5 mm.
   constexpr double kWindow = 0.02, kStep = 0.0025, kPlateauFrom = 0.03, kPlateauTo = 0.13, kLongestTail = 0.025;
   constexpr double kMinPlateau = 16;  // points per window for the level to mean anything
   std::sort(along.begin(), along.end());
-  const double lo = along.front(), hi = along.back();
+  std::vector<double> position(along.size()), weight_before(along.size() + 1, 0.0);
+  for (std::size_t i = 0; i < along.size(); ++i) position[i] = along[i].first, weight_before[i + 1] = weight_before[i] + along[i].second;
+  const double lo = position.front(), hi = position.back();
   if (hi - lo < 2 * kPlateauTo) return {lo, hi};
   auto density = [&](double at) {
-    return double(std::upper_bound(along.begin(), along.end(), at + kWindow / 2) - std::lower_bound(along.begin(), along.end(), at - kWindow / 2));
+    const auto from = std::lower_bound(position.begin(), position.end(), at - kWindow / 2) - position.begin();
+    const auto to = std::upper_bound(position.begin(), position.end(), at + kWindow / 2) - position.begin();
+    return weight_before[std::size_t(to)] - weight_before[std::size_t(from)];
   };
   // Distance in from the extreme at which the density halves, or 0.
   auto inset = [&](double extreme, double inward) {
@@ -136,6 +142,8 @@ struct Candidate {
   bool facing_up = false, facing_down = false;
   double height = 0;  // centroid along up
   double top = 0, bottom = 0;  // vertical planes: hull extent along up
+  std::vector<Eigen::Vector2d> face;  // horizontal: the top face's points in (u, v), to trim the outline by
+  std::vector<double> face_weight;    // and the measured points each stands for
 };
 
 void label_planes(const PointCloud& cloud, std::vector<Candidate>& found, const Params& params, const Eigen::Vector3d& up, Report& report) {
@@ -360,35 +368,19 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
       // wrong, edges) only outlines one.
       std::unordered_set<std::uint64_t> cells;
       for (const auto& q : projected) cells.insert(cell_key(q, params.cluster_tolerance));
+      std::vector<double> weight;  // the measured points each projected point stands for
+      for (auto i : c.plane.inliers) weight.push_back(cloud.counts.empty() ? 1.0 : double(std::max<std::uint32_t>(cloud.counts[i], 1)));
       if (k == 2 && params.outline_band > 0) {
         // A horizontal surface's outline from its top face only: the inliers reach down its
         // edge faces, where nearly horizontal beams put range noise across the edge.
         std::vector<Eigen::Vector2d> face;
+        std::vector<double> face_weight;
         for (std::size_t j = 0; j < projected.size(); ++j)
-          if (plane_distance(part_plane, c.plane.inliers[j]) <= params.outline_band) face.push_back(projected[j]);
-        if (face.size() >= 3) projected.swap(face);
+          if (plane_distance(part_plane, c.plane.inliers[j]) <= params.outline_band) face.push_back(projected[j]), face_weight.push_back(weight[j]);
+        if (face.size() >= 3) projected.swap(face), weight.swap(face_weight);
       }
-      if (k == 2 && params.half_density_ends) {
-        // Its ends along the room's two horizontal directions where the face's density halves.
-        std::array<std::pair<double, double>, 2> ends;
-        for (int a = 0; a < 2; ++a) {
-          std::vector<double> along;
-          along.reserve(projected.size());
-          for (const auto& q : projected) along.push_back(set.axes.col(a).dot(frame.from_plane(q)));
-          ends[std::size_t(a)] = half_density_ends(std::move(along));
-        }
-        std::vector<Eigen::Vector2d> inside;
-        for (const auto& q : projected) {
-          const Eigen::Vector3d w = frame.from_plane(q);
-          bool keep = true;
-          for (int a = 0; a < 2; ++a) {
-            const double s = set.axes.col(a).dot(w);
-            keep &= s >= ends[std::size_t(a)].first && s <= ends[std::size_t(a)].second;
-          }
-          if (keep) inside.push_back(q);
-        }
-        if (inside.size() >= 3) projected.swap(inside);
-      }
+      // Its ends are trimmed once the walls give the room's directions (below).
+      if (k == 2 && params.half_density_ends) c.face = projected, c.face_weight = weight;
       c.plane.hull = convex_hull(std::move(projected));
       c.plane.area = polygon_area(c.plane.hull);
       const double fill = double(cells.size()) * params.cluster_tolerance * params.cluster_tolerance / std::max(c.plane.area, 1e-9);
@@ -415,6 +407,34 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
     }
   }
   label_planes(cloud, found, params, up, report);
+  if (params.half_density_ends) {
+    // Horizontal surfaces end, along the room's two directions, where their top face's density
+    // halves. Along the walls' directions, not the normal sphere's axes: a cut a few tenths of
+    // a degree off a 2.5 m counter's edge leaves a corner a centimetre past it.
+    std::vector<Plane> labelled;
+    for (const auto& c : found) labelled.push_back(c.plane);
+    const auto [e0, e1] = room_directions(set.axes, labelled);
+    for (auto& c : found) {
+      if (c.face.size() < 3) continue;
+      const PlaneFrame frame = c.plane.frame(up);
+      std::array<std::pair<double, double>, 2> ends;
+      for (int a = 0; a < 2; ++a) {
+        std::vector<std::pair<double, double>> along;
+        along.reserve(c.face.size());
+        for (std::size_t j = 0; j < c.face.size(); ++j) along.emplace_back((a == 0 ? e0 : e1).dot(frame.from_plane(c.face[j])), c.face_weight[j]);
+        ends[std::size_t(a)] = half_density_ends(std::move(along));
+      }
+      std::vector<Eigen::Vector2d> inside;
+      for (const auto& q : c.face) {
+        const Eigen::Vector3d w = frame.from_plane(q);
+        const double s0 = e0.dot(w), s1 = e1.dot(w);
+        if (s0 >= ends[0].first && s0 <= ends[0].second && s1 >= ends[1].first && s1 <= ends[1].second) inside.push_back(q);
+      }
+      if (inside.size() < 3) continue;
+      c.plane.hull = convex_hull(std::move(inside));
+      c.plane.area = polygon_area(c.plane.hull);
+    }
+  }
   for (auto& c : found) set.planes.push_back(std::move(c.plane));
   return set;
 }

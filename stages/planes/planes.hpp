@@ -15,7 +15,7 @@ struct Params {
   double plane_angle_eps = 0.025;   // rad: a plane's normal may tilt this far from its axis
   double point_normal_deg = 25;     // a point is a candidate for an axis within this angle
   double distance = 0.025;          // m: inlier distance to the plane
-  double outline_band = 0.01;       // m: a horizontal surface's outline from points this close to it (its top face)
+  double outline_band = 0.005;      // m: a horizontal surface's outline from points this close to it (its top face)
   bool half_density_ends = true;    // and its ends where the face's density halves, not at its extreme points
   std::size_t min_inliers = 500;    // a plane needs this many before clustering
   double cluster_tolerance = 0.10;  // m: connected parts of a plane

@@ -1,1 +1,1 @@
-semap_add_stage(surfaces surfaces.cpp)
+semap_add_stage(surfaces surfaces.cpp surface_file.cpp)

@@ -18,6 +18,7 @@
 #include "semap/common/raw_scan.hpp"
 #include "semap/common/stage.hpp"
 #include "semap/common/threads.hpp"
+#include "surface_file.hpp"
 #include "surfaces.hpp"
 
 namespace fs = std::filesystem;
@@ -184,40 +185,8 @@ int main(int argc, char** argv) {
       log.info("surface {}: height {:.3f} m, {:.2f} m2 ({:.2f} m2 hull), {} points, {} scans", k, surfaces[k].height, surfaces[k].area,
                surfaces[k].hull_area, surfaces[k].points.size(), surfaces[k].scans.size());
 
-    ctx.write_hdf5("surfaces", "surfaces", 1, [&](semap::H5File& file) {
-      std::vector<double> height, normal, area, hull_area, hull, frame_rows;
-      std::vector<std::int64_t> hull_offsets{0}, scan_offsets{0}, index_offsets{0}, points;
-      std::vector<std::int32_t> scan_ids;
-      std::vector<std::uint32_t> indices;
-      for (const auto& s : surfaces) {
-        height.push_back(s.height), area.push_back(s.area), hull_area.push_back(s.hull_area), points.push_back(std::int64_t(s.points.size()));
-        normal.insert(normal.end(), {s.normal.x(), s.normal.y(), s.normal.z()});
-        for (const auto& q : s.hull) hull.insert(hull.end(), {q.x(), q.y()});
-        hull_offsets.push_back(std::int64_t(hull.size() / 2));
-        scan_ids.insert(scan_ids.end(), s.scans.begin(), s.scans.end());
-        scan_offsets.push_back(std::int64_t(scan_ids.size()));
-        if (single) indices.insert(indices.end(), s.indices.begin(), s.indices.end());
-        index_offsets.push_back(std::int64_t(indices.size()));
-      }
-      for (const auto& v : {frame.e0, frame.e1, frame.up}) frame_rows.insert(frame_rows.end(), {v.x(), v.y(), v.z()});
-      const std::uint64_t n = surfaces.size();
-      file.write("/height", height, {n});
-      file.write("/normal", normal, {n, 3});
-      file.write("/area", area, {n});
-      file.write("/hull_area", hull_area, {n});
-      file.write("/points", points, {n});
-      file.write("/hull", hull, {hull.size() / 2, 2});
-      file.write("/hull_offsets", hull_offsets, {n + 1});
-      file.write("/scans", scan_ids, {scan_ids.size()});
-      file.write("/scan_offsets", scan_offsets, {n + 1});
-      file.write("/indices", indices, {indices.size()});
-      file.write("/index_offsets", index_offsets, {n + 1});
-      file.write("/frame", frame_rows, {3, 3});
-      std::string joined;
-      for (const auto& name : names) joined += (joined.empty() ? "" : ",") + name;
-      file.set_attribute("/scans", "names", joined);
-      file.set_attribute("/", "mode", single ? "cloud" : "map");
-    });
+    ctx.write_hdf5("surfaces", "surfaces", 1,
+                   [&](semap::H5File& file) { sf::write_surface_file(file, sf::stored_surfaces(surfaces, frame, single, names)); });
     if (ctx.has_output("surface_clouds"))
       ctx.write_directory("surface_clouds", "surface_clouds", 1, [&](const fs::path& dir) {
         for (std::size_t k = 0; k < surfaces.size(); ++k) {

@@ -62,6 +62,12 @@ TEST_F(MapE2E, TheTableAndTheCounterTopAreOneSurfaceEachAtTheirHeights) {
       EXPECT_GT(t.at("iou").get<double>(), t.at("type") == "table" ? 0.85 : 0.5) << t.dump();  // the counter is half seen from 3 poses
     }
   EXPECT_EQ(checked, 2);
+  // They join the map: its counter top and table are the planes' and the scans' surface at once.
+  const json map = json::parse(testing::read_text(small_run() / "map/map.json"));
+  int confirmed = 0;
+  for (const auto& o : map.at("objects"))
+    if (o.at("type") == "CounterTop" || o.at("type") == "Table") confirmed += o.at("evidence").get<std::string>().find("of the scans") != std::string::npos;
+  EXPECT_GE(confirmed, 2);
   EXPECT_TRUE(fs::exists(small_run() / "surfaces/surfaces.png"));
   EXPECT_TRUE(fs::exists(small_run() / "surfaces/clouds/surface_000.pcd"));
   // The same scans, one thread: the same bytes.
@@ -385,6 +391,13 @@ TEST_F(MapE2E, MissingInputsGiveAMapOfWhatIsKnownAndBadOnesOneLine) {
   const auto plain = run({bin("semap-interact"), "--in", "dataset=" + (run_dir / "kitchen-small").string(), "--out", "articulation=" + (dir / "plain.h5").string()});
   ASSERT_EQ(plain.exit_code, 0) << plain.stderr_text;
   bad({bin("semap-map"), "--in", "articulation=" + (dir / "plain.h5").string(), "--out", "map=" + (dir / "m.h5").string()}, "plain.h5", dir / "m.h5");
+  // Surfaces of one cloud in its own frame (not of the map's scans).
+  const auto one_cloud = run({bin("semap-surfaces"), "--in", "cloud=" + (run_dir / "registration/map.pcd").string(), "--out",
+                              "surfaces=" + (dir / "one_cloud.h5").string()});
+  ASSERT_EQ(one_cloud.exit_code, 0) << one_cloud.stderr_text;
+  bad({bin("semap-map"), "--in", "planes=" + (run_dir / "interpretation/planes.h5").string(), "--in", "surfaces=" + (dir / "one_cloud.h5").string(), "--out",
+       "map=" + (dir / "s.h5").string()},
+      "one_cloud.h5", dir / "s.h5");
   // Planes handed in as the map; an unknown class; an ontology name that is no name.
   bad({bin("semap-export"), "--in", "map=" + (run_dir / "interpretation/planes.h5").string(), "--out", "owl=" + (dir / "x.owl").string()}, "planes.h5",
       dir / "x.owl");

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 
 #include "fixtures.hpp"
 #include "fronts.hpp"
@@ -248,6 +249,34 @@ TEST(Planes, AHorizontalSurfaceEndsWhereItsDensityHalvesNotWhereItsNoiseReaches)
   EXPECT_NEAR(half.x(), 1.2, 0.01);
   EXPECT_NEAR(half.y(), 0.8, 0.006);
   EXPECT_NEAR(extreme.y(), 0.8, 0.006);
+}
+
+// The registered map keeps one point per 3 cm voxel: a voxel past the edge that one stray point
+// reached holds a point as much as a voxel on the top, so the density only halves there when
+// the points are weighted by what their voxels received.
+TEST(Planes, ASampledMapsSurfaceEndsWhereTheMeasuredDensityHalves) {
+  PointCloud measured;
+  Rng rng(3);
+  testing::add_rectangle(measured, {0, 0, 0.75}, {1.2, 0, 0}, {0, 0.8, 0}, {0, 0, 1}, 0.004, 0, rng, 0.001);
+  for (auto& p : measured.points) p.x() += float(rng.normal(0, 0.006));
+  std::vector<std::size_t> order(measured.size());
+  std::iota(order.begin(), order.end(), 0);
+  for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[rng.below(i + 1)]);
+  const PointCloud sampled = voxel_sample(measured.subset(order), 0.03);
+  auto length = [&](const PointCloud& c) {
+    planes::Params params;
+    planes::Report report;
+    const auto set = planes::find_planes(c, params, 1, report);
+    EXPECT_EQ(set.planes.size(), 1u);
+    double lo = 1e9, hi = -1e9;
+    const PlaneFrame frame = set.planes.at(0).frame(set.up());
+    for (const auto& q : set.planes.at(0).hull) lo = std::min(lo, frame.from_plane(q).x()), hi = std::max(hi, frame.from_plane(q).x());
+    return hi - lo;
+  };
+  PointCloud unweighted = sampled;
+  unweighted.counts.clear();
+  EXPECT_NEAR(length(sampled), 1.2, 0.01);
+  EXPECT_GT(length(unweighted), 1.2 + 0.015);
 }
 
 }  // namespace

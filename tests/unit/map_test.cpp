@@ -144,6 +144,53 @@ TEST(AssembleMap, OpenedFrontsBecomeContainersOfTheKindTheEvidenceSays) {
   EXPECT_NEAR(drawer_right, oven_left, 1e-9);
 }
 
+// A surface of the scans, its outline x0-x1, y0-y1 at `height`, in the surfaces' own frame.
+surfaces::StoredSurface scan_surface(const surfaces::Frame& frame, double x0, double y0, double x1, double y1, double height) {
+  surfaces::StoredSurface s;
+  s.height = height;
+  for (const auto& [x, y] : std::vector<std::pair<double, double>>{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}})
+    s.hull.push_back(frame.level(Eigen::Vector3f(float(x), float(y), float(height))));
+  s.scans = {0, 2};
+  return s;
+}
+
+// semap-surfaces' surfaces join the map: one on a plane's surface confirms it, the others are
+// new objects by what is under them and their height; a counter top only the scans found still
+// makes the kitchenette with the containers under it.
+TEST(AssembleMap, SurfacesOfTheScansConfirmAPlaneOrJoinTheMapByWhatIsUnderThem) {
+  Scene s = kitchen();
+  s.planes.planes.erase(s.planes.planes.begin() + 2);  // no counter-top plane: the scans' surface stands in
+  surfaces::SurfaceFile file;
+  file.frame = surfaces::Frame(Eigen::Vector3d::UnitZ());
+  file.surfaces = {scan_surface(file.frame, 0, 0, 2, 0.6, 0.9),          // over the drawer and the oven
+                   scan_surface(file.frame, 0.6, 1.6, 1.4, 2.2, 0.76),    // on the table plane (1 cm up)
+                   scan_surface(file.frame, 3.0, 3.0, 3.4, 3.3, 1.2),     // alone, high: a shelf
+                   scan_surface(file.frame, 3.0, 0.5, 3.6, 1.3, 0.7),     // alone, at table height
+                   scan_surface(file.frame, 3.0, 2.0, 3.35, 2.9, 0.6)};   // at table height but a shelf board's 0.35 m deep
+  Inputs in;
+  in.planes = &s.planes;
+  in.fixtures = &s.fixtures;
+  in.hypotheses = &s.hypotheses;
+  in.openings = &s.openings;
+  in.surfaces = &file;
+  const auto map = assemble_map(in, Params{});
+  const auto& top = map.objects[std::size_t(map.find("counter_top_0"))];
+  EXPECT_NE(top.evidence.find("surface 0 of the scans (2 scans)"), std::string::npos);
+  EXPECT_NEAR(top.extents.x(), 0.6, 1e-6);
+  EXPECT_NEAR(top.extents.y(), 2.0, 1e-6);
+  EXPECT_NEAR(top.pose.translation().z() + top.extents.z() / 2, 0.9, 1e-6);
+  EXPECT_EQ(top.parent, map.find("kitchenette_0"));
+  EXPECT_EQ(of_type(map, ObjectType::Drawer).parent, top.parent);
+  const auto& planes_table = map.objects[std::size_t(map.find("table_0"))];
+  EXPECT_NE(planes_table.evidence.find("surface 1 of the scans"), std::string::npos);  // the same table, not a second one
+  EXPECT_NE(map.objects[std::size_t(map.find("shelf_0"))].evidence.find("surface 2"), std::string::npos);
+  EXPECT_NE(map.objects[std::size_t(map.find("table_1"))].evidence.find("surface 3"), std::string::npos);
+  EXPECT_NE(map.objects[std::size_t(map.find("shelf_1"))].evidence.find("surface 4"), std::string::npos);
+  int horizontal = 0;
+  for (const auto& o : map.objects) horizontal += is_horizontal_surface(o.type);
+  EXPECT_EQ(horizontal, 5);
+}
+
 TEST(AssembleMap, WithoutInputsTheMapSaysWhatIsMissing) {
   Inputs none;
   const auto map = assemble_map(none, Params{});

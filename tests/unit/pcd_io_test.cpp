@@ -19,6 +19,8 @@ PointCloud sample_cloud() {
     c.normals.emplace_back(0.f, std::sin(0.1f * i), std::cos(0.1f * i));
     c.curvature.push_back(0.0001f * float(i));
     c.labels.push_back(std::uint32_t(i % 11));
+    c.flags.push_back(std::uint32_t(i) << 8);
+    c.counts.push_back(std::uint32_t(1 + i * 3));
   }
   c.points[3] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
   c.width = 500;
@@ -61,9 +63,32 @@ TEST_P(PcdRoundTrip, PreservesEveryAttributeBitForBit) {
     EXPECT_EQ(out.normals[i], in.normals[i]) << i;
     EXPECT_EQ(out.curvature[i], in.curvature[i]) << i;
     EXPECT_EQ(out.labels[i], in.labels[i]) << i;
+    EXPECT_EQ(out.flags[i], in.flags[i]) << i;
+    EXPECT_EQ(out.counts[i], in.counts[i]) << i;
   }
   EXPECT_EQ(out.sensor_origin, in.sensor_origin);
   EXPECT_EQ(out.sensor_orientation.coeffs(), in.sensor_orientation.coeffs());
+}
+
+// A sampled map keeps one point per voxel and counts what each voxel received, over several
+// clouds and through counts already in them, so a density weighted by the counts is the
+// measured clouds'.
+TEST(VoxelSampler, CountsThePointsEachKeptPointStandsFor) {
+  PointCloud first, second;
+  for (int i = 0; i < 10; ++i) first.points.emplace_back(0.005f + 0.01f * float(i), 0.f, 0.f);  // 0.5 to 9.5 cm: voxels [0, 5) and [5, 10) cm
+  second.points = {{0.02f, 0.f, 0.f}, {0.5f, 0.f, 0.f}, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN())};
+  second.counts = {4, 7, 9};
+  VoxelSampler sampler(0.05);
+  sampler.add(first);
+  sampler.add(second);
+  const PointCloud map = sampler.take();
+  ASSERT_EQ(map.size(), 3u);
+  EXPECT_EQ(map.points[0], first.points[0]);  // the first point to arrive stays
+  EXPECT_EQ(map.points[1], first.points[5]);
+  EXPECT_EQ(map.points[2], second.points[1]);
+  EXPECT_EQ(map.counts, (std::vector<std::uint32_t>{5 + 4, 5, 7}));  // the NaN point is no measurement
+  EXPECT_TRUE(sampler.take().empty());
+  EXPECT_EQ(voxel_sample(map, 1.0).counts, std::vector<std::uint32_t>{21});
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEncodings, PcdRoundTrip,

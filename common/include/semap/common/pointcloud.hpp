@@ -16,6 +16,7 @@ struct PointCloud {
   std::vector<float> curvature;           // lambda0 / (lambda0 + lambda1 + lambda2), or empty
   std::vector<std::uint32_t> labels;      // per-point label, or empty
   std::vector<std::uint32_t> flags;       // per-point bits (kFlagColourSeen, ...), or empty
+  std::vector<std::uint32_t> counts;      // sampled clouds: the measured points each point's voxel held, or empty
   std::uint32_t width = 0;                // organized clouds: width x height; else size x 1
   std::uint32_t height = 1;
   Eigen::Vector3f sensor_origin = Eigen::Vector3f::Zero();
@@ -41,14 +42,17 @@ std::uint64_t voxel_key(const Eigen::Vector3f& point, double voxel);
 
 // One point per voxel, the first to arrive, with all its attributes: unlike a centroid grid
 // the kept points are measured ones (normals stay valid), the result does not blur as clouds
-// are added, and its size is bounded by the surface area, not the number of clouds.
+// are added, and its size is bounded by the surface area, not the number of clouds. Each kept
+// point counts the points its voxel received (`counts`), so that densities weighted by them are
+// the measured cloud's: a voxel a single stray point reached weighs one, not as much as a
+// voxel on the surface.
 class VoxelSampler {
  public:
   explicit VoxelSampler(double voxel);
   ~VoxelSampler();
   void add(const PointCloud& cloud);  // non-finite points are skipped
   const PointCloud& cloud() const { return cloud_; }
-  PointCloud take() { return std::move(cloud_); }
+  PointCloud take();  // the sampled cloud; the sampler starts empty again
 
  private:
   double voxel_;
