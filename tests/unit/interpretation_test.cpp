@@ -251,6 +251,38 @@ TEST(Planes, AHorizontalSurfaceEndsWhereItsDensityHalvesNotWhereItsNoiseReaches)
   EXPECT_NEAR(extreme.y(), 0.8, 0.006);
 }
 
+// The normal sphere's axes follow every vertical face, the room's directions only the walls: with
+// a large front turned 1.2 degrees (more vertical points than the walls have) the axes are off,
+// and a 2.5 m table aligned with the walls, its long edges blurred by range noise, must be cut
+// along the walls' directions (a cut along the axes leaves its corners past its edges).
+TEST(Planes, AHorizontalSurfaceIsCutAlongTheWallsDirectionsNotTheNormalSpheresAxes) {
+  PointCloud c;
+  Rng rng(5);
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  testing::add_rectangle(c, {0, 0, 0}, 5 * X, 4 * Y, Z, 0.04, 0, rng, 0.002);    // floor
+  testing::add_rectangle(c, {0, 0, 0}, 5 * X, 2.6 * Z, Y, 0.04, 0, rng, 0.002);  // walls
+  testing::add_rectangle(c, {0, 0, 0}, 4 * Y, 2.6 * Z, X, 0.04, 0, rng, 0.002);
+  const double turn = 1.2 * M_PI / 180;
+  const Eigen::Vector3d along(std::cos(turn), std::sin(turn), 0), facing(std::sin(turn), -std::cos(turn), 0);
+  testing::add_rectangle(c, {1, 3.6, 0.1}, 3 * along, 1.2 * Z, facing, 0.01, 0, rng, 0.002);  // the turned front
+  const std::size_t table_from = c.size();
+  testing::add_rectangle(c, {1.2, 1.5, 0.75}, 2.5 * X, 0.8 * Y, Z, 0.007, 0, rng, 0.001);
+  for (std::size_t i = table_from; i < c.size(); ++i) c.points[i].y() += float(rng.normal(0, 0.006));
+  planes::Params params;
+  planes::Report report;
+  const auto set = planes::find_planes(c, params, 1, report);
+  const double axes_off = std::acos(std::min(1.0, std::abs(set.axes.col(0).dot(X)) > std::abs(set.axes.col(0).dot(Y)) ? std::abs(set.axes.col(0).dot(X))
+                                                                                                                        : std::abs(set.axes.col(0).dot(Y))));
+  ASSERT_GT(axes_off, 0.3 * M_PI / 180);  // else this scene does not test the cut
+  const auto table = set.with_label(planes::Label::Table);
+  ASSERT_EQ(table.size(), 1u);
+  const auto& top = set.planes[std::size_t(table.front())];
+  const PlaneFrame frame = top.frame(set.up());
+  double lo = 1e9, hi = -1e9;
+  for (const auto& q : top.hull) lo = std::min(lo, frame.from_plane(q).y()), hi = std::max(hi, frame.from_plane(q).y());
+  EXPECT_NEAR(hi - lo, 0.8, 0.01);
+}
+
 // The registered map keeps one point per 3 cm voxel: a voxel past the edge that one stray point
 // reached holds a point as much as a voxel on the top, so the density only halves there when
 // the points are weighted by what their voxels received.
