@@ -70,6 +70,17 @@ std::pair<Eigen::Isometry3d, Eigen::Vector3d> horizontal_box(const Eigen::Vector
   return {pose, {first_short ? size.x() : size.y(), first_short ? size.y() : size.x(), thickness}};
 }
 
+// A container (not yet part of anything) stands under a horizontal surface's box: its top at
+// most `reach` below the surface's, its centre inside the surface's outline grown by 5 cm.
+bool stands_under(const MapObject& container, const MapObject& surface, const Eigen::Vector3d& up, double reach) {
+  if (!is_container(container.type) || container.parent >= 0) return false;
+  const double height = up.dot(surface.pose.translation()) + surface.extents.z() / 2;
+  const double container_top = up.dot(container.pose.translation()) + container.extents.z() / 2;
+  const Eigen::Vector3d q = surface.pose.inverse() * container.pose.translation();
+  return container_top <= height + 0.01 && height - container_top <= reach && std::abs(q.x()) <= surface.extents.x() / 2 + 0.05 &&
+         std::abs(q.y()) <= surface.extents.y() / 2 + 0.05;
+}
+
 // A box's outline along e0, e1 (its corners' extremes).
 std::pair<Eigen::Vector2d, Eigen::Vector2d> outline_along(const MapObject& o, const Eigen::Vector3d& e0, const Eigen::Vector3d& e1) {
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = Eigen::Vector2d::Constant(-1e9);
@@ -381,20 +392,14 @@ SemanticMap assemble_map(const Inputs& in, const Params& params) {
         b.map.objects[std::size_t(same)].evidence += "; " + seen;
         continue;
       }
+      MapObject box;
+      std::tie(box.pose, box.extents) = horizontal_box(lo, hi, height, true, e0, e1, up, params.surface_thickness);
       int containers_under = 0;
-      for (std::size_t i = 0; i < before; ++i) {
-        const auto& o = b.map.objects[i];
-        if (!is_container(o.type) || o.parent >= 0) continue;
-        const double container_top = up.dot(o.pose.translation()) + o.extents.z() / 2;
-        const Eigen::Vector2d c(e0.dot(o.pose.translation()), e1.dot(o.pose.translation()));
-        containers_under += container_top <= height + 0.01 && height - container_top <= params.kitchenette_reach && (c.array() >= lo.array() - 0.05).all() &&
-                            (c.array() <= hi.array() + 0.05).all();
-      }
+      for (std::size_t i = 0; i < before; ++i) containers_under += stands_under(b.map.objects[i], box, up, params.kitchenette_reach);
       const double above_floor = height - floor;
       const bool table_like = above_floor >= params.table_min_height && above_floor <= params.table_max_height && (hi - lo).minCoeff() >= params.table_min_depth;
       const ObjectType type = containers_under > 0 ? ObjectType::CounterTop : table_like ? ObjectType::Table : ObjectType::Shelf;
-      const auto [pose, extents] = horizontal_box(lo, hi, height, true, e0, e1, up, params.surface_thickness);
-      const int id = b.add(type, pose, extents, -1,
+      const int id = b.add(type, box.pose, box.extents, -1,
                            seen + (containers_under > 0 ? ", containers under it" : type == ObjectType::Table ? ", at table height" : "") + "; no plane of the map");
       if (type == ObjectType::CounterTop) counter_tops.push_back(id);
     }
@@ -404,17 +409,9 @@ SemanticMap assemble_map(const Inputs& in, const Params& params) {
   for (int top : counter_tops) {
     const MapObject surface = b.map.objects[std::size_t(top)];
     const double height = up.dot(surface.pose.translation()) + surface.extents.z() / 2;
-    const Eigen::Isometry3d to_top = surface.pose.inverse();
     std::vector<int> under;
-    for (std::size_t i = 0; i < b.map.objects.size(); ++i) {
-      const auto& o = b.map.objects[i];
-      if (!is_container(o.type) || o.parent >= 0) continue;
-      const double container_top = up.dot(o.pose.translation()) + o.extents.z() / 2;
-      const Eigen::Vector3d q = to_top * o.pose.translation();
-      if (container_top <= height + 0.01 && height - container_top <= params.kitchenette_reach && std::abs(q.x()) <= surface.extents.x() / 2 + 0.05 &&
-          std::abs(q.y()) <= surface.extents.y() / 2 + 0.05)
-        under.push_back(int(i));
-    }
+    for (std::size_t i = 0; i < b.map.objects.size(); ++i)
+      if (stands_under(b.map.objects[i], surface, up, params.kitchenette_reach)) under.push_back(int(i));
     if (under.empty()) continue;
     // Its box: the counter top's outline down to the floor under the lowest container.
     double bottom = height - surface.extents.z();
