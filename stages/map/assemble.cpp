@@ -374,11 +374,10 @@ SemanticMap assemble_map(const Inputs& in, const Params& params) {
       const auto& s = file.surfaces[k];
       if (s.hull.size() < 3) continue;
       Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = Eigen::Vector2d::Constant(-1e9);
-      double height = 0;
+      const double height = up.dot(file.corner(s, s.hull.front()));  // every corner is at the surface's height
       for (const auto& q : s.hull) {
         const Eigen::Vector3d w = file.corner(s, q);
-        const Eigen::Vector2d a(e0.dot(w), e1.dot(w));
-        lo = lo.cwiseMin(a), hi = hi.cwiseMax(a), height += up.dot(w) / double(s.hull.size());
+        lo = lo.cwiseMin(Eigen::Vector2d(e0.dot(w), e1.dot(w))), hi = hi.cwiseMax(Eigen::Vector2d(e0.dot(w), e1.dot(w)));
       }
       const std::string seen = "surface " + std::to_string(k) + " of the scans (" + std::to_string(s.scans.size()) + " scans)";
       int same = -1;

@@ -407,35 +407,35 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
     }
   }
   label_planes(cloud, found, params, up, report);
+  for (auto& c : found) set.planes.push_back(std::move(c.plane));
   if (params.half_density_ends) {
     // Horizontal surfaces end, along the room's two directions, where their top face's density
     // halves. Along the walls' directions, not the normal sphere's axes: a cut a few tenths of
     // a degree off a 2.5 m counter's edge leaves a corner a centimetre past it.
-    std::vector<Plane> labelled;
-    for (const auto& c : found) labelled.push_back(c.plane);
-    const auto [e0, e1] = room_directions(set.axes, labelled);
-    for (auto& c : found) {
-      if (c.face.size() < 3) continue;
-      const PlaneFrame frame = c.plane.frame(up);
+    const auto [e0, e1] = set.room_directions();
+    for (std::size_t k = 0; k < found.size(); ++k) {
+      const auto& face = found[k].face;
+      if (face.size() < 3) continue;
+      Plane& plane = set.planes[k];
+      const PlaneFrame frame = plane.frame(up);
       std::array<std::pair<double, double>, 2> ends;
       for (int a = 0; a < 2; ++a) {
         std::vector<std::pair<double, double>> along;
-        along.reserve(c.face.size());
-        for (std::size_t j = 0; j < c.face.size(); ++j) along.emplace_back((a == 0 ? e0 : e1).dot(frame.from_plane(c.face[j])), c.face_weight[j]);
+        along.reserve(face.size());
+        for (std::size_t j = 0; j < face.size(); ++j) along.emplace_back((a == 0 ? e0 : e1).dot(frame.from_plane(face[j])), found[k].face_weight[j]);
         ends[std::size_t(a)] = half_density_ends(std::move(along));
       }
       std::vector<Eigen::Vector2d> inside;
-      for (const auto& q : c.face) {
+      for (const auto& q : face) {
         const Eigen::Vector3d w = frame.from_plane(q);
         const double s0 = e0.dot(w), s1 = e1.dot(w);
         if (s0 >= ends[0].first && s0 <= ends[0].second && s1 >= ends[1].first && s1 <= ends[1].second) inside.push_back(q);
       }
       if (inside.size() < 3) continue;
-      c.plane.hull = convex_hull(std::move(inside));
-      c.plane.area = polygon_area(c.plane.hull);
+      plane.hull = convex_hull(std::move(inside));
+      plane.area = polygon_area(plane.hull);
     }
   }
-  for (auto& c : found) set.planes.push_back(std::move(c.plane));
   return set;
 }
 
