@@ -49,7 +49,9 @@ def main():
              "  below 100 fringe voxels; octree 5 cm, semap-nbv as in the paper (8 headings, 1-4 m, 100 samples)", "",
              "Coverage: the scene's surfaces sampled in 5 cm patches; a patch is observable when the laser could see it (line of",
              "sight, tilt range, beams steeper than 75 degrees to it) from a standpoint on a 0.5 m grid where the robot fits, and",
-             "observed when a registered point lies on it (within 2 cm along its normal). Coverage is observed over observable.", ""]
+             "observed when a registered point lies on it (within 2 cm along its normal). Coverage is observed over observable,",
+             "over the surfaces up to 2.2 m (`explore.coverage_max_height`: where the octree's fringe band ends, so the ceiling, which",
+             "no planner looks for, is left out); the same share over every surface, the ceiling too, in the last columns.", ""]
     verdicts = []
     for kitchen in args.kitchens.split(","):
         title, pipeline, dataset, sub = KITCHENS[kitchen]
@@ -66,15 +68,16 @@ def main():
         lines += [f"## {title}", "", f"{runs_per} runs per strategy, at most {summary['max_scans']} scans; {summary['observable_patches']} observable "
                   f"patches of {summary['patches']}; `{' '.join(command)}`: {step['wall_seconds'] / 60:.1f} min for every strategy and run "
                   f"(peak {step['peak_rss_mb']:.0f} MB, the runner's manifest).", "",
-                  "| strategy | runs reaching 95 % | mean scans to 95 % | mean distance to 95 % m | final coverage % (mean) | scans registered within 2 cm | worst scan error cm | scans per run | stops |",
-                  "|---|---|---|---|---|---|---|---|---|"]
+                  "| strategy | runs reaching 95 % | mean scans to 95 % | mean distance to 95 % m | final coverage % (mean) | scans registered within 2 cm | worst scan error cm | scans per run | stops | runs reaching 95 % of every surface | mean scans to it |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]
         strategies = summary["strategies"]
         for name, s in strategies.items():
             runs = s["runs"]
             stops = sorted({r["stop"] for r in runs})
             lines.append(f"| {name} | {s['runs_reaching_target']} of {len(runs)} | {fmt(s['mean_scans_to_target'])} | {fmt(s['mean_distance_to_target_m'])} | "
                          f"{100 * s['mean_final_coverage']:.1f} | {s['scans_registered_within_2cm']} of {s['scans']} | {s['worst_scan_error_cm']:.2f} | "
-                         f"{', '.join(str(len(r['scans'])) for r in runs)} | {'; '.join(stops)} |")
+                         f"{', '.join(str(len(r['scans'])) for r in runs)} | {'; '.join(stops)} | "
+                         f"{s['runs_reaching_target_all_surfaces']} of {len(runs)} | {fmt(s['mean_scans_to_target_all_surfaces'])} |")
         lines.append("")
         # Coverage after each scan, mean over runs (a run that stopped keeps its last value).
         budget = summary["max_scans"]
@@ -87,28 +90,29 @@ def main():
                 row.append(f"{100 * statistics.mean(values):.0f}")
             lines.append(f"| {name} | " + " | ".join(row) + " |")
         lines.append("")
-        nbv, frontier = strategies.get("nbv"), strategies.get("nearest_frontier")
-        if nbv and frontier:
+        frontier = strategies.get("nearest_frontier")
+        for planner in [n for n in strategies if n.startswith("nbv")] if frontier else []:
+            nbv = strategies[planner]
             a, b = nbv["mean_scans_to_target"], frontier["mean_scans_to_target"]
             every = nbv["runs_reaching_target"] == len(nbv["runs"]) and frontier["runs_reaching_target"] == len(frontier["runs"])
             registered = nbv["scans_registered_within_2cm"] == nbv["scans"]
             if a is not None and b is not None:
                 fewer = 100 * (1 - a / b)
                 met = every and fewer >= 25 and registered
-                verdicts.append(f"{kitchen}: nbv {a:.1f} scans to 95 % against nearest frontier's {b:.1f}: {fewer:.0f} % fewer "
-                                f"({'every run reached it' if every else 'not every run reached it'}; every nbv scan within 2 cm: "
+                verdicts.append(f"{kitchen}: {planner} {a:.1f} scans to 95 % against nearest frontier's {b:.1f}: {fewer:.0f} % fewer "
+                                f"({'every run reached it' if every else 'not every run reached it'}; every {planner} scan within 2 cm: "
                                 f"{'yes' if registered else 'no'}): target {'met' if met else 'not met'}")
             elif a is not None:
                 # Nearest frontier never got there: its scans are a lower bound on what it needed.
                 bound = min(len(r["scans"]) for r in frontier["runs"] if r["scans_to_target"] is None) + 1
                 fewer = 100 * (1 - a / bound)
-                verdicts.append(f"{kitchen}: nbv {a:.1f} scans to 95 % ({nbv['runs_reaching_target']} of {len(nbv['runs'])} runs); nearest frontier "
+                verdicts.append(f"{kitchen}: {planner} {a:.1f} scans to 95 % ({nbv['runs_reaching_target']} of {len(nbv['runs'])} runs); nearest frontier "
                                 f"reached it in {frontier['runs_reaching_target']} of {len(frontier['runs'])} runs (stopped: "
                                 f"{'; '.join(sorted({r['stop'] for r in frontier['runs']}))}), so it needed more than {bound - 1}: at least "
-                                f"{fewer:.0f} % fewer; every nbv scan within 2 cm: {'yes' if registered else 'no'}"
+                                f"{fewer:.0f} % fewer; every {planner} scan within 2 cm: {'yes' if registered else 'no'}"
                                 f"{'' if len(nbv['runs']) > 1 else ' (one run: not averaged over seeds)'}")
             else:
-                verdicts.append(f"{kitchen}: nbv never reached 95 %: target not met")
+                verdicts.append(f"{kitchen}: {planner} never reached 95 %: target not met")
         times = step_times(out / sub / "work")
         lines += ["Seconds per step of a scan (median over every scan of every run; register, octree and nbv take every scan so far):", "",
                   "| " + " | ".join(times) + " |", "|" + "---|" * len(times), "| " + " | ".join(f"{statistics.median(v):.2f}" for v in times.values()) + " |", ""]

@@ -82,12 +82,13 @@ SurfaceSamples sample_surfaces(const simulate::Scene& scene, const simulate::Ray
       }
     }
   });
-  for (auto o : s.observable) s.observable_count += o;
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    if (s.observable[i]) ++s.observable_count, s.observable_in_band += s.points[i].z() <= params.max_height;
   return s;
 }
 
-double coverage(const SurfaceSamples& samples, const std::vector<Eigen::Vector3f>& world_points, const CoverageParams& params) {
-  if (samples.observable_count == 0 || world_points.empty()) return 0;
+Coverage coverage(const SurfaceSamples& samples, const std::vector<Eigen::Vector3f>& world_points, const CoverageParams& params) {
+  if (samples.observable_count == 0 || world_points.empty()) return {};
   const KdTree tree(world_points);
   const float reach = float(params.spacing / std::sqrt(2.0) + params.distance);
   std::vector<std::uint8_t> observed(samples.points.size(), 0);
@@ -105,9 +106,13 @@ double coverage(const SurfaceSamples& samples, const std::vector<Eigen::Vector3f
       }
     }
   });
-  std::size_t count = 0;
-  for (auto o : observed) count += o;
-  return double(count) / double(samples.observable_count);
+  std::size_t count = 0, in_band = 0;
+  for (std::size_t i = 0; i < observed.size(); ++i)
+    if (observed[i]) ++count, in_band += samples.points[i].z() <= params.max_height;
+  Coverage c;
+  c.all_surfaces = double(count) / double(samples.observable_count);
+  c.in_band = samples.observable_in_band > 0 ? double(in_band) / double(samples.observable_in_band) : 0.0;
+  return c;
 }
 
 }  // namespace semap::explore

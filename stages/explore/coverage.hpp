@@ -20,12 +20,17 @@ struct CoverageParams {
   double distance = 0.02;          // m: a point this close to the surface observes it
   double max_incidence_deg = 75;   // beams flatter than this to a surface do not observe it
   double view_spacing = 0.5;       // m: the standpoints the observable patches are seen from
+  // m: patches above this (the ceiling) are left out of the coverage runs are timed on: the
+  // octree's fringe band ends here, so no planner looks for them (the share of every surface,
+  // ceiling too, is reported beside it).
+  double max_height = 2.2;
 };
 
 struct SurfaceSamples {
   std::vector<Eigen::Vector3f> points, normals;  // world
   std::vector<std::uint8_t> observable;
   std::size_t observable_count = 0;
+  std::size_t observable_in_band = 0;  // of those, at or below max_height
   double area = 0;  // m2 of the scene's surfaces
 };
 
@@ -36,7 +41,12 @@ SurfaceSamples sample_surfaces(const simulate::Scene& scene, const simulate::Ray
                                const simulate::FloorGrid& grid, const std::vector<std::uint8_t>& reachable, const CoverageParams& params,
                                std::uint64_t seed);
 
-// Observed share of the observable samples, given registered points in the world frame.
-double coverage(const SurfaceSamples& samples, const std::vector<Eigen::Vector3f>& world_points, const CoverageParams& params);
+struct Coverage {
+  double in_band = 0;       // observed share of the observable patches up to max_height
+  double all_surfaces = 0;  // the same over every observable patch, the ceiling too
+};
+
+// Observed shares of the observable samples, given registered points in the world frame.
+Coverage coverage(const SurfaceSamples& samples, const std::vector<Eigen::Vector3f>& world_points, const CoverageParams& params);
 
 }  // namespace semap::explore

@@ -51,11 +51,17 @@ const semap::StageSpec& spec() {
        real_param("target_coverage", 0.95, "share", "the coverage a run is timed to (scans and distance to reach it)", 0.0, 1.0),
        integer_param("kitchen_seed", 1, "seed", "the simulate step's seed (the generated kitchen and the sensor noise)", 0, 1000000000),
        real_param("coverage_spacing", 0.05, "m", "one surface sample per patch this wide", 0.005, 1.0),
+       real_param("coverage_max_height", 2.2, "m",
+                  "patches above this (the ceiling) are not in the coverage runs are timed on: the octree's fringe band ends here (every surface's share is reported too)",
+                  0.1, 100.0),
        real_param("coverage_distance", 0.02, "m", "a registered point this close to the true surface observes its patch", 0.001, 1.0),
        real_param("max_incidence_deg", 75.0, "deg", "beams flatter than this to a surface do not observe it", 1.0, 89.9),
        real_param("view_spacing", 0.5, "m", "spacing of the standpoints the observable patches are found from", 0.05, 5.0),
        real_param("frontier_reach", 0.5, "m", "nearest_frontier: a goal lies this close (sideways) to a fringe voxel", 0.05, 5.0),
        real_param("min_move", 0.5, "m", "views and frontier goals this close to an earlier scan pose are passed over (all strategies but random)", 0.0, 5.0),
+       real_param("path_decay", 0.0, "1/m",
+                  "next-best-view strategies rank views by score x exp(-path_decay x path driven): long drives bring odometry error; 0: score alone",
+                  0.0, 10.0),
        integer_param("max_candidates", 500, "candidates", "candidates tried per choice before the run ends without a reachable one", 1, 1000000)}};
   return s;
 }
@@ -84,7 +90,8 @@ std::string scan_pipeline(const fs::path& stages_config, const fs::path& simulat
   return t.str();
 }
 
-std::string map_pipeline(const fs::path& stages_config, const std::string& nbv_score) {
+// The planner's laser model is the simulated robot's: its sweeps per pose and its height.
+std::string map_pipeline(const fs::path& stages_config, const std::string& nbv_score, const semap::simulate::LaserParams& laser) {
   std::ostringstream t;
   t << "# Written by semap-explore: every scan of the run so far into the map and the next views.\n[pipeline]\nname = \"explore_map\"\nconfig = "
     << quoted(stages_config) << "\n\n"
@@ -92,7 +99,8 @@ std::string map_pipeline(const fs::path& stages_config, const std::string& nbv_s
     << "out = { poses = \"registration/poses.h5\", cloud = \"registration/map.pcd\" }\n\n"
     << "[[steps]]\nname = \"octree\"\nstage = \"octree\"\nin = { dataset = \"dataset\", poses = \"registration/poses.h5\" }\n"
     << "out = { octree = \"octree/map.ot\", labels = \"octree/labels.h5\" }\n\n"
-    << "[[steps]]\nname = \"nbv\"\nstage = \"nbv\"\n" << (nbv_score.empty() ? "" : "set = [\"nbv.score=" + nbv_score + "\"]\n")
+    << "[[steps]]\nname = \"nbv\"\nstage = \"nbv\"\nset = [\"nbv.sweeps=" << laser.sweeps << "\", \"nbv.laser_height=" << laser.mount.z() << "\""
+    << (nbv_score.empty() ? "" : ", \"nbv.score=" + nbv_score + "\"") << "]\n"
     << "in = { octree = \"octree/map.ot\", labels = \"octree/labels.h5\" }\n"
     << "out = { costmaps = \"octree/costmaps.h5\", views = \"octree/views.h5\", views_picture = \"octree/views.png\" }\n";
   return t.str();
@@ -134,7 +142,7 @@ std::vector<Eigen::Vector3f> world_points(const fs::path& cloud, const Eigen::Is
 
 struct ScanRecord {
   semap::explore::Pose pose;  // world
-  double coverage = 0, distance = 0;
+  double coverage = 0, coverage_all = 0, distance = 0;  // coverage: up to coverage_max_height; all: the ceiling too
   std::size_t fringe = 0;
   bool registered = false;
   double error_cm = 0, worst_error_cm = 0;
@@ -142,7 +150,7 @@ struct ScanRecord {
 };
 
 json to_json(const ScanRecord& r) {
-  return {{"pose", {r.pose.x, r.pose.y, r.pose.yaw * 180 / M_PI}}, {"coverage", r.coverage}, {"distance_m", r.distance}, {"fringe_voxels", r.fringe},
+  return {{"pose", {r.pose.x, r.pose.y, r.pose.yaw * 180 / M_PI}}, {"coverage", r.coverage}, {"coverage_all_surfaces", r.coverage_all}, {"distance_m", r.distance}, {"fringe_voxels", r.fringe},
           {"registered", r.registered}, {"error_cm", r.error_cm}, {"worst_error_cm", r.worst_error_cm}, {"chosen_by", r.chosen_by}};
 }
 
@@ -177,6 +185,7 @@ int main(int argc, char** argv) {
     cover.distance = c.real("coverage_distance");
     cover.max_incidence_deg = c.real("max_incidence_deg");
     cover.view_spacing = c.real("view_spacing");
+    cover.max_height = c.real("coverage_max_height");
     // The main free area: the largest set of cells where the robot fits, connected.
     std::vector<std::uint8_t> reachable;
     std::size_t reachable_count = 0;
@@ -195,9 +204,10 @@ int main(int argc, char** argv) {
     if (reachable_count == 0) throw semap::InputError(simulate_config.string(), "the robot fits nowhere in the scene (simulate.clearance too large?)");
     const auto samples = ex::sample_surfaces(scene, caster, scan.laser, grid, reachable, cover, semap::simulate::stream_seed(ctx.seed(), 0xc0e));
     auto& log = semap::log();
-    log.info("scene {}: {:.1f} m2 of surfaces, {} patches of {:.0f} cm, {} observable from the {} cells the robot can reach", scene.name, samples.area,
-             samples.points.size(), cover.spacing * 100, samples.observable_count, reachable_count);
-    if (samples.observable_count == 0) throw semap::InputError(simulate_config.string(), "no surface is observable from where the robot fits");
+    log.info("scene {}: {:.1f} m2 of surfaces, {} patches of {:.0f} cm, {} observable from the {} cells the robot can reach, {} of them up to {:.2f} m",
+             scene.name, samples.area, samples.points.size(), cover.spacing * 100, samples.observable_count, reachable_count, samples.observable_in_band,
+             cover.max_height);
+    if (samples.observable_in_band == 0) throw semap::InputError(simulate_config.string(), "no surface up to explore.coverage_max_height is observable from where the robot fits");
 
     auto cell_centre = [&](std::size_t i) {
       return Eigen::Vector2d(grid.origin.x() + (double(i % std::size_t(grid.nx)) + 0.5) * grid.resolution,
@@ -219,10 +229,12 @@ int main(int argc, char** argv) {
     ex::StrategyParams strategy_params;
     strategy_params.frontier_reach = c.real("frontier_reach");
     strategy_params.min_move = c.real("min_move");
+    strategy_params.path_decay = c.real("path_decay");
     const int runs = int(c.integer("runs")), max_scans = int(c.integer("max_scans"));
     const double target = c.real("target_coverage");
     json summary = {{"scene", scene.name}, {"surface_area_m2", samples.area}, {"patches", samples.points.size()},
-                    {"observable_patches", samples.observable_count}, {"target_coverage", target}, {"max_scans", max_scans},
+                    {"observable_patches", samples.observable_count},
+                    {"observable_patches_up_to_max_height", samples.observable_in_band}, {"coverage_max_height_m", cover.max_height}, {"target_coverage", target}, {"max_scans", max_scans},
                     {"min_fringe", c.integer("min_fringe")}, {"strategies", json::object()}};
     std::vector<std::vector<std::vector<ScanRecord>>> all(strategies.size());
 
@@ -264,7 +276,7 @@ int main(int argc, char** argv) {
                                     : strategies[s] == ex::Strategy::UnknownNextBestView ? "unknown"
                                     : strategies[s] == ex::Strategy::SurfaceNextBestView ? "surface"
                                                                                          : "";
-          semap::write_file_atomically(dir / "map.toml", map_pipeline(stages_config, score));
+          semap::write_file_atomically(dir / "map.toml", map_pipeline(stages_config, score, scan.laser));
           run_pipeline(runner, dir / "map.toml", dir / "map", ctx.threads());
           // What this scan brought: coverage, fringe left, the new scan's registration.
           const fs::path poses_file = dir / "map/registration/poses.h5", dataset = dir / "map/dataset";
@@ -275,7 +287,9 @@ int main(int argc, char** argv) {
           record.pose = poses.back();
           record.distance = distance;
           record.chosen_by = chosen_by;
-          record.coverage = ex::coverage(samples, world_points(dir / "map/registration/map.pcd", world_from_map), cover);
+          const auto covered = ex::coverage(samples, world_points(dir / "map/registration/map.pcd", world_from_map), cover);
+          record.coverage = covered.in_band;
+          record.coverage_all = covered.all_surfaces;
           const auto fringe = ex::read_fringe(dir / "map/octree/labels.h5");
           record.fringe = fringe.size();
           record.registered = !registered.empty() && registered.back() != 0;
@@ -322,13 +336,19 @@ int main(int argc, char** argv) {
         }
         json run = {{"run", r}, {"first_pose", {first.x, first.y, first.yaw * 180 / M_PI}}, {"stop", stop}, {"scans", json::array()}};
         for (const auto& rec : records) run["scans"].push_back(to_json(rec));
-        json reached = nullptr, reached_distance = nullptr;
+        json reached = nullptr, reached_distance = nullptr, reached_all = nullptr;
         for (std::size_t i = 0; i < records.size(); ++i)
           if (records[i].coverage >= target) {
             reached = i + 1, reached_distance = records[i].distance;
             break;
           }
+        for (std::size_t i = 0; i < records.size(); ++i)
+          if (records[i].coverage_all >= target) {
+            reached_all = i + 1;
+            break;
+          }
         run["scans_to_target"] = reached;
+        run["scans_to_target_all_surfaces"] = reached_all;
         run["distance_to_target_m"] = reached_distance;
         summary["strategies"][name]["runs"].push_back(run);
         all[s].push_back(records);
@@ -340,9 +360,11 @@ int main(int argc, char** argv) {
     for (std::size_t s = 0; s < strategies.size(); ++s) {
       json& st = summary["strategies"][ex::to_string(strategies[s])];
       double scans_sum = 0, final_sum = 0, distance_sum = 0, worst = 0;
-      int reached = 0, scans_total = 0, within = 0;
+      double scans_sum_all = 0;
+      int reached = 0, reached_all = 0, scans_total = 0, within = 0;
       for (const auto& j : st["runs"]) {
         if (!j["scans_to_target"].is_null()) ++reached, scans_sum += j["scans_to_target"].get<double>(), distance_sum += j["distance_to_target_m"].get<double>();
+        if (!j["scans_to_target_all_surfaces"].is_null()) ++reached_all, scans_sum_all += j["scans_to_target_all_surfaces"].get<double>();
       }
       for (const auto& records : all[s]) {
         final_sum += records.back().coverage;
@@ -355,6 +377,8 @@ int main(int argc, char** argv) {
       st["runs_reaching_target"] = reached;
       st["mean_scans_to_target"] = reached > 0 ? json(scans_sum / reached) : json(nullptr);
       st["mean_distance_to_target_m"] = reached > 0 ? json(distance_sum / reached) : json(nullptr);
+      st["runs_reaching_target_all_surfaces"] = reached_all;
+      st["mean_scans_to_target_all_surfaces"] = reached_all > 0 ? json(scans_sum_all / reached_all) : json(nullptr);
       st["mean_final_coverage"] = final_sum / double(all[s].size());
       st["scans_registered_within_2cm"] = within;
       st["scans"] = scans_total;
@@ -363,7 +387,7 @@ int main(int argc, char** argv) {
     ctx.write_bytes("summary", summary.dump(2) + "\n", "exploration", 1);
     ctx.describe_directory("work", "exploration_work", 1);
     if (ctx.has_output("picture")) {
-      semap::Chart by_scans{"Coverage of the observable surfaces", "scans", "coverage (%)", 0, double(max_scans), 0, 100, {}, {100 * target}};
+      semap::Chart by_scans{fmt::format("Coverage of the observable surfaces up to {:.1f} m", cover.max_height), "scans", "coverage (%)", 0, double(max_scans), 0, 100, {}, {100 * target}};
       semap::Chart by_distance{"The same against the path driven", "distance driven (m)", "coverage (%)", 0, 1, 0, 100, {}, {100 * target}};
       for (std::size_t s = 0; s < strategies.size(); ++s) {
         const std::uint32_t colour = semap::palette_colour(s);

@@ -103,20 +103,30 @@ bool near_earlier(const std::vector<Pose>& earlier, double x, double y, double m
 }
 
 std::vector<Candidate> ranked_views(const Navigation& nav, const std::vector<double>& distances, const std::filesystem::path& views,
-                                    const std::vector<Pose>& earlier, double min_move, const std::string& why) {
+                                    const std::vector<Pose>& earlier, const StrategyParams& params, const std::string& why) {
   const H5File file = H5File::open_read(views);
   check_schema(file, "views");
   const auto pose = file.read<double>("/pose").data;
   const auto score = file.read<double>("/score").data;
   std::vector<Candidate> out;
+  std::vector<double> utility;
   for (std::size_t v = 0; v * 3 + 2 < pose.size() && v < score.size(); ++v) {
     const int x = int(std::floor((pose[3 * v] - nav.origin_x) / nav.cell)), y = int(std::floor((pose[3 * v + 1] - nav.origin_y) / nav.cell));
-    if (!nav.inside(x, y) || !std::isfinite(distances[nav.index(x, y)]) || near_earlier(earlier, pose[3 * v], pose[3 * v + 1], min_move)) continue;
+    if (!nav.inside(x, y) || !std::isfinite(distances[nav.index(x, y)]) || near_earlier(earlier, pose[3 * v], pose[3 * v + 1], params.min_move)) continue;
     Candidate c;
     c.pose = {pose[3 * v], pose[3 * v + 1], pose[3 * v + 2]};
     c.path = distances[nav.index(x, y)];
     c.why = why + " " + std::to_string(v + 1) + ", score " + std::to_string(score[v]);
     out.push_back(c);
+    utility.push_back(score[v] * std::exp(-params.path_decay * c.path));
+  }
+  if (params.path_decay > 0) {
+    std::vector<std::size_t> order(out.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return utility[a] > utility[b]; });
+    std::vector<Candidate> sorted;
+    for (auto i : order) sorted.push_back(std::move(out[i]));
+    out.swap(sorted);
   }
   return out;
 }
@@ -127,11 +137,11 @@ std::vector<Candidate> candidates(Strategy strategy, const Navigation& nav, cons
                                   const std::filesystem::path& views, const std::vector<Eigen::Vector3d>& fringe,
                                   const std::vector<Pose>& earlier, const StrategyParams& params, Rng& rng) {
   switch (strategy) {
-    case Strategy::NextBestView: return ranked_views(nav, distances, views, earlier, params.min_move, "next best view");
-    case Strategy::VisibleNextBestView: return ranked_views(nav, distances, views, earlier, params.min_move, "next best view by what it sees");
-    case Strategy::UnknownNextBestView: return ranked_views(nav, distances, views, earlier, params.min_move, "next best view by unknown space seen");
-    case Strategy::SurfaceNextBestView: return ranked_views(nav, distances, views, earlier, params.min_move, "next best view by unseen surface");
-    case Strategy::MostFringe: return ranked_views(nav, distances, views, earlier, params.min_move, "most fringe view");
+    case Strategy::NextBestView: return ranked_views(nav, distances, views, earlier, params, "next best view");
+    case Strategy::VisibleNextBestView: return ranked_views(nav, distances, views, earlier, params, "next best view by what it sees");
+    case Strategy::UnknownNextBestView: return ranked_views(nav, distances, views, earlier, params, "next best view by unknown space seen");
+    case Strategy::SurfaceNextBestView: return ranked_views(nav, distances, views, earlier, params, "next best view by unseen surface");
+    case Strategy::MostFringe: return ranked_views(nav, distances, views, earlier, params, "most fringe view");
     case Strategy::Random: {
       std::vector<Candidate> out;
       for (int y = 0; y < nav.ny; ++y)

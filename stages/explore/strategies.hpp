@@ -54,6 +54,9 @@ struct Candidate {
 struct StrategyParams {
   double frontier_reach = 0.5;  // m: a frontier goal lies this close (sideways) to a fringe voxel
   double min_move = 0.5;        // m: views and goals this close to an earlier scan pose see nothing new (all but random)
+  // 1/m: the next-best-view strategies rank views by score x exp(-path_decay x path): a long
+  // drive costs time and brings odometry error the next registration has to undo. 0: score alone.
+  double path_decay = 0.0;
 };
 
 std::vector<Candidate> candidates(Strategy strategy, const Navigation& nav, const std::vector<double>& distances,

@@ -28,6 +28,7 @@ const semap::StageSpec& spec() {
        real_param("robot_radius", 0.35, "m", "the navigation map's dilation", 0.0, 3.0),
        real_param("robot_height", 1.6, "m", "occupied voxels from 0.1 m up to this block the base", 0.2, 5.0),
        real_param("laser_height", 1.2, "m", "the views' laser height", 0.1, 3.0),
+       integer_param("sweeps", 1, "fans", "fans of the laser model per view, turning in place by 360 / sweeps degrees (the paper: one tilting sweep; semap-explore sets the simulated robot's)", 1, 360),
        integer_param("samples", 100, "views", "views sampled with probability proportional to the cost", 1, 100000),
        real_param("max_range", 8.0, "m", "the laser model's range", 0.5, 100.0),
        choice_param("score", "entropy", {"entropy", "fringe", "visible", "unknown", "surface"},
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
     p.robot_height = c.real("robot_height");
     p.laser_height = c.real("laser_height");
     p.samples = int(c.integer("samples"));
+    p.sweeps = int(c.integer("sweeps"));
     p.max_range = c.real("max_range");
     p.score = c.string("score");
     if (p.min_distance >= p.max_distance) throw semap::InputError("nbv.min_distance", "must be below nbv.max_distance");

@@ -149,11 +149,15 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
   double sum = 0;
   for (std::size_t i = 0; i < m.cost.size(); ++i) cumulative[i] = sum += m.cost[i];
   std::vector<std::size_t> picked;
+  const std::size_t cells = std::size_t(m.nx) * std::size_t(m.ny);
+  // Fans that turn all the way round see the same from every heading: one view per cell then.
+  const bool all_round = p.sweeps * p.fov_deg >= 360.0;
+  auto same_view = [&](std::size_t a, std::size_t b) { return all_round ? a % cells == b % cells : a == b; };
   Rng rng(seed);
   for (int attempt = 0; sum > 0 && int(picked.size()) < p.samples && attempt < 20 * p.samples; ++attempt) {
     const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), rng.uniform() * sum);
     const std::size_t i = std::size_t(std::min<std::ptrdiff_t>(it - cumulative.begin(), std::ptrdiff_t(cumulative.size()) - 1));
-    if (m.cost[i] > 0 && std::find(picked.begin(), picked.end(), i) == picked.end()) picked.push_back(i);
+    if (m.cost[i] > 0 && std::none_of(picked.begin(), picked.end(), [&](std::size_t j) { return same_view(i, j); })) picked.push_back(i);
   }
   std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> fringe_keys;
   for (const auto& f : fringe) fringe_keys.insert(tree.coordToKey(f.x(), f.y(), f.z()));
@@ -179,7 +183,6 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
           }
     }
   }
-  const std::size_t cells = std::size_t(m.nx) * std::size_t(m.ny);
   std::vector<View> views(picked.size());
   tbb::parallel_for(std::size_t(0), picked.size(), [&](std::size_t v) {
     const std::size_t i = picked[v];
@@ -194,10 +197,11 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
     std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> seen_fringe, seen_occupied, seen_unknown;
     const bool count_unknown = p.score == "unknown", count_surface = p.score == "surface";
     const octomap::point3d origin(float(view.x), float(view.y), float(p.laser_height));
-    for (int l = 0; l < p.lines; ++l) {
-      const double tilt = (p.lines > 1 ? p.tilt_min_deg + (p.tilt_max_deg - p.tilt_min_deg) * l / (p.lines - 1) : 0) * M_PI / 180;
+    for (int l = 0; l < p.lines * p.sweeps; ++l) {
+      const int line = l % p.lines, sweep = l / p.lines;
+      const double tilt = (p.lines > 1 ? p.tilt_min_deg + (p.tilt_max_deg - p.tilt_min_deg) * line / (p.lines - 1) : 0) * M_PI / 180;
       for (int b = 0; b < p.beams; ++b) {
-        const double azimuth = view.yaw + (p.beams > 1 ? -p.fov_deg / 2 + p.fov_deg * b / (p.beams - 1) : 0) * M_PI / 180;
+        const double azimuth = view.yaw + 2 * M_PI * sweep / p.sweeps + (p.beams > 1 ? -p.fov_deg / 2 + p.fov_deg * b / (p.beams - 1) : 0) * M_PI / 180;
         const octomap::point3d end(origin + octomap::point3d(float(std::cos(tilt) * std::cos(azimuth)), float(std::cos(tilt) * std::sin(azimuth)),
                                                              float(std::sin(tilt))) * float(p.max_range));
         bool stopped = false;

@@ -23,6 +23,7 @@ struct Params {
   double inner_min = 1.0, inner_max = 3.0;  // m: the authors' code weighted 2 inside this band ...
   double inner_angle_deg = 60;              // ... and within +-60 degrees, 1 elsewhere
   double fov_deg = 270;        // the laser's horizontal field of view
+  int sweeps = 1;              // fans per view, turning in place by 360 / sweeps degrees (the paper: one tilting sweep)
   double robot_radius = 0.35;  // m: the navigation map's dilation
   double robot_height = 1.6;   // m: occupied voxels from 0.1 m up to this block the base
   double laser_height = 1.2;   // m: where the view's laser sits

@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "coverage.hpp"
+#include "semap/common/hdf5.hpp"
+#include "semap/common/provenance.hpp"
 #include "raycaster.hpp"
 #include "semap/common/plot.hpp"
 #include "strategies.hpp"
@@ -65,6 +67,34 @@ TEST(Explore, NearestFrontierGoesToTheClosestFringeItHasNotScannedFrom) {
   EXPECT_GT(c.front().pose.x, 1.6);
 }
 
+TEST(Explore, ALongDriveDiscountsAViewsScoreWhenAPathDecayIsSet) {
+  // Two views: the better one behind the wall (a long way round), a lesser one nearby.
+  const Navigation nav = walled_grid();
+  const auto d = explore::path_distances(nav, nav.centre(5, 2));
+  const std::filesystem::path views = testing::TempDir() + "/path_decay_views.h5";
+  {
+    H5File f = H5File::create(views);
+    f.write<double>("/pose", {1.55, 0.25, 0.0, 0.75, 0.25, 0.0}, {2, 3});
+    f.write<double>("/score", {100.0, 60.0}, {2});
+    for (const char* name : {"/reward", "/entropy"}) f.write<double>(name, {0.0, 0.0}, {2});
+    for (const char* name : {"/fringe_seen", "/occupied_seen"}) f.write<std::int32_t>(name, {0, 0}, {2});
+    Provenance p;
+    p.artifact_type = "views";
+    p.schema_version = 1;
+    write_provenance(f, p);
+  }
+  explore::StrategyParams params;
+  Rng rng(1);
+  auto first = explore::candidates(explore::Strategy::SurfaceNextBestView, nav, d, views, {}, {}, params, rng);
+  ASSERT_EQ(first.size(), 2u);
+  EXPECT_NEAR(first.front().pose.x, 1.55, 1e-9);  // score alone: the better view, 1.6 m round the wall
+  EXPECT_GT(first.front().path, 1.5);
+  params.path_decay = 0.5;  // 100 x exp(-0.5 x 1.6) = 45 against 60 x exp(-0.5 x 0.2) = 54
+  first = explore::candidates(explore::Strategy::SurfaceNextBestView, nav, d, views, {}, {}, params, rng);
+  ASSERT_EQ(first.size(), 2u);
+  EXPECT_NEAR(first.front().pose.x, 0.75, 1e-9);
+}
+
 TEST(Explore, RandomCandidatesAreReachableAndTheSeedsOrder) {
   const Navigation nav = walled_grid();
   const auto d = explore::path_distances(nav, nav.centre(2, 2));
@@ -102,10 +132,38 @@ TEST(Explore, CoverageCountsPointsOnTheSurfaceNotBesideIt) {
   std::vector<Eigen::Vector3f> on, beside;
   for (std::size_t i = 0; i < samples.points.size(); ++i)
     if (samples.observable[i]) on.push_back(samples.points[i]), beside.push_back(samples.points[i] + 0.03f * samples.normals[i]);
-  EXPECT_DOUBLE_EQ(explore::coverage(samples, on, params), 1.0);
-  EXPECT_LT(explore::coverage(samples, beside, params), 0.02);  // only at the edges, where the side faces meet
+  EXPECT_DOUBLE_EQ(explore::coverage(samples, on, params).in_band, 1.0);
+  EXPECT_LT(explore::coverage(samples, beside, params).in_band, 0.02);  // only at the edges, where the side faces meet
   on.resize(on.size() / 2);
-  EXPECT_NEAR(explore::coverage(samples, on, params), 0.5, 0.1);
+  EXPECT_NEAR(explore::coverage(samples, on, params).in_band, 0.5, 0.1);
+}
+
+TEST(Explore, CoverageIsTimedOnTheSurfacesUpToTheFringeBandNotTheCeiling) {
+  // A panel from 0.7 to 1.7 m; the band ends at 1.2 m: the lower half is what runs are timed on.
+  simulate::Scene scene;
+  simulate::Link link;
+  link.name = "panel";
+  simulate::Visual v;
+  v.size = {2.0, 0.02, 1.0};
+  v.link_from_visual.translation() = Eigen::Vector3d(0, 2.0, 1.2);
+  link.visuals.push_back(v);
+  scene.links.push_back(link);
+  const simulate::RayCaster caster(scene);
+  simulate::FloorGrid grid;
+  grid.resolution = 0.1, grid.origin = {-1.0, -1.0}, grid.nx = 20, grid.ny = 20;
+  grid.blocked.assign(400, 0);
+  explore::CoverageParams params;
+  params.max_height = 1.2;
+  const auto samples = explore::sample_surfaces(scene, caster, simulate::LaserParams{}, grid, std::vector<std::uint8_t>(400, 1), params, 3);
+  EXPECT_NEAR(double(samples.observable_in_band) / double(samples.observable_count), 0.5, 0.05);
+  std::vector<Eigen::Vector3f> low, high;
+  for (std::size_t i = 0; i < samples.points.size(); ++i)
+    if (samples.observable[i]) (samples.points[i].z() <= 1.2f ? low : high).push_back(samples.points[i]);
+  const auto below = explore::coverage(samples, low, params), above = explore::coverage(samples, high, params);
+  EXPECT_GT(below.in_band, 0.98);
+  EXPECT_NEAR(below.all_surfaces, 0.5, 0.05);
+  EXPECT_LT(above.in_band, 0.05);  // the row at the band's edge only
+  EXPECT_NEAR(above.all_surfaces, 0.5, 0.05);
 }
 
 TEST(Plot, ALineChartDrawsItsCurvesInTheirColours) {

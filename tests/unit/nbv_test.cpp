@@ -104,5 +104,31 @@ TEST(Nbv, UnknownAndSurfaceScoresLookAtTheUnseenHalfAndCountNestedSets) {
   EXPECT_EQ(compared, surface.size());
 }
 
+// A robot that turns in place between sweeps (semap-simulate's 4 per pose) sees all round:
+// one view per cell, and from a cell at least what its first fan alone sees.
+TEST(Nbv, SweepsAllRoundGiveOneViewPerCellSeeingWhatTheFirstFanSeesAndMore) {
+  const Room room = half_seen_room();
+  Params p;
+  p.score = "unknown";
+  const Costmaps m = costmaps(room.tree, room.fringe, p);
+  const auto one_fan = rank_views(room.tree, room.fringe, m, p, 1);
+  p.sweeps = 4;
+  const auto all_round = rank_views(room.tree, room.fringe, m, p, 1);
+  ASSERT_FALSE(all_round.empty());
+  for (std::size_t i = 0; i < all_round.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) EXPECT_FALSE(all_round[i].x == all_round[j].x && all_round[i].y == all_round[j].y);
+  std::size_t compared = 0, more = 0;
+  for (const auto& a : all_round)
+    for (const auto& o : one_fan)
+      if (a.x == o.x && a.y == o.y && a.yaw == o.yaw) {
+        EXPECT_GE(a.unknown_seen, o.unknown_seen);
+        EXPECT_GE(a.occupied_seen, o.occupied_seen);
+        more += a.occupied_seen > o.occupied_seen;
+        ++compared;
+      }
+  EXPECT_GT(compared, 5u);
+  EXPECT_GT(more, 0u);  // the quarter behind the fan holds walls too
+}
+
 }  // namespace
 }  // namespace semap::nbv
