@@ -45,6 +45,9 @@ TEST(ExploreE2E, EveryStrategyDrivesScansGainsCoverageAndResumes) {
   const json summary = json::parse(testing::read_text(explored() / "summary.json"));
   ASSERT_EQ(summary.at("strategies").size(), 4u);
   EXPECT_GT(summary.at("observable_patches").get<int>(), 1000);
+  // Runs are timed on the surfaces up to the fringe band's top; the ceiling is seen but left out.
+  EXPECT_LT(summary.at("observable_patches_up_to_max_height").get<int>(), summary.at("observable_patches").get<int>());
+  EXPECT_GT(summary.at("observable_patches_up_to_max_height").get<int>(), summary.at("observable_patches").get<int>() / 2);
   std::set<std::string> first_poses;
   for (const auto& [name, strategy] : summary.at("strategies").items()) {
     SCOPED_TRACE(name);
@@ -53,6 +56,7 @@ TEST(ExploreE2E, EveryStrategyDrivesScansGainsCoverageAndResumes) {
     const auto& scans = run0.at("scans");
     ASSERT_GE(scans.size(), 2u) << run0.at("stop");
     EXPECT_GT(scans.back().at("coverage").get<double>(), scans.front().at("coverage").get<double>());
+    EXPECT_GT(scans.back().at("coverage_all_surfaces").get<double>(), scans.front().at("coverage_all_surfaces").get<double>());
     EXPECT_GT(scans.back().at("distance_m").get<double>(), 0.3);  // it drove somewhere
     for (std::size_t i = 1; i < scans.size(); ++i) {
       EXPECT_TRUE(scans[i].at("registered").get<bool>());

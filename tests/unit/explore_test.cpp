@@ -108,8 +108,9 @@ TEST(Explore, RandomCandidatesAreReachableAndTheSeedsOrder) {
   EXPECT_NE(x.front().pose.x + x.front().pose.y, z.front().pose.x + z.front().pose.y);
 }
 
-TEST(Explore, CoverageCountsPointsOnTheSurfaceNotBesideIt) {
-  // One wall panel 2 m x 1 m facing -y at y = 2, seen from the floor cells below it.
+// One wall panel 2 m x 1 m (0.7 to 1.7 m up) facing -y at y = 2, its surfaces sampled as seen
+// from the 2 x 2 m of floor cells below it.
+explore::SurfaceSamples panel_samples(const explore::CoverageParams& params) {
   simulate::Scene scene;
   simulate::Link link;
   link.name = "panel";
@@ -122,9 +123,12 @@ TEST(Explore, CoverageCountsPointsOnTheSurfaceNotBesideIt) {
   simulate::FloorGrid grid;
   grid.resolution = 0.1, grid.origin = {-1.0, -1.0}, grid.nx = 20, grid.ny = 20;
   grid.blocked.assign(400, 0);
-  const std::vector<std::uint8_t> reachable(400, 1);
+  return explore::sample_surfaces(scene, caster, simulate::LaserParams{}, grid, std::vector<std::uint8_t>(400, 1), params, 3);
+}
+
+TEST(Explore, CoverageCountsPointsOnTheSurfaceNotBesideIt) {
   explore::CoverageParams params;
-  const auto samples = explore::sample_surfaces(scene, caster, simulate::LaserParams{}, grid, reachable, params, 3);
+  const auto samples = panel_samples(params);
   EXPECT_NEAR(samples.area, 2 * (2.0 + 0.04 + 0.02), 0.01);
   // Observable: the front face (towards the robot), not the back; the top and bottom strips are thin.
   ASSERT_GT(samples.observable_count, 600u);
@@ -139,22 +143,10 @@ TEST(Explore, CoverageCountsPointsOnTheSurfaceNotBesideIt) {
 }
 
 TEST(Explore, CoverageIsTimedOnTheSurfacesUpToTheFringeBandNotTheCeiling) {
-  // A panel from 0.7 to 1.7 m; the band ends at 1.2 m: the lower half is what runs are timed on.
-  simulate::Scene scene;
-  simulate::Link link;
-  link.name = "panel";
-  simulate::Visual v;
-  v.size = {2.0, 0.02, 1.0};
-  v.link_from_visual.translation() = Eigen::Vector3d(0, 2.0, 1.2);
-  link.visuals.push_back(v);
-  scene.links.push_back(link);
-  const simulate::RayCaster caster(scene);
-  simulate::FloorGrid grid;
-  grid.resolution = 0.1, grid.origin = {-1.0, -1.0}, grid.nx = 20, grid.ny = 20;
-  grid.blocked.assign(400, 0);
+  // The panel from 0.7 to 1.7 m; the band ends at 1.2 m: the lower half is what runs are timed on.
   explore::CoverageParams params;
   params.max_height = 1.2;
-  const auto samples = explore::sample_surfaces(scene, caster, simulate::LaserParams{}, grid, std::vector<std::uint8_t>(400, 1), params, 3);
+  const auto samples = panel_samples(params);
   EXPECT_NEAR(double(samples.observable_in_band) / double(samples.observable_count), 0.5, 0.05);
   std::vector<Eigen::Vector3f> low, high;
   for (std::size_t i = 0; i < samples.points.size(); ++i)
