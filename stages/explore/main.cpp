@@ -6,7 +6,9 @@
 // scene's surfaces is measured after every scan.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <fstream>
 #include <sstream>
 
@@ -336,20 +338,15 @@ int main(int argc, char** argv) {
         }
         json run = {{"run", r}, {"first_pose", {first.x, first.y, first.yaw * 180 / M_PI}}, {"stop", stop}, {"scans", json::array()}};
         for (const auto& rec : records) run["scans"].push_back(to_json(rec));
-        json reached = nullptr, reached_distance = nullptr, reached_all = nullptr;
-        for (std::size_t i = 0; i < records.size(); ++i)
-          if (records[i].coverage >= target) {
-            reached = i + 1, reached_distance = records[i].distance;
-            break;
-          }
-        for (std::size_t i = 0; i < records.size(); ++i)
-          if (records[i].coverage_all >= target) {
-            reached_all = i + 1;
-            break;
-          }
-        run["scans_to_target"] = reached;
-        run["scans_to_target_all_surfaces"] = reached_all;
-        run["distance_to_target_m"] = reached_distance;
+        // The first scan at the target (null if none), by either share.
+        auto first_at_target = [&](double ScanRecord::*share) {
+          const auto at = std::find_if(records.begin(), records.end(), [&](const ScanRecord& rec) { return rec.*share >= target; });
+          return at == records.end() ? std::optional<std::size_t>() : std::optional<std::size_t>(std::size_t(at - records.begin()));
+        };
+        const auto reached = first_at_target(&ScanRecord::coverage), reached_all = first_at_target(&ScanRecord::coverage_all);
+        run["scans_to_target"] = reached ? json(*reached + 1) : json(nullptr);
+        run["scans_to_target_all_surfaces"] = reached_all ? json(*reached_all + 1) : json(nullptr);
+        run["distance_to_target_m"] = reached ? json(records[*reached].distance) : json(nullptr);
         summary["strategies"][name]["runs"].push_back(run);
         all[s].push_back(records);
         log.info("{} run {}: {} scans, coverage {:.1f} %, stop: {}", name, r, records.size(), 100 * records.back().coverage, stop);
