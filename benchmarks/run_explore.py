@@ -18,6 +18,7 @@ from pathlib import Path
 from bench_common import ROOT, fetch_data, machine
 
 IAS = "data/real-ias-kitchen-model/christian-rauch/tum-ros-pkg-code/f38da8990102358c709aa39ea735f1e86236d4d4/kitchen_model/ias_kitchen_defs"
+NOTES_MARKER = "<!-- experiments below: kept by run_explore.py -->"
 KITCHENS = {
     "default": ("the default generated kitchen (6 x 5 m, 26-pose laser: 28 lines x 4 sweeps)", "pipelines/explore.toml", None, "default"),
     "ias": ("the IAS kitchen (its model, 84 lines x 2 sweeps)", "pipelines/explore_ias.toml", IAS, "ias"),
@@ -119,7 +120,12 @@ def main():
         shutil.copy(out / sub / "coverage.png", ROOT / "benchmarks/results" / f"explore_{kitchen}.png")
         lines += [f"![coverage, {kitchen}](explore_{kitchen}.png)", ""]
     lines += ["## Target", ""] + [f"- {v}" for v in verdicts] + [""]
-    (ROOT / "benchmarks/results/explore.md").write_text("\n".join(lines))
+    # Experiments written up by hand below the marker are kept.
+    results = ROOT / "benchmarks/results/explore.md"
+    previous = results.read_text() if results.exists() else ""
+    if NOTES_MARKER in previous:
+        lines += [previous[previous.index(NOTES_MARKER):].rstrip("\n"), ""]
+    results.write_text("\n".join(lines))
     print("\n".join(lines))
 
 

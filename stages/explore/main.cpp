@@ -13,6 +13,8 @@
 #include <sstream>
 
 #include "coverage.hpp"
+#include "dataset_writer.hpp"
+#include "path.hpp"
 #include "registration_metrics.hpp"
 #include "evaluate_common.hpp"
 #include "poses.hpp"
@@ -64,6 +66,8 @@ const semap::StageSpec& spec() {
        real_param("path_decay", 0.0, "1/m",
                   "next-best-view strategies rank views by score x exp(-path_decay x path driven): long drives bring odometry error; 0: score alone",
                   0.0, 10.0),
+       choice_param("guess", "slam", {"slam", "odometry"},
+                    "register's initial guesses: slam (semap-slam over the drive between the poses, base laser and wheel odometry, as a robot localises) or odometry (each scan's own noisy pose estimate)"),
        integer_param("max_candidates", 500, "candidates", "candidates tried per choice before the run ends without a reachable one", 1, 1000000)}};
   return s;
 }
@@ -93,11 +97,14 @@ std::string scan_pipeline(const fs::path& stages_config, const fs::path& simulat
 }
 
 // The planner's laser model is the simulated robot's: its sweeps per pose and its height.
-std::string map_pipeline(const fs::path& stages_config, const std::string& nbv_score, const semap::simulate::LaserParams& laser) {
+// With SLAM's guesses, semap-slam reads the drive (dataset/path.h5) first.
+std::string map_pipeline(const fs::path& stages_config, const std::string& nbv_score, const semap::simulate::LaserParams& laser, bool slam_guess) {
   std::ostringstream t;
   t << "# Written by semap-explore: every scan of the run so far into the map and the next views.\n[pipeline]\nname = \"explore_map\"\nconfig = "
-    << quoted(stages_config) << "\n\n"
-    << "[[steps]]\nname = \"register\"\nstage = \"register\"\nin = { dataset = \"dataset\", clouds = \"preprocessed\" }\n"
+    << quoted(stages_config) << "\n\n";
+  if (slam_guess) t << "[[steps]]\nname = \"slam\"\nstage = \"slam\"\nin = { dataset = \"dataset\" }\nout = { poses = \"slam/poses.h5\" }\n\n";
+  t << "[[steps]]\nname = \"register\"\nstage = \"register\"\nin = { dataset = \"dataset\", clouds = \"preprocessed\""
+    << (slam_guess ? ", initial = \"slam/poses.h5\"" : "") << " }\n"
     << "out = { poses = \"registration/poses.h5\", cloud = \"registration/map.pcd\" }\n\n"
     << "[[steps]]\nname = \"octree\"\nstage = \"octree\"\nin = { dataset = \"dataset\", poses = \"registration/poses.h5\" }\n"
     << "out = { octree = \"octree/map.ot\", labels = \"octree/labels.h5\" }\n\n"
@@ -180,6 +187,8 @@ int main(int argc, char** argv) {
     const sim::Scene scene = sim::scene_from_config(simulate, scene_file, std::uint64_t(kitchen_seed));
     const sim::RayCaster caster(scene);
     const sim::ScanParams scan = sim::scan_params(simulate);
+    const sim::PathParams drive_params = sim::path_params(simulate);
+    const bool slam_guess = c.string("guess") == "slam";
     const sim::FloorGrid grid = sim::floor_grid(scene, 0.1);
     const auto fits = sim::clearance_mask(grid, simulate.real("clearance"));
     ex::CoverageParams cover;
@@ -278,7 +287,16 @@ int main(int argc, char** argv) {
                                     : strategies[s] == ex::Strategy::UnknownNextBestView ? "unknown"
                                     : strategies[s] == ex::Strategy::SurfaceNextBestView ? "surface"
                                                                                          : "";
-          semap::write_file_atomically(dir / "map.toml", map_pipeline(stages_config, score, scan.laser));
+          if (slam_guess) {
+            // The drive from the first pose through every pose so far (the same noise as a
+            // dataset simulated with its drive), after the truth folder is gathered.
+            std::vector<sim::Pose2> driven;
+            for (const auto& p : poses) driven.push_back({p.x, p.y, p.yaw});
+            const auto drive = sim::drive_through(scene, caster, driven, drive_params, std::uint64_t(kitchen_seed));
+            sim::write_path(dir / "map/dataset/path.h5", dir / "map/dataset/truth/path.h5", drive, drive_params, ctx.provenance("laser_path", 1),
+                            ctx.provenance("path_truth", 1));
+          }
+          semap::write_file_atomically(dir / "map.toml", map_pipeline(stages_config, score, scan.laser, slam_guess));
           run_pipeline(runner, dir / "map.toml", dir / "map", ctx.threads());
           // What this scan brought: coverage, fringe left, the new scan's registration.
           const fs::path poses_file = dir / "map/registration/poses.h5", dataset = dir / "map/dataset";

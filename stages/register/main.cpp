@@ -10,6 +10,7 @@
 #include "semap/common/hdf5.hpp"
 #include "semap/common/log.hpp"
 #include "semap/common/pcd_io.hpp"
+#include "semap/common/provenance.hpp"
 #include "semap/common/raw_scan.hpp"
 #include "semap/common/stage.hpp"
 
@@ -25,7 +26,8 @@ const semap::StageSpec& spec() {
       "register scans into one map frame: the sweeps of each pose, each scan to the map, then a pose graph over all pairs",
       {{"clouds", "preprocessed_scans", "folder of preprocessed scans (normals, curvature): scan_NNN.pcd of a dataset, or any *.pcd"},
        {"dataset", "dataset", "the dataset folder: scans/scan_NNN.h5 give each scan's odometry", false},
-       {"initial", "initial_guesses", "TOML: initial map-from-scan per scan name (tables with translation and rotation = [axis, angle])",
+       {"initial", "initial_guesses",
+        "initial map-from-scan per scan name: TOML (tables with translation and rotation = [axis, angle]), or an HDF5 of semap-slam's or semap-register's poses",
         false}},
       {{"poses", "poses", "HDF5: map-from-scan per scan, the per-scan and per-pair results and the pose graph's"},
        {"cloud", "registered_cloud", "PCD: every registered scan in the map frame, one point per map voxel"}},
@@ -35,6 +37,10 @@ const semap::StageSpec& spec() {
        real_param("overlap_radius", 0.10, "m", "final correspondence distance (the paper's r)", 0.005, 5.0),
        real_param("height_band", 0.05, "m", "planar ICP: largest |dz| of a correspondence (the paper: 0.01 at full resolution)", 0.0001, 1.0),
        real_param("curvature_band", 1.0, "", "planar ICP: largest |dcurvature| of a correspondence; 1 = no band (the paper: 0.01)", 0.0, 1.0),
+       real_param("max_normal_angle_deg", 180.0, "deg", "planar ICP: largest angle between a correspondence's normals; 180 = no test", 0.0, 180.0),
+       real_param("min_constraint_ratio", 0.0, "",
+                  "planar ICP: a horizontal direction the correspondences' normals support less than this share of the best one keeps its guess (walls along one direction only); 0 = off",
+                  0.0, 1.0),
        integer_param("max_iterations", 100, "iterations", "per pair", 1, 10000),
        real_param("min_fitness", 0.2, "", "a pair converged only if this share of its source ends within overlap_radius", 0.0, 1.0),
        real_param("registration_voxel", 0.07, "m", "scans are registered sampled to one point per voxel; 0 = full scans", 0.0, 1.0),
@@ -110,6 +116,8 @@ int main(int argc, char** argv) {
     params.pairwise.icp.overlap_radius = c.real("overlap_radius");
     params.pairwise.icp.height_band = c.real("height_band");
     params.pairwise.icp.curvature_band = c.real("curvature_band");
+    params.pairwise.icp.max_normal_angle_deg = c.real("max_normal_angle_deg");
+    params.pairwise.icp.min_constraint_ratio = c.real("min_constraint_ratio");
     params.pairwise.icp.max_iterations = int(c.integer("max_iterations"));
     params.pairwise.min_fitness = c.real("min_fitness");
     params.registration_voxel = c.real("registration_voxel");
@@ -146,7 +154,15 @@ int main(int argc, char** argv) {
       odometry.assign(cloud_files.size(), Eigen::Isometry3d::Identity());
     }
     if (ctx.has_input("initial")) {
-      for (const auto& [name, pose] : read_initial_guesses(ctx.input("initial"))) {
+      // An HDF5 file is a trajectory (semap-slam's, as a robot localised on the drive would guess).
+      std::map<std::string, Eigen::Isometry3d> guesses;
+      if (semap::is_hdf5_path(ctx.input("initial"))) {
+        const auto given = semap::read_scan_poses(ctx.input("initial"));
+        for (std::size_t i = 0; i < given.names.size(); ++i) guesses[given.names[i]] = given.map_from_scan[i];
+      } else {
+        guesses = read_initial_guesses(ctx.input("initial"));
+      }
+      for (const auto& [name, pose] : guesses) {
         const auto it = std::find(names.begin(), names.end(), name);
         if (it == names.end()) throw semap::InputError(ctx.input("initial").string(), "names scan " + name + ", which is not among the clouds");
         odometry[std::size_t(it - names.begin())] = pose;

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <optional>
 
@@ -36,6 +37,42 @@ Eigen::Isometry3d fit_planar_motion(const std::vector<Eigen::Vector2d>& from, co
   return t;
 }
 
+namespace {
+
+// Zhang and Singh's degeneracy test in the plane (ICRA 2016): the horizontal direction the
+// correspondences' normals support least, if its support is below `ratio` of the best one's
+// (a scan seeing only walls along one direction cannot tell where it is along them).
+std::optional<Eigen::Vector2d> weak_direction(const Eigen::Matrix3d& normal_matrix, double ratio) {
+  if (ratio <= 0) return std::nullopt;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(normal_matrix.topLeftCorner<2, 2>());
+  if (eigen.eigenvalues()(0) >= ratio * eigen.eigenvalues()(1)) return std::nullopt;
+  return Eigen::Vector2d(eigen.eigenvectors().col(0));
+}
+
+// The step that solves the normal equations with no motion along `weak`: the guess holds there.
+// Turned about the correspondences' centroid, so a turn does not push the scan along `weak`.
+Eigen::Isometry3d step_holding(const Eigen::Matrix3d& normal_matrix, const Eigen::Vector3d& normal_rhs, const Eigen::Vector2d& centroid,
+                               const Eigen::Vector2d& weak) {
+  // About the centroid c the turn's Jacobian is n . perp(x - c) = n . perp(x) - n . perp(c).
+  Eigen::Matrix3d about_centroid = Eigen::Matrix3d::Identity();
+  about_centroid(2, 0) = centroid.y(), about_centroid(2, 1) = -centroid.x();
+  const Eigen::Matrix3d h = about_centroid * normal_matrix * about_centroid.transpose();
+  const Eigen::Vector3d g = about_centroid * normal_rhs;
+  const Eigen::Vector2d strong(-weak.y(), weak.x());
+  Eigen::Matrix<double, 3, 2> basis = Eigen::Matrix<double, 3, 2>::Zero();  // (along strong, turn)
+  basis.block<2, 1>(0, 0) = strong;
+  basis(2, 1) = 1;
+  const Eigen::Vector2d u = (basis.transpose() * h * basis).ldlt().solve(basis.transpose() * g);
+  const Eigen::Rotation2Dd turn(u.y());
+  const Eigen::Vector2d translation = centroid + u.x() * strong - turn * centroid;
+  Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+  step.linear() = Eigen::AngleAxisd(u.y(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  step.translation() = Eigen::Vector3d(translation.x(), translation.y(), 0);
+  return step;
+}
+
+}  // namespace
+
 PairResult planar_icp(const PointCloud& target, const PointCloud& source, const Eigen::Isometry3d& initial,
                       const PlanarIcpParams& p, const KdTree* target_tree) {
   PairResult result;
@@ -46,6 +83,8 @@ PairResult planar_icp(const PointCloud& target, const PointCloud& source, const 
   const KdTree& tree = target_tree ? *target_tree : *own_tree;
   const bool curvature = !target.curvature.empty() && !source.curvature.empty();
   const bool normals = target.has_normals();
+  const bool normal_test = normals && source.has_normals() && p.max_normal_angle_deg < 180;
+  const float min_normal_cos = float(std::cos(p.max_normal_angle_deg * M_PI / 180));
   const std::size_t n = source.size();
   // Per source point: its correspondence (or none) this iteration; written in parallel, read in order.
   std::vector<std::int64_t> match(n, -1);
@@ -71,6 +110,10 @@ PairResult planar_icp(const PointCloud& target, const PointCloud& source, const 
         const auto j = index[0];
         if (std::abs(double(target.points[j].z()) - moved[i].z()) > p.height_band) continue;
         if (curvature && std::abs(target.curvature[j] - source.curvature[i]) > p.curvature_band) continue;
+        if (normal_test) {
+          const Eigen::Vector3f ns = t.linear().cast<float>() * source.normals[i], nt = target.normals[j];
+          if (ns.allFinite() && nt.allFinite() && ns.dot(nt) < min_normal_cos) continue;
+        }
         match[i] = j;
       }
     });
@@ -81,6 +124,7 @@ PairResult planar_icp(const PointCloud& target, const PointCloud& source, const 
     Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
     Eigen::Vector3d normal_rhs = Eigen::Vector3d::Zero();
     std::size_t constrained = 0;
+    Eigen::Vector2d constrained_sum = Eigen::Vector2d::Zero();
     for (std::size_t i = 0; i < n; ++i) {
       if (match[i] < 0) continue;
       const std::size_t j = std::size_t(match[i]);
@@ -96,14 +140,18 @@ PairResult planar_icp(const PointCloud& target, const PointCloud& source, const 
       normal_matrix += jacobian * jacobian.transpose();
       normal_rhs -= jacobian * residual;
       ++constrained;
+      constrained_sum += x;
     }
     result.iterations = it + 1;
     result.correspondences = from.size();
     if (from.size() < p.min_correspondences) break;
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
     const Eigen::LDLT<Eigen::Matrix3d> solver(normal_matrix);
-    if (constrained >= p.min_correspondences && solver.info() == Eigen::Success && solver.isPositive() &&
-        normal_matrix.determinant() > 1e-9 * std::pow(double(constrained), 3)) {
+    const auto weak = p.yaw_only || constrained < p.min_correspondences ? std::nullopt : weak_direction(normal_matrix, p.min_constraint_ratio);
+    if (weak) {
+      step = step_holding(normal_matrix, normal_rhs, constrained_sum / double(constrained), *weak);
+    } else if (constrained >= p.min_correspondences && solver.info() == Eigen::Success && solver.isPositive() &&
+               normal_matrix.determinant() > 1e-9 * std::pow(double(constrained), 3)) {
       Eigen::Vector3d delta = solver.solve(normal_rhs);  // tx, ty, yaw about the target origin
       if (p.yaw_only) delta = Eigen::Vector3d(0, 0, normal_rhs.z() / normal_matrix(2, 2));
       step.linear() = Eigen::AngleAxisd(delta.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();

@@ -4,7 +4,9 @@
 // the same height band and have similar curvature (the authors' code: |dz| < 1 cm,
 // |dcurvature| < 0.01). Coarse to fine: the correspondence distance shrinks from a start value
 // to the overlap radius (10 cm). Each step minimises point-to-plane distances in the plane
-// (target normals' horizontal part; point to point where the target has no normals).
+// (target normals' horizontal part; point to point where the target has no normals). Optional:
+// correspondences with normals too far apart dropped, and a direction the normals hardly
+// support held at the guess (degenerate scenes: walls along one direction only).
 // Nearest neighbours by nanoflann, in parallel with TBB. One of the pairwise methods of
 // pairwise.hpp.
 #include <Eigen/Geometry>
@@ -20,6 +22,8 @@ struct PlanarIcpParams {
   double overlap_radius = 0.10;    // m, the final correspondence distance (the paper's r)
   double height_band = 0.01;       // m, |dz| of a correspondence
   double curvature_band = 0.01;    // |dcurvature| of a correspondence (when both clouds have curvature)
+  double max_normal_angle_deg = 180;  // between a correspondence's normals (when both clouds have them); 180 = no test
+  double min_constraint_ratio = 0;  // a horizontal direction supported less than this share of the best one keeps its guess; 0 = off
   int max_iterations = 100;
   double converged_translation = 1e-4;  // m per iteration
   double converged_rotation = 1e-5;     // rad per iteration

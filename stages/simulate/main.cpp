@@ -217,12 +217,9 @@ int main(int argc, char** argv) {
     pull.slip_probability = c.real("slip_probability");
     pull.error_threshold = c.real("pull_error_threshold");
     sim::DrivenPath drive;
-    sim::PathParams path_params;
-    path_params.range_sigma = c.real("base_laser_sigma");
-    path_params.odometry_trans_noise = c.real("odometry_trans_noise");
-    path_params.odometry_rot_noise = c.real("odometry_rot_noise");
+    const sim::PathParams path_params = sim::path_params(c);
     if (c.boolean("drive")) {
-      drive = sim::drive_through(scene, caster, poses, path_params, sim::stream_seed(ctx.seed(), 0xd71e));
+      drive = sim::drive_through(scene, caster, poses, path_params, ctx.seed());
       semap::log().info("drove through the scan poses: {} base-laser scans", drive.samples.size());
     }
     const auto episodes = make_episodes(scene, info.objects, params, pull, calibration, c.integer("interactions"), c.real("standoff"),

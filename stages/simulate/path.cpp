@@ -31,7 +31,7 @@ std::vector<float> base_scan(const RayCaster& caster, const Pose2& pose, const P
 
 DrivenPath drive_through(const Scene& scene, const RayCaster& caster, const std::vector<Pose2>& scan_poses, const PathParams& p,
                          std::uint64_t seed) {
-  Rng rng(seed);
+  Rng rng(stream_seed(seed, 0xd71e));
   DrivenPath out;
   if (scan_poses.empty()) return out;
   const FloorGrid grid = floor_grid(scene, 0.1);

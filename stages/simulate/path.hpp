@@ -34,6 +34,8 @@ struct DrivenPath {
   std::vector<std::int64_t> scan_sample;  // for each scan pose, the sample taken there
 };
 
+// `seed`: the dataset's (the drive's noise is a stream of its own), so the drive through the
+// first k poses is the start of the drive through more.
 DrivenPath drive_through(const Scene& scene, const RayCaster& caster, const std::vector<Pose2>& scan_poses, const PathParams& params,
                          std::uint64_t seed);
 

@@ -83,6 +83,14 @@ ScanParams scan_params(const Config& c) {
   return params;
 }
 
+PathParams path_params(const Config& c) {
+  PathParams params;
+  params.range_sigma = c.real("base_laser_sigma");
+  params.odometry_trans_noise = c.real("odometry_trans_noise");
+  params.odometry_rot_noise = c.real("odometry_rot_noise");
+  return params;
+}
+
 Scene scene_from_config(const Config& c, const std::optional<std::filesystem::path>& urdf, std::uint64_t seed, std::string* urdf_text) {
   Scene scene;
   if (urdf) {

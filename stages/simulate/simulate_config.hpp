@@ -10,6 +10,7 @@
 
 #include "scene.hpp"
 #include "semap/common/config.hpp"
+#include "path.hpp"
 #include "simulate.hpp"
 
 namespace semap::simulate {
@@ -17,6 +18,8 @@ namespace semap::simulate {
 const std::vector<ParamSpec>& simulate_params();
 
 ScanParams scan_params(const Config& config);
+// The drive between scan poses: base laser and odometry noise.
+PathParams path_params(const Config& config);
 
 // The generated kitchen for `seed`, or the URDF scene enclosed in a room; joints opened as
 // `open` says. `urdf_text` (if given) receives the expanded URDF of a URDF scene.

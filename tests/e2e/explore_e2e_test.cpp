@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <set>
 
+#include "semap/common/hdf5.hpp"
 #include "test_support.hpp"
 
 namespace semap {
@@ -71,8 +72,11 @@ TEST(ExploreE2E, EveryStrategyDrivesScansGainsCoverageAndResumes) {
   // Every scan is kept, and a rerun resumes (here: finds everything done) to the same summary.
   const fs::path scan = explored() / "work/nbv/run_0/scan_002";
   for (const char* kept : {"pose.txt", "scan/dataset/scans/scan_001.h5", "scan/preprocessed", "map/registration/poses.h5", "map/octree/map.ot",
-                           "map/octree/views.h5", "map/octree/views.png", "map/dataset/scans/scan_000.h5"})
+                           "map/octree/views.h5", "map/octree/views.png", "map/dataset/scans/scan_000.h5", "map/dataset/path.h5", "map/slam/poses.h5"})
     EXPECT_TRUE(fs::exists(scan / kept)) << kept;
+  // Registration started from semap-slam's estimate of the drive, not the scans' own odometry.
+  EXPECT_EQ(H5File::open_read(scan / "map/registration/poses.h5").read<double>("/odometry").data,
+            H5File::open_read(scan / "map/slam/poses.h5").read<double>("/map_from_scan").data);
   const std::string before = testing::read_text(explored() / "summary.json");
   const auto r = run(explore_command(explored(), {}));
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;

@@ -116,6 +116,27 @@ TEST_F(RegisterE2E, EveryMethodRegistersTheScans) {
   EXPECT_EQ(testing::count_lines(table), 9u) << table;  // title, blank, text, blank, header, rule, three runs
 }
 
+// A robot localised on its drive: semap-slam's trajectory (base laser and odometry) as the
+// guesses, in place of each scan's own odometry (20 cm, 5 degrees off here).
+TEST_F(RegisterE2E, StartsFromSlamsTrajectoryGivenAsInitialGuesses) {
+  const auto slam = run({bin("semap-slam"), "--in", "dataset=" + (shared() / "ds").string(), "--out", "poses=" + (dir / "slam.h5").string()});
+  ASSERT_EQ(slam.exit_code, 0) << slam.stderr_text;
+  const auto r = register_scans({"--in", "initial=" + (dir / "slam.h5").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const H5File poses = H5File::open_read(dir / "poses.h5");
+  EXPECT_EQ(poses.read<double>("/odometry").data, H5File::open_read(dir / "slam.h5").read<double>("/map_from_scan").data);
+  EXPECT_EQ(poses.read<std::int32_t>("/registered").data, (std::vector<std::int32_t>{1, 1, 1}));
+  const auto [cm, deg] = worst_error(dir / "poses.h5");
+  EXPECT_LT(cm, 1.0);
+  EXPECT_LT(deg, 0.2);
+  // An HDF5 file that is not a trajectory is refused, naming it.
+  const auto bad = register_scans({"--in", "initial=" + (shared() / "ds/scans/scan_001.h5").string()}, shared() / "p", "bad-");
+  EXPECT_EQ(bad.exit_code, 2) << bad.stderr_text;
+  EXPECT_EQ(testing::count_lines(bad.stderr_text), 1u) << bad.stderr_text;
+  EXPECT_NE(bad.stderr_text.find("scan_001.h5"), std::string::npos) << bad.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "bad-poses.h5"));
+}
+
 TEST_F(RegisterE2E, SameInputsSameBytes) {
   ASSERT_EQ(register_scans({}, shared() / "p", "a-").exit_code, 0);
   ASSERT_EQ(register_scans({}, shared() / "p", "b-").exit_code, 0);

@@ -56,6 +56,38 @@ TEST(PlanarIcp, RecoversTheRelativePoseFromAWrongGuess) {
   EXPECT_GT(r.correspondences, 1000u);
 }
 
+// A corridor: two long walls along x and one small board across it, seen by the source 5 cm
+// further along than by the target (another face, or a door moved). Only the board tells x,
+// and it tells it wrong; with min_constraint_ratio x keeps the guess and y is still corrected.
+TEST(PlanarIcp, AlongAWeaklyConstrainedDirectionTheGuessHoldsWhenAsked) {
+  auto corridor = [](double board_x) {
+    PointCloud cloud;
+    auto add = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& n) { cloud.points.push_back(p), cloud.normals.push_back(n); };
+    for (float z : {0.5f, 1.0f, 1.5f}) {
+      for (int i = 0; i <= 200; ++i) {
+        add({0.02f * float(i), -1.0f, z}, {0, 1, 0});
+        add({0.02f * float(i), 1.0f, z}, {0, -1, 0});
+      }
+      for (int i = -10; i <= 10; ++i) add({float(board_x), 0.02f * float(i), z}, {-1, 0, 0});
+    }
+    return cloud;
+  };
+  const PointCloud target = corridor(4.0), source = corridor(4.05);
+  Eigen::Isometry3d guess = Eigen::Isometry3d::Identity();  // the truth is the identity
+  guess.translation().y() = 0.03;
+  PlanarIcpParams params;
+  params.height_band = 0.05;
+  const PairResult trusting = planar_icp(target, source, guess, params);
+  EXPECT_TRUE(trusting.converged);
+  EXPECT_NEAR(trusting.target_from_source.translation().x(), -0.05, 0.005);  // the board pulled it
+  params.min_constraint_ratio = 0.25;
+  const PairResult holding = planar_icp(target, source, guess, params);
+  EXPECT_TRUE(holding.converged);
+  EXPECT_NEAR(holding.target_from_source.translation().x(), 0.0, 0.002);
+  EXPECT_NEAR(holding.target_from_source.translation().y(), 0.0, 0.002);
+  EXPECT_NEAR(std::atan2(holding.target_from_source.linear()(1, 0), holding.target_from_source.linear()(0, 0)), 0.0, 1e-3);
+}
+
 // The local step: sweeps merged with the commanded turns, each turn really off by up to a degree
 // or two; aligning the sweeps in yaw brings their relative headings back to the true ones.
 TEST(LocalStep, AligningSweepsUndoesTheTurnErrors) {
