@@ -124,5 +124,24 @@ TEST(Drive, PathStaysClearOdometryDriftsAndScansMatchTheRoom) {
   EXPECT_GT(checked, 10);
 }
 
+// The exploration loop drives through the poses so far after every scan: the drive through the
+// first poses is the start of the drive through more, so an earlier scan's guess does not move.
+TEST(Drive, TheDriveThroughTheFirstPosesIsTheStartOfTheDriveThroughMore) {
+  const Scene scene = generate_kitchen({});
+  const RayCaster caster(scene);
+  const auto poses = choose_scan_poses(scene, 4, 0.45, 3);
+  const std::vector<Pose2> first(poses.begin(), poses.begin() + 3);
+  const auto shorter = drive_through(scene, caster, first, PathParams{}, 7), longer = drive_through(scene, caster, poses, PathParams{}, 7);
+  ASSERT_GT(longer.samples.size(), shorter.samples.size());
+  for (std::size_t k = 0; k < shorter.samples.size(); ++k) {
+    EXPECT_EQ(shorter.samples[k].odometry.x, longer.samples[k].odometry.x) << k;
+    EXPECT_EQ(shorter.samples[k].odometry.yaw, longer.samples[k].odometry.yaw) << k;
+    EXPECT_EQ(shorter.samples[k].ranges, longer.samples[k].ranges) << k;
+  }
+  EXPECT_EQ(std::vector<std::int64_t>(longer.scan_sample.begin(), longer.scan_sample.begin() + 3), shorter.scan_sample);
+  // Another dataset seed drives with other noise.
+  EXPECT_NE(drive_through(scene, caster, first, PathParams{}, 8).samples.back().odometry.x, shorter.samples.back().odometry.x);
+}
+
 }  // namespace
 }  // namespace semap::simulate
