@@ -51,7 +51,8 @@ std::optional<Eigen::Vector2d> weak_direction(const Eigen::Matrix3d& normal_matr
 
 // The step that solves the normal equations with no motion along `weak`: the guess holds there.
 // Turned about the correspondences' centroid, so a turn does not push the scan along `weak`.
-Eigen::Isometry3d step_holding(const Eigen::Matrix3d& normal_matrix, const Eigen::Vector3d& normal_rhs, const Eigen::Vector2d& centroid,
+// None when the rest is not determined either (no turn information).
+std::optional<Eigen::Isometry3d> step_holding(const Eigen::Matrix3d& normal_matrix, const Eigen::Vector3d& normal_rhs, const Eigen::Vector2d& centroid,
                                const Eigen::Vector2d& weak) {
   // About the centroid c the turn's Jacobian is n . perp(x - c) = n . perp(x) - n . perp(c).
   Eigen::Matrix3d about_centroid = Eigen::Matrix3d::Identity();
@@ -62,7 +63,10 @@ Eigen::Isometry3d step_holding(const Eigen::Matrix3d& normal_matrix, const Eigen
   Eigen::Matrix<double, 3, 2> basis = Eigen::Matrix<double, 3, 2>::Zero();  // (along strong, turn)
   basis.block<2, 1>(0, 0) = strong;
   basis(2, 1) = 1;
-  const Eigen::Vector2d u = (basis.transpose() * h * basis).ldlt().solve(basis.transpose() * g);
+  const Eigen::Matrix2d reduced = basis.transpose() * h * basis;
+  const Eigen::LDLT<Eigen::Matrix2d> solver(reduced);
+  if (solver.info() != Eigen::Success || !solver.isPositive() || reduced.determinant() <= 1e-12 * reduced.trace() * reduced.trace()) return std::nullopt;
+  const Eigen::Vector2d u = solver.solve(basis.transpose() * g);
   const Eigen::Rotation2Dd turn(u.y());
   const Eigen::Vector2d translation = centroid + u.x() * strong - turn * centroid;
   Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
@@ -148,8 +152,9 @@ PairResult planar_icp(const PointCloud& target, const PointCloud& source, const 
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
     const Eigen::LDLT<Eigen::Matrix3d> solver(normal_matrix);
     const auto weak = p.yaw_only || constrained < p.min_correspondences ? std::nullopt : weak_direction(normal_matrix, p.min_constraint_ratio);
-    if (weak) {
-      step = step_holding(normal_matrix, normal_rhs, constrained_sum / double(constrained), *weak);
+    const auto holding = weak ? step_holding(normal_matrix, normal_rhs, constrained_sum / double(constrained), *weak) : std::nullopt;
+    if (holding) {
+      step = *holding;
     } else if (constrained >= p.min_correspondences && solver.info() == Eigen::Success && solver.isPositive() &&
                normal_matrix.determinant() > 1e-9 * std::pow(double(constrained), 3)) {
       Eigen::Vector3d delta = solver.solve(normal_rhs);  // tx, ty, yaw about the target origin
