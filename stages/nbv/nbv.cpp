@@ -142,6 +142,47 @@ Costmaps costmaps(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d
   return m;
 }
 
+VoxelKeys unseen_surface(const octomap::OcTree& tree, double max_height) {
+  VoxelKeys unseen;
+  const double resolution = tree.getResolution();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    // A pruned leaf is a block of voxels: the voxels on the outside of its six faces.
+    const int n = std::max(1, int(std::lround(it.getSize() / resolution)));
+    const double low_x = it.getX() - it.getSize() / 2 + resolution / 2, low_y = it.getY() - it.getSize() / 2 + resolution / 2,
+                 low_z = it.getZ() - it.getSize() / 2 + resolution / 2;
+    for (int a = -1; a <= n; ++a)
+      for (int b = -1; b <= n; ++b)
+        for (int c = -1; c <= n; ++c) {
+          const int outside = (a < 0 || a >= n) + (b < 0 || b >= n) + (c < 0 || c >= n);
+          if (outside != 1) continue;  // face neighbours only
+          const double z = low_z + c * resolution;
+          if (z < 0 || z > max_height) continue;
+          const octomap::OcTreeKey key = tree.coordToKey(low_x + a * resolution, low_y + b * resolution, z);
+          if (!tree.search(key)) unseen.insert(key);
+        }
+  }
+  // The floor goes on where it was not seen, and not only at the rim of what was: the laser sees
+  // no floor nearer than its height below its lowest tilt (a disc 1.2 m in radius from 1.2 m up
+  // at 45 degrees), and farther off its lines lie apart (26 cm at 2 m for 28 lines over 90
+  // degrees), with free voxels between where the rays passed low. A floor column (the two layers
+  // about z = 0) with no occupied voxel, unknown or free, is unseen floor: counted once, at the
+  // upper layer, which a ray down to the floor crosses first.
+  double x0, y0, z0, x1, y1, z1;
+  tree.getMetricMin(x0, y0, z0);
+  tree.getMetricMax(x1, y1, z1);
+  const octomap::OcTreeKey low = tree.coordToKey(x0 + resolution / 2, y0 + resolution / 2, -resolution / 2),
+                           high = tree.coordToKey(x1 - resolution / 2, y1 - resolution / 2, resolution / 2);
+  for (unsigned kx = low[0]; kx <= high[0]; ++kx)
+    for (unsigned ky = low[1]; ky <= high[1]; ++ky) {
+      const octomap::OcTreeKey below(octomap::key_type(kx), octomap::key_type(ky), low[2]), above(octomap::key_type(kx), octomap::key_type(ky), high[2]);
+      const auto *node_below = tree.search(below), *node_above = tree.search(above);
+      if ((node_below && tree.isNodeOccupied(node_below)) || (node_above && tree.isNodeOccupied(node_above))) continue;
+      unseen.insert(above);
+    }
+  return unseen;
+}
+
 std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& fringe, const Costmaps& m, const Params& p,
                              std::uint64_t seed) {
   // Sampling proportional to C, without drawing an entry twice.
@@ -159,30 +200,9 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
     const std::size_t i = std::size_t(std::min<std::ptrdiff_t>(it - cumulative.begin(), std::ptrdiff_t(cumulative.size()) - 1));
     if (m.cost[i] > 0 && std::none_of(picked.begin(), picked.end(), [&](std::size_t j) { return same_view(i, j); })) picked.push_back(i);
   }
-  std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> fringe_keys;
+  VoxelKeys fringe_keys;
   for (const auto& f : fringe) fringe_keys.insert(tree.coordToKey(f.x(), f.y(), f.z()));
-  // "surface": the unknown voxels beside an occupied one, where a seen surface may go on unseen.
-  std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> surface_unknown;
-  if (p.score == "surface") {
-    const double resolution = tree.getResolution();
-    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-      if (!tree.isNodeOccupied(*it)) continue;
-      // A pruned leaf is a block of voxels: the voxels on the outside of its six faces.
-      const int n = std::max(1, int(std::lround(it.getSize() / resolution)));
-      const double low_x = it.getX() - it.getSize() / 2 + resolution / 2, low_y = it.getY() - it.getSize() / 2 + resolution / 2,
-                   low_z = it.getZ() - it.getSize() / 2 + resolution / 2;
-      for (int a = -1; a <= n; ++a)
-        for (int b = -1; b <= n; ++b)
-          for (int c = -1; c <= n; ++c) {
-            const int outside = (a < 0 || a >= n) + (b < 0 || b >= n) + (c < 0 || c >= n);
-            if (outside != 1) continue;  // face neighbours only
-            const double z = low_z + c * resolution;
-            if (z < 0 || z > p.unknown_max_height) continue;
-            const octomap::OcTreeKey key = tree.coordToKey(low_x + a * resolution, low_y + b * resolution, z);
-            if (!tree.search(key)) surface_unknown.insert(key);
-          }
-    }
-  }
+  const VoxelKeys unseen = p.score == "surface" ? unseen_surface(tree, p.unknown_max_height) : VoxelKeys{};
   std::vector<View> views(picked.size());
   tbb::parallel_for(std::size_t(0), picked.size(), [&](std::size_t v) {
     const std::size_t i = picked[v];
@@ -194,7 +214,7 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
     view.reward = m.cost[i];
     // The laser model: a fan of beams, tilted over the lines; each ray stops at the first
     // occupied voxel and counts the fringe voxels it passes.
-    std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> seen_fringe, seen_occupied, seen_unknown;
+    VoxelKeys seen_fringe, seen_occupied, seen_unknown;
     const bool count_unknown = p.score == "unknown", count_surface = p.score == "surface";
     const octomap::point3d origin(float(view.x), float(view.y), float(p.laser_height));
     for (int l = 0; l < p.lines * p.sweeps; ++l) {
@@ -214,7 +234,7 @@ std::vector<View> rank_views(const octomap::OcTree& tree, const std::vector<Eige
             const double z = tree.keyToCoord(key[2]);
             if (z >= 0 && z <= p.unknown_max_height) seen_unknown.insert(key);
           }
-          if (!node && count_surface && surface_unknown.count(key)) seen_unknown.insert(key);
+          if (count_surface && unseen.count(key)) seen_unknown.insert(key);
         });
       }
     }

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "semap/common/image.hpp"
@@ -37,7 +38,7 @@ struct Params {
   // kernel's C counts fringe behind furniture too); "unknown": the unknown voxels (0 to
   // unknown_max_height) the laser model's rays cross before they hit a surface, x the entropy
   // of unknown and occupied seen (volumetric information gain, with the paper's overlap term);
-  // "surface": the same counting only unknown voxels face-adjacent to an occupied one.
+  // "surface": the same counting only where a seen surface may go on unseen (unseen_surface).
   std::string score = "entropy";
   double unknown_max_height = 2.2;  // m: unknown space above this (the ceiling's) is not counted
 };
@@ -55,6 +56,13 @@ struct Costmaps {
 double kernel(double dx, double dy, double heading, const Params& params);
 
 Costmaps costmaps(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& fringe, const Params& params);
+
+using VoxelKeys = std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash>;
+
+// Where a seen surface may go on unseen: the unknown voxels (0 to max_height) face-adjacent to
+// an occupied one, and the floor columns with no occupied voxel (the laser's blind disc under
+// every pose, the gaps between its lines farther off), each at its upper floor layer.
+VoxelKeys unseen_surface(const octomap::OcTree& tree, double max_height);
 
 struct View {
   double x = 0, y = 0, yaw = 0;

@@ -104,6 +104,46 @@ TEST(Nbv, UnknownAndSurfaceScoresLookAtTheUnseenHalfAndCountNestedSets) {
   EXPECT_EQ(compared, surface.size());
 }
 
+// A laser 1.2 m up tilting +-45 degrees sees no floor within 1.2 m of itself: that disc is
+// unseen surface for the "surface" score, all of it and not only its rim, while the floor its
+// lines reached is not.
+TEST(Nbv, TheFloorUnderTheLasersBlindConeIsUnseenSurfaceAllOfIt) {
+  octomap::OcTree tree(0.1);
+  octree::SweepRays s;
+  s.origin = {3.0, 2.0, 1.2};
+  for (double t = -45; t <= 45; t += 1)
+    for (double a = -180; a < 180; a += 1) {
+      const Eigen::Vector3d d(std::cos(t * M_PI / 180) * std::cos(a * M_PI / 180), std::cos(t * M_PI / 180) * std::sin(a * M_PI / 180), std::sin(t * M_PI / 180));
+      double range = 1e9;
+      const Eigen::Vector3d lo(0, 0, 0), hi(6, 4, 2.5);
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(d[k]) > 1e-9) range = std::min(range, ((d[k] > 0 ? hi[k] : lo[k]) - s.origin[k]) / d[k]);
+      s.points.push_back((s.origin + range * d).cast<float>());
+    }
+  octree::insert_scans(tree, {{s}});
+  const VoxelKeys unseen = unseen_surface(tree, 2.2);
+  std::size_t blind = 0, blind_unseen = 0, reached = 0, reached_unseen = 0;
+  for (double x = 0.05; x < 6; x += 0.1)
+    for (double y = 0.05; y < 4; y += 0.1) {
+      const double d = std::hypot(x - 3.0, y - 2.0);
+      const bool counted = unseen.count(tree.coordToKey(x, y, 0.05)) > 0;
+      if (d < 1.0) ++blind, blind_unseen += counted;
+      if (d > 1.4 && d < 2.0) ++reached, reached_unseen += counted;
+    }
+  EXPECT_GT(blind, 250u);
+  EXPECT_EQ(blind_unseen, blind);  // the whole disc, not a ring at its rim
+  EXPECT_GT(reached, 250u);
+  EXPECT_EQ(reached_unseen, 0u);
+  // Views that see the disc count it: the best of them sees more unseen floor than its rim holds.
+  Params p;
+  p.score = "surface";
+  p.sweeps = 4;
+  const Costmaps m = costmaps(tree, {Eigen::Vector3d(3.0, 2.0, 0.5)}, p);
+  const auto views = rank_views(tree, {Eigen::Vector3d(3.0, 2.0, 0.5)}, m, p, 1);
+  ASSERT_FALSE(views.empty());
+  EXPECT_GT(views.front().unknown_seen, int(2 * M_PI * 1.2 / 0.1));
+}
+
 // A robot that turns in place between sweeps (semap-simulate's 4 per pose) sees all round:
 // one view per cell, and from a cell at least what its first fan alone sees.
 TEST(Nbv, SweepsAllRoundGiveOneViewPerCellSeeingWhatTheFirstFanSeesAndMore) {
