@@ -28,11 +28,13 @@ struct Room {
   std::vector<Eigen::Vector3d> fringe;
 };
 
-Room half_seen_room() {
-  Room r;
+// Where rays from `origin` over the tilts (degrees, from `tilt_min` to `tilt_max` in steps of
+// `tilt_step`) and a whole turn of azimuth (1 degree apart) meet the 6 x 4 x 2.5 m room's
+// floor, walls and ceiling; returns west of `max_x` only.
+octree::SweepRays room_sweep(const Eigen::Vector3d& origin, double tilt_min, double tilt_max, double tilt_step, double max_x) {
   octree::SweepRays s;
-  s.origin = {1.5, 2.0, 1.2};
-  for (double t = -60; t <= 60; t += 2)
+  s.origin = origin;
+  for (double t = tilt_min; t <= tilt_max; t += tilt_step)
     for (double a = -180; a < 180; a += 1) {
       const Eigen::Vector3d d(std::cos(t * M_PI / 180) * std::cos(a * M_PI / 180), std::cos(t * M_PI / 180) * std::sin(a * M_PI / 180), std::sin(t * M_PI / 180));
       double range = 1e9;
@@ -40,10 +42,15 @@ Room half_seen_room() {
       for (int k = 0; k < 3; ++k)
         if (std::abs(d[k]) > 1e-9) range = std::min(range, ((d[k] > 0 ? hi[k] : lo[k]) - s.origin[k]) / d[k]);
       const Eigen::Vector3d p = s.origin + range * d;
-      if (p.x() > 3.0) continue;  // the east half returned nothing (out of this scan's view)
-      s.points.push_back(p.cast<float>());
+      if (p.x() <= max_x) s.points.push_back(p.cast<float>());
     }
-  octree::insert_scans(r.tree, {{s}});
+  return s;
+}
+
+Room half_seen_room() {
+  Room r;
+  // The east half returned nothing (out of this scan's view).
+  octree::insert_scans(r.tree, {{room_sweep({1.5, 2.0, 1.2}, -60, 60, 2, 3.0)}});
   octree::FringeParams fp;
   fp.min_height = 0.2;
   r.fringe = octree::fringe_voxels(r.tree, fp);
@@ -109,18 +116,7 @@ TEST(Nbv, UnknownAndSurfaceScoresLookAtTheUnseenHalfAndCountNestedSets) {
 // lines reached is not.
 TEST(Nbv, TheFloorUnderTheLasersBlindConeIsUnseenSurfaceAllOfIt) {
   octomap::OcTree tree(0.1);
-  octree::SweepRays s;
-  s.origin = {3.0, 2.0, 1.2};
-  for (double t = -45; t <= 45; t += 1)
-    for (double a = -180; a < 180; a += 1) {
-      const Eigen::Vector3d d(std::cos(t * M_PI / 180) * std::cos(a * M_PI / 180), std::cos(t * M_PI / 180) * std::sin(a * M_PI / 180), std::sin(t * M_PI / 180));
-      double range = 1e9;
-      const Eigen::Vector3d lo(0, 0, 0), hi(6, 4, 2.5);
-      for (int k = 0; k < 3; ++k)
-        if (std::abs(d[k]) > 1e-9) range = std::min(range, ((d[k] > 0 ? hi[k] : lo[k]) - s.origin[k]) / d[k]);
-      s.points.push_back((s.origin + range * d).cast<float>());
-    }
-  octree::insert_scans(tree, {{s}});
+  octree::insert_scans(tree, {{room_sweep({3.0, 2.0, 1.2}, -45, 45, 1, 6.0)}});
   const VoxelKeys unseen = unseen_surface(tree, 2.2);
   std::size_t blind = 0, blind_unseen = 0, reached = 0, reached_unseen = 0;
   for (double x = 0.05; x < 6; x += 0.1)
