@@ -35,7 +35,7 @@ const semap::StageSpec& spec() {
                     "views by reward C x entropy (the paper); by fringe voxels seen with C = C_F (a baseline without the overlap term); by "
                     "min(fringe, occupied voxels the laser model sees) x entropy (the paper's terms, occlusion-aware); or by the unknown "
                     "voxels the laser model's rays cross x the entropy of unknown and occupied seen (volumetric information gain); or the same "
-                    "counting only unknown voxels beside an occupied one (where seen surfaces go on)")}};
+                    "counting only where seen surfaces go on unseen: unknown voxels beside an occupied one, and floor columns with no occupied voxel")}};
   return s;
 }
 
