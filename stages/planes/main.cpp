@@ -1,4 +1,6 @@
 // semap-planes: the room's main directions, planes along them, labelled (Blodow et al. V-A).
+#include <fmt/format.h>
+
 #include "planes.hpp"
 #include "preprocess.hpp"
 #include "semap/common/hdf5.hpp"
@@ -27,6 +29,9 @@ const semap::StageSpec& spec() {
        real_param("outline_band", 0.005, "m", "a horizontal surface's outline from its inliers this close to it (not its edge faces); 0: all", 0.0, 1.0),
        choice_param("outline_ends", "half_density", {"half_density", "extreme"},
                     "a horizontal surface ends where its points' density halves (range noise spreads an edge's points past it) or at its extreme points"),
+       real_param("edge_face_depth", 0.03, "m",
+                  "a horizontal surface ends at the edge face seen facing out across an end this far below its top (a counter's front); 0: never",
+                  0.0, 0.5),
        integer_param("min_inliers", 500, "points", "a plane needs this many inliers before clustering", 3, 100000000),
        real_param("cluster_tolerance", 0.10, "m", "connected parts of a plane: points this close join", 0.001, 10.0),
        integer_param("min_cluster", 500, "points", "points per connected part of a plane", 3, 100000000),
@@ -53,6 +58,7 @@ int main(int argc, char** argv) {
     params.distance = c.real("distance");
     params.outline_band = c.real("outline_band");
     params.half_density_ends = c.string("outline_ends") == "half_density";
+    params.edge_face_depth = c.real("edge_face_depth");
     params.min_inliers = std::size_t(c.integer("min_inliers"));
     params.cluster_tolerance = c.real("cluster_tolerance");
     params.min_cluster = std::size_t(c.integer("min_cluster"));
@@ -87,8 +93,9 @@ int main(int argc, char** argv) {
              report.small_parts, params.min_cluster, report.sparse_parts, params.min_fill);
     for (std::size_t i = 0; i < set.planes.size(); ++i) {
       const auto& p = set.planes[i];
-      log.info("plane {}: {} ({} points, {:.2f} m2, centre {:.2f} {:.2f} {:.2f})", i, pl::to_string(p.label), p.inliers.size(), p.area,
-               p.centroid.x(), p.centroid.y(), p.centroid.z());
+      const int faces = i < report.face_ends.size() ? report.face_ends[i] : 0;
+      log.info("plane {}: {} ({} points, {:.2f} m2, centre {:.2f} {:.2f} {:.2f}){}", i, pl::to_string(p.label), p.inliers.size(), p.area,
+               p.centroid.x(), p.centroid.y(), p.centroid.z(), faces > 0 ? fmt::format(", {} of its ends at an edge face", faces) : "");
     }
     if (!cloud.empty() && !report.found_floor)
       log.warn("{}: no floor (no upward plane of at least {} m2); tables are not told from shelves", path.filename().string(),

@@ -4,10 +4,12 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <set>
 #include <unordered_set>
 
 #include <tbb/parallel_for.h>
 
+#include "outline_ends.hpp"
 #include "semap/common/random.hpp"
 
 namespace semap::planes {
@@ -94,47 +96,7 @@ std::uint64_t cell_key(const Eigen::Vector2d& q, double cell) {
   return (std::uint64_t(ix + (1 << 30)) << 32) ^ std::uint64_t(iy + (1 << 30));
 }
 
-// Where a horizontal surface ends along one direction: where its points' density has fallen
-// to half its level inside. Range noise runs along the beams, which cross a surface's edges
-// nearly horizontally, so an edge's points spread about 2 cm past it (1 cm noise at 1 m from a
-// laser 0.3 m above the top); a symmetric blur of a step keeps its half level at the step.
-// `along` holds the points' coordinates and the measured points each stands for (a sampled
-// map's counts: the density of the first points alone is flat up to the last voxel a stray
-// point reached); an end that is no blurred step (a turned table's corner, too few points)
-// stays at the extreme point. Returns {low end, high end}.
-std::pair<double, double> half_density_ends(std::vector<std::pair<double, double>> along) {
-  // The density at a position: the points within a 2 cm window around it (wide enough to
-  // smooth over scan lines and sampling, narrow beside the spread), looked at every 2.5 mm.
-  constexpr double kWindow = 0.02, kStep = 0.0025, kPlateauFrom = 0.03, kPlateauTo = 0.13, kLongestTail = 0.025;
-  constexpr double kMinPlateau = 16;  // points per window for the level to mean anything
-  std::sort(along.begin(), along.end());
-  std::vector<double> position(along.size()), weight_before(along.size() + 1, 0.0);
-  for (std::size_t i = 0; i < along.size(); ++i) position[i] = along[i].first, weight_before[i + 1] = weight_before[i] + along[i].second;
-  const double lo = position.front(), hi = position.back();
-  if (hi - lo < 2 * kPlateauTo) return {lo, hi};
-  auto density = [&](double at) {
-    const auto from = std::lower_bound(position.begin(), position.end(), at - kWindow / 2) - position.begin();
-    const auto to = std::upper_bound(position.begin(), position.end(), at + kWindow / 2) - position.begin();
-    return weight_before[std::size_t(to)] - weight_before[std::size_t(from)];
-  };
-  // Distance in from the extreme at which the density halves, or 0.
-  auto inset = [&](double extreme, double inward) {
-    std::vector<double> plateau;
-    for (double d = kPlateauFrom; d <= kPlateauTo; d += kStep) plateau.push_back(density(extreme + inward * d));
-    std::nth_element(plateau.begin(), plateau.begin() + std::ptrdiff_t(plateau.size() / 2), plateau.end());
-    const double level = plateau[plateau.size() / 2];
-    if (level < kMinPlateau) return 0.0;
-    double before = density(extreme);
-    if (before >= level / 2) return 0.0;
-    for (double d = kStep; d <= kLongestTail + 1e-9; d += kStep) {
-      const double now = density(extreme + inward * d);
-      if (now >= level / 2) return d - kStep * (now - level / 2) / std::max(now - before, 1e-9);
-      before = now;
-    }
-    return 0.0;  // no blurred step: the extreme stays
-  };
-  return {lo + inset(lo, 1.0), hi - inset(hi, -1.0)};
-}
+constexpr double kFaceReach = 0.05;  // m: top points this close to the last one are moved onto a face that ends the surface
 
 struct Candidate {
   Plane plane;
@@ -413,6 +375,7 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
     // halves. Along the walls' directions, not the normal sphere's axes: a cut a few tenths of
     // a degree off a 2.5 m counter's edge leaves a corner a centimetre past it.
     const auto [e0, e1] = set.room_directions();
+    report.face_ends.assign(found.size(), 0);
     for (std::size_t k = 0; k < found.size(); ++k) {
       const auto& face = found[k].face;
       if (face.size() < 3) continue;
@@ -425,6 +388,26 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
         for (std::size_t j = 0; j < face.size(); ++j) along.emplace_back((a == 0 ? e0 : e1).dot(frame.from_plane(face[j])), found[k].face_weight[j]);
         ends[std::size_t(a)] = half_density_ends(std::move(along));
       }
+      // An end at a face ends there: its own edge face below the top, else a wall or a tall
+      // block's side rising above it (outline_ends.hpp).
+      std::array<std::array<bool, 2>, 2> at_face{};
+      if (params.edge_face_depth > 0 && plane.label != Label::Floor && found[k].facing_up) {
+        const auto found_ends = ends;
+        for (int a = 0; a < 2; ++a)
+          for (int side = 0; side < 2; ++side) {
+            SurfaceEnd at;
+            at.up = up, at.direction = a == 0 ? e0 : e1, at.other = a == 0 ? e1 : e0;
+            at.height = found[k].height, at.outward = side ? 1.0 : -1.0;
+            at.end = side ? found_ends[std::size_t(a)].second : found_ends[std::size_t(a)].first;
+            at.across = found_ends[std::size_t(1 - a)];
+            double face_at = edge_face_end(cloud, at, params.edge_face_depth);
+            if (std::isnan(face_at)) face_at = wall_face_end(cloud, at, set.planes, params.outline_band);
+            if (std::isnan(face_at)) continue;
+            (side ? ends[std::size_t(a)].second : ends[std::size_t(a)].first) = face_at;
+            at_face[std::size_t(a)][std::size_t(side)] = true;
+            ++report.face_ends[k];
+          }
+      }
       std::vector<Eigen::Vector2d> inside;
       for (const auto& q : face) {
         const Eigen::Vector3d w = frame.from_plane(q);
@@ -432,6 +415,20 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
         if (s0 >= ends[0].first && s0 <= ends[0].second && s1 >= ends[1].first && s1 <= ends[1].second) inside.push_back(q);
       }
       if (inside.size() < 3) continue;
+      // Out to a face past the last top points: the points near the last moved onto it.
+      const std::size_t top_points = inside.size();
+      for (int a = 0; a < 2; ++a)
+        for (int side = 0; side < 2; ++side) {
+          if (!at_face[std::size_t(a)][std::size_t(side)]) continue;
+          const Eigen::Vector3d& direction = a == 0 ? e0 : e1;
+          const double end = side ? ends[std::size_t(a)].second : ends[std::size_t(a)].first, outward = side ? 1.0 : -1.0;
+          double last = -1e9;
+          for (std::size_t j = 0; j < top_points; ++j) last = std::max(last, outward * direction.dot(frame.from_plane(inside[j])));
+          for (std::size_t j = 0; j < top_points; ++j) {
+            const Eigen::Vector3d w = frame.from_plane(inside[j]);
+            if (outward * direction.dot(w) >= last - kFaceReach) inside.push_back(frame.to_plane(w + direction * (end - direction.dot(w))));
+          }
+        }
       plane.hull = convex_hull(std::move(inside));
       plane.area = polygon_area(plane.hull);
     }

@@ -3,6 +3,7 @@
 // their labels (floor, ceiling, walls, counter tops, tables, shelves, fronts).
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "plane_set.hpp"
 #include "semap/common/pointcloud.hpp"
@@ -17,6 +18,7 @@ struct Params {
   double distance = 0.025;          // m: inlier distance to the plane
   double outline_band = 0.005;      // m: a horizontal surface's outline from points this close to it (its top face)
   bool half_density_ends = true;    // and its ends where the face's density halves, not at its extreme points
+  double edge_face_depth = 0.03;    // m: or at the edge face seen this far below its top (0: never)
   std::size_t min_inliers = 500;    // a plane needs this many before clustering
   double cluster_tolerance = 0.10;  // m: connected parts of a plane
   std::size_t min_cluster = 500;    // points per connected part
@@ -33,6 +35,7 @@ struct Report {
   std::size_t small_parts = 0;       // connected parts dropped for size
   std::size_t sparse_parts = 0;      // dropped for filling too little of their outline
   bool found_floor = false, found_ceiling = false;
+  std::vector<int> face_ends;        // per plane: of a horizontal surface's four ends, those at an edge face
 };
 
 // The cloud must have normals (see preprocess::estimate_normals); points with NaN normals

@@ -311,5 +311,69 @@ TEST(Planes, ASampledMapsSurfaceEndsWhereTheMeasuredDensityHalves) {
   EXPECT_GT(length(unweighted), 1.2 + 0.015);
 }
 
+// The one counter top's outline in a scene, along x and y, with faces ending it at
+// `edge_face_depth` (0: its top's half-density ends alone).
+std::pair<Eigen::Vector2d, Eigen::Vector2d> counter_top_outline(const PointCloud& c, double edge_face_depth) {
+  planes::Params params;
+  params.edge_face_depth = edge_face_depth;
+  planes::Report report;
+  const auto set = planes::find_planes(c, params, 1, report);
+  const auto tops = set.with_label(planes::Label::CounterTop);
+  EXPECT_EQ(tops.size(), 1u);
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = -lo;
+  if (tops.empty()) return {lo, hi};
+  const auto& top = set.planes[std::size_t(tops.front())];
+  const PlaneFrame frame = top.frame(set.up());
+  for (const auto& q : top.hull) lo = lo.cwiseMin(frame.from_plane(q).head<2>()), hi = hi.cwiseMax(frame.from_plane(q).head<2>());
+  return {lo, hi};
+}
+
+// A counter's top is seen at a grazing angle towards its front, where the robot stands, and its
+// density falls off before the edge; its front face below the edge is seen nearly head on. The
+// top ends at that face; its back, against no face, where its density halves.
+TEST(Planes, ACounterTopEndsAtItsFrontFaceWhereItsTopThinsOut) {
+  PointCloud c;
+  Rng rng(7);
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  testing::add_rectangle(c, {-0.5, -0.5, 0}, 2.5 * X, 3 * Y, Z, 0.03, 0, rng, 0.002);      // the floor
+  const std::size_t top_from = c.size();
+  testing::add_rectangle(c, {0, 0, 0.85}, 0.58 * X, 2 * Y, Z, 0.007, 0, rng, 0.002);        // the top, densely seen
+  testing::add_rectangle(c, {0.58, 0, 0.85}, 0.02 * X, 2 * Y, Z, 0.02, 0, rng, 0.002);      // its last 2 cm, thinly
+  for (std::size_t i = top_from; i < c.size(); ++i) c.points[i].x() += float(rng.normal(0, 0.002));  // range noise along the beams
+  testing::add_rectangle(c, {0.6, 0, 0.1}, 0.75 * Z, 2 * Y, X, 0.01, 0, rng, 0.003);        // the front, up to the edge
+  const auto [top_back, top_front] = counter_top_outline(c, 0.0);
+  EXPECT_LT(top_front.x(), 0.59);  // the top's own density halves before the edge
+  const auto [back, front] = counter_top_outline(c, 0.03);
+  EXPECT_NEAR(front.x(), 0.6, 0.005);
+  EXPECT_NEAR(back.x(), top_back.x(), 1e-9);
+  EXPECT_NEAR(back.x(), 0.0, 0.01);
+}
+
+// In the corner where a counter meets its wall the top's normals tilt towards the wall, so its
+// inliers stop a few centimetres short: the top ends at the wall it reaches. Beside a wall 5 cm
+// off its free end only range noise spreads past the end, and the end stays.
+TEST(Planes, ACounterTopReachesTheWallBehindItNotOneBesideItsFreeEnd) {
+  PointCloud c;
+  Rng rng(11);
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  testing::add_rectangle(c, {-0.5, -0.5, 0}, 3.5 * X, 2 * Y, Z, 0.03, 0, rng, 0.002);  // the floor
+  testing::add_rectangle(c, {-0.5, 0, 0}, 3.5 * X, 2.6 * Z, Y, 0.02, 0, rng, 0.002);   // the wall behind, y = 0
+  testing::add_rectangle(c, {0, 0, 0}, 1.4 * Y, 2.6 * Z, X, 0.02, 0, rng, 0.002);      // the wall beside, x = 0
+  const std::size_t top_from = c.size();
+  testing::add_rectangle(c, {0.05, 0, 0.85}, 2 * X, 0.6 * Y, Z, 0.007, 0, rng, 0.002);  // the top, from 5 cm off the side wall
+  for (std::size_t i = top_from; i < c.size(); ++i) {
+    c.points[i].x() += float(rng.normal(0, 0.005));  // range noise along the beams
+    if (c.points[i].y() < 0.03) c.normals[i] = Eigen::Vector3f(0, 0.5f, 0.866f);  // tilted in the corner
+  }
+  testing::add_rectangle(c, {0.05, 0.6, 0.1}, 2 * X, 0.75 * Z, Y, 0.01, 0, rng, 0.002);  // the front, up to the edge
+  const auto [top_lo, top_hi] = counter_top_outline(c, 0.0);
+  EXPECT_GT(top_lo.y(), 0.025);  // the tilted corner's points are no inliers
+  const auto [lo, hi] = counter_top_outline(c, 0.03);
+  EXPECT_NEAR(lo.y(), 0.0, 0.005);
+  EXPECT_NEAR(hi.y(), 0.6, 0.005);
+  EXPECT_NEAR(lo.x(), 0.05, 0.01);
+  EXPECT_NEAR(lo.x(), top_lo.x(), 1e-9);
+}
+
 }  // namespace
 }  // namespace semap
