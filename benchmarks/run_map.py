@@ -2,7 +2,8 @@
 1. the kernels (bench_map): assembling the map, OWL and URDF exports, the queries;
 2. semap-map, semap-export and semap-query end to end (runner's manifest), beside the real
    clients reading the same OWL file: rapper parsing it, SWI-Prolog answering the paper's queries;
-3. the maps of the default and the IAS kitchen against the simulator's truth;
+3. the maps of the default kitchen, three more generated kitchens (pipelines/map_sweep.toml, the
+   generator's seeds 2 to 4) and the IAS kitchen against the simulator's truth;
 4. the IAS kitchen's map beside KnowRob's reference map of it (counts per class; matched
    containers' size and position), a reference from the same lab, not survey truth.
 Usage: /usr/bin/python3 benchmarks/run_map.py [--build build] [--repetitions 3]"""
@@ -81,6 +82,7 @@ def main():
     ias = ["build/bin/semap-run", "pipelines/ias_kitchen.toml", "--dataset", IAS_MODEL]
     subprocess.run(quick, cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
     subprocess.run(ias, cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
+    subprocess.run(["build/bin/semap-run", "pipelines/map_sweep.toml"], cwd=ROOT, check=True, stderr=subprocess.DEVNULL)
     lines = ["# Semantic map benchmarks (semap-map, semap-export, semap-query)", "", f"- date: {datetime.date.today().isoformat()}",
              f"- machine: {machine()}", f"- command: `/usr/bin/python3 benchmarks/run_map.py --repetitions {args.repetitions}`",
              "- medians of the repetitions", ""]
@@ -105,7 +107,9 @@ def main():
               "truth's own objects, compared as truth fronts.", "",
               "| dataset | containers / truth fronts | type right | width / height error cm median (worst) | within 2 cm | handles on a truth handle / on the right front / on none | 2+ handles equal | handle and knob equal | counter tops and tables equal |",
               "|---|---|---|---|---|---|---|---|---|"]
-    for label, run_dir in (("default kitchen", "runs/quickstart"), ("IAS kitchen", "runs/ias_kitchen")):
+    evaluated = [("default kitchen", "runs/quickstart")] + [(f"generated kitchen, seed {seed}", f"runs/map_sweep/seed-{seed}") for seed in (2, 3, 4)] + \
+        [("IAS kitchen", "runs/ias_kitchen")]
+    for label, run_dir in evaluated:
         m = json.loads((ROOT / run_dir / "map/evaluation.json").read_text())
         c, h, q = m["containers"], m["handles"], m["queries"]
         yes = lambda v: "yes" if v else "no"
@@ -113,7 +117,7 @@ def main():
                      f"{c['height_error_cm']['median']:.1f} ({c['height_error_cm']['worst']:.1f}) | {c['extents_within_2cm']} | {h['in_map']} / {h['on_the_right_front']} / "
                      f"{h['on_no_truth_handle']} | {yes(q['doors_with_two_or_more_handles']['equal'])} | {yes(q['containers_with_handle_and_knob']['equal'])} | "
                      f"{yes(q['counter_tops_and_tables']['equal'])} |")
-    for label, run_dir in (("default kitchen", "runs/quickstart"), ("IAS kitchen", "runs/ias_kitchen")):
+    for label, run_dir in evaluated:
         m = json.loads((ROOT / run_dir / "map/evaluation.json").read_text())
         lines += ["", f"{label}, horizontal surfaces:", "", "| truth surface | truth's answer | map surface | map's answer | depth / width / height error cm |",
                   "|---|---|---|---|---|"]

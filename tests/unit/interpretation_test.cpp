@@ -171,11 +171,13 @@ TEST(Fixtures, TwoBarsSideBySideAreTwoHandles) {
 // A bar on the side panel seen in pieces (gaps of 5 cm, a knob-sized piece between two of them,
 // the pieces' own directions a degree or two off): one handle. Two bars on one line 26 cm apart,
 // a wide drawer's pair: two.
-std::vector<fixtures::Handle> panel_handles(const std::vector<std::pair<double, double>>& pieces) {
+// `slants`: per piece, how far it leans across per 10 cm (none given: a small random slant).
+std::vector<fixtures::Handle> panel_handles(const std::vector<std::pair<double, double>>& pieces, const std::vector<double>& slants = {}) {
   auto room = testing::synthetic_room();
   Rng rng(5);
-  for (const auto& [z0, z1] : pieces) {
-    const double tilt = rng.normal(0, 0.004);  // per piece: its own small slant
+  for (std::size_t piece = 0; piece < pieces.size(); ++piece) {
+    const auto [z0, z1] = pieces[piece];
+    const double drawn = rng.normal(0, 0.004), tilt = piece < slants.size() ? slants[piece] : drawn;
     for (double z = z0; z <= z1 + 1e-9; z += 0.01)
       for (double dy : {-0.005, 0.005}) {
         room.cloud.points.push_back((room.world_from_room * Eigen::Vector3d(4.04 + rng.normal(0, 0.002), 3.4 + dy + tilt * (z - z0) / 0.1, z)).cast<float>());
@@ -208,6 +210,15 @@ TEST(Fixtures, ABarSeenInFragmentsIsOneHandle) {
   EXPECT_NEAR(sparse[0].length(), 0.29, 0.02);
   EXPECT_NEAR(sparse[0].centre().z(), 0.345, 0.02);
   EXPECT_TRUE(panel_handles({{0.20, 0.21}, {0.27, 0.28}}).empty());
+}
+
+// A short piece of a bar leans by degrees (its ends lie anywhere within the line tolerance): a
+// knob-sized piece 9 cm past its end on the bar's true line is off its extrapolated line by
+// more than the line's band, and still a piece of the bar.
+TEST(Fixtures, AKnobSizedPieceOnAShortLeaningPiecesLineIsPartOfTheBar) {
+  const auto bar = panel_handles({{0.30, 0.43}, {0.52, 0.55}}, {0.022, 0.0});
+  ASSERT_EQ(bar.size(), 1u);
+  EXPECT_NEAR(bar[0].length(), 0.25, 0.03);
 }
 
 TEST(Planes, AllPointsOnOnePlaneGiveOnePlaneAndNoRoom) {
