@@ -122,15 +122,26 @@ void drawer(Builder& b, const std::string& name, int unit, double x0, double w, 
   }
 }
 
-// A door hinged on a vertical edge (left or right), opening outwards up to 100 degrees.
+// How far a side-hinged leaf of width w opens: 100 degrees, or less where its free edge's outer
+// corner would meet the wall `wall_gap` beside its hinge (a door at the end of the run would
+// swing into the wall, and the robot would open it there: no collisions are simulated).
+double side_door_limit(double w, double wall_gap) {
+  constexpr double kWidest = 1.75, kClearance = 0.02;  // rad
+  const double reach = std::hypot(w, kFrontThickness), lean = std::atan2(kFrontThickness, w);
+  if (wall_gap >= reach) return kWidest;
+  return std::min(kWidest, M_PI / 2 + std::asin(std::max(wall_gap, 0.0) / reach) - lean - kClearance);
+}
+
+// A door hinged on a vertical edge (left or right), opening outwards up to 100 degrees
+// (`wall_gap`: the free space between its hinge and the wall on that side).
 void side_hinged_door(Builder& b, const std::string& name, int unit, double x0, double w, double z0, double h, bool hinge_left,
-                      const Palette& c, std::uint32_t colour) {
+                      const Palette& c, std::uint32_t colour, double wall_gap) {
   const double hinge_x = hinge_left ? x0 : x0 + w;
   // A left hinge has the panel at +x: rotating about +z swings its free edge into +y (out of
   // the cupboard); a right hinge has it at -x and turns about -z.
   const Eigen::Vector3d axis = hinge_left ? Eigen::Vector3d(Eigen::Vector3d::UnitZ()) : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
   const int door = b.link(name, ObjectType::Door, unit, JointType::Revolute,
-                          Eigen::Isometry3d(Eigen::Translation3d(hinge_x, kCarcassDepth, z0)), axis, 0.0, 1.75);
+                          Eigen::Isometry3d(Eigen::Translation3d(hinge_x, kCarcassDepth, z0)), axis, 0.0, side_door_limit(w, wall_gap));
   const double sx = hinge_left ? 1.0 : -1.0;
   b.box(door, {sx * w / 2, kFrontThickness / 2, h / 2}, {w - 0.004, kFrontThickness, h - 0.004}, colour);
   const double handle_len = std::min(0.3, h * 0.4);
@@ -211,10 +222,11 @@ Scene generate_kitchen(const KitchenParams& p) {
         drawer(b, name + "_drawer" + std::to_string(k), unit, 0, w, z, h, c);
       }
     } else if (w >= 0.8) {
-      side_hinged_door(b, name + "_door_left", unit, 0, w / 2, 0, carcass_h, true, c, c.front);
-      side_hinged_door(b, name + "_door_right", unit, w / 2, w / 2, 0, carcass_h, false, c, c.front);
+      side_hinged_door(b, name + "_door_left", unit, 0, w / 2, 0, carcass_h, true, c, c.front, x);
+      side_hinged_door(b, name + "_door_right", unit, w / 2, w / 2, 0, carcass_h, false, c, c.front, X - (x + w));
     } else {
-      side_hinged_door(b, name + "_door", unit, 0, w, 0, carcass_h, rng.uniform() < 0.5, c, c.front);
+      const bool hinge_left = rng.uniform() < 0.5;
+      side_hinged_door(b, name + "_door", unit, 0, w, 0, carcass_h, hinge_left, c, c.front, hinge_left ? x : X - (x + w));
     }
     x += w;
   }
@@ -225,7 +237,7 @@ Scene generate_kitchen(const KitchenParams& p) {
   const double fridge_w = 0.6, fridge_h = 1.85;
   const int fridge = b.fixed("fridge", ObjectType::Appliance, root, {run_end + 0.01, 0, 0});
   carcass(b, fridge, fridge_w, fridge_h, c);
-  side_hinged_door(b, "fridge_door", fridge, 0, fridge_w, 0.02, fridge_h - 0.04, false, c, c.steel);
+  side_hinged_door(b, "fridge_door", fridge, 0, fridge_w, 0.02, fridge_h - 0.04, false, c, c.steel, X - (run_end + 0.01 + fridge_w));
 
   if (p.table) {
     const double tw = 1.2, td = 0.8, th = 0.74;

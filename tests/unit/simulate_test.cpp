@@ -198,6 +198,45 @@ TEST(Kitchen, OpeningAJointMovesItsFrontAndHandle) {
     if (j.name == drawer) EXPECT_EQ(j.value, j.upper);  // clamped to the limit
 }
 
+// A door at either end of the run opens until it meets the wall, not through it (the robot
+// opens a door to its limit and nothing collides in the simulator): opened fully, every door
+// inside the room stays inside it (some seeds' runs are longer than the room: their fridge
+// stands in the wall already); one by the wall opens less than the others' 100 degrees.
+TEST(Kitchen, DoorsByAWallOpenUntilTheyMeetIt) {
+  auto door_spans = [](const Scene& scene) {
+    std::map<std::string, std::pair<double, double>> spans;  // x from, to
+    for (const auto& o : truth_objects(scene)) {
+      if (o.type != ObjectType::Door) continue;
+      auto& span = spans.try_emplace(o.id, 1e9, -1e9).first->second;
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector3d local((corner & 1 ? 0.5 : -0.5) * o.extents.x(), (corner & 2 ? 0.5 : -0.5) * o.extents.y(),
+                                    (corner & 4 ? 0.5 : -0.5) * o.extents.z());
+        const double x = (o.pose * local).x();
+        span.first = std::min(span.first, x), span.second = std::max(span.second, x);
+      }
+    }
+    return spans;
+  };
+  int by_a_wall = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    KitchenParams params;
+    params.seed = seed;
+    Scene scene = generate_kitchen(params);
+    const auto closed = door_spans(scene);
+    for (const auto& j : scene.joints)
+      if (j.type == JointType::Revolute && std::abs(j.axis.z()) > 0.9) {
+        scene.set_joint_value(j.name, j.upper);
+        by_a_wall += j.upper < 1.75 - 1e-9;
+      }
+    for (const auto& [door, open] : door_spans(scene)) {
+      if (closed.at(door).first < 0 || closed.at(door).second > params.room_x) continue;
+      EXPECT_GE(open.first, 0.0) << "seed " << seed << " " << door;
+      EXPECT_LE(open.second, params.room_x) << "seed " << seed << " " << door;
+    }
+  }
+  EXPECT_GE(by_a_wall, 1);  // else these seeds do not test it
+}
+
 TEST(ScanPoses, KeepTheirClearanceAndSpreadOut) {
   const Scene scene = generate_kitchen({});
   const auto poses = choose_scan_poses(scene, 26, 0.45, 9);
