@@ -30,7 +30,8 @@ const semap::StageSpec& spec() {
        choice_param("outline_ends", "half_density", {"half_density", "extreme"},
                     "a horizontal surface ends where its points' density halves (range noise spreads an edge's points past it) or at its extreme points"),
        real_param("edge_face_depth", 0.03, "m",
-                  "a horizontal surface ends at the edge face seen facing out across an end this far below its top (a counter's front); 0: never",
+                  "a horizontal surface ends at the edge face seen facing out across an end this far below its top (a counter's front), "
+                  "else at a wall it reaches; 0: neither",
                   0.0, 0.5),
        integer_param("min_inliers", 500, "points", "a plane needs this many inliers before clustering", 3, 100000000),
        real_param("cluster_tolerance", 0.10, "m", "connected parts of a plane: points this close join", 0.001, 10.0),
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
       const auto& p = set.planes[i];
       const int faces = i < report.face_ends.size() ? report.face_ends[i] : 0;
       log.info("plane {}: {} ({} points, {:.2f} m2, centre {:.2f} {:.2f} {:.2f}){}", i, pl::to_string(p.label), p.inliers.size(), p.area,
-               p.centroid.x(), p.centroid.y(), p.centroid.z(), faces > 0 ? fmt::format(", {} of its ends at an edge face", faces) : "");
+               p.centroid.x(), p.centroid.y(), p.centroid.z(), faces > 0 ? fmt::format(", {} of its ends at a face", faces) : "");
     }
     if (!cloud.empty() && !report.found_floor)
       log.warn("{}: no floor (no upward plane of at least {} m2); tables are not told from shelves", path.filename().string(),

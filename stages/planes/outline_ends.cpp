@@ -72,7 +72,7 @@ double edge_face_end(const PointCloud& cloud, const SurfaceEnd& at, double depth
     if (past < -kInside || past > kOutside || side < across.first || side > across.second) continue;
     const Eigen::Vector3d n = cloud.normals[i].cast<double>();
     if (!n.allFinite() || at.outward * at.direction.dot(n) < cos_facing) continue;
-    face.emplace_back(past, cloud.counts.empty() ? 1.0 : double(std::max<std::uint32_t>(cloud.counts[i], 1)));
+    face.emplace_back(past, measured_points(cloud, i));
     bins.insert(long(std::floor((side - across.first) / kBin)));
   }
   if (double(bins.size()) < kMinCovered * std::ceil((across.second - across.first) / kBin)) return NAN;
@@ -123,7 +123,7 @@ double wall_face_end(const PointCloud& cloud, const SurfaceEnd& at, const std::v
       if (std::abs(at.up.dot(p) - at.height) > band) continue;
       const double past = at.outward * (at.direction.dot(p) - at.end), side = at.other.dot(p);
       if (side < at.across.first || side > at.across.second || past < -gap || past > gap) continue;
-      (past >= 0 ? in_gap : inside) += cloud.counts.empty() ? 1.0 : double(std::max<std::uint32_t>(cloud.counts[i], 1));
+      (past >= 0 ? in_gap : inside) += measured_points(cloud, i);
     }
     if (in_gap < kMinFill * inside) return NAN;
   }

@@ -6,6 +6,7 @@
 // edge; the faces there are seen nearly head on.
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <utility>
 #include <vector>
 
@@ -13,6 +14,11 @@
 #include "semap/common/pointcloud.hpp"
 
 namespace semap::planes {
+
+// The measured points a cloud's point stands for: its voxel's count in a sampled map, else 1.
+inline double measured_points(const PointCloud& cloud, std::size_t i) {
+  return cloud.counts.empty() ? 1.0 : double(std::max<std::uint32_t>(cloud.counts[i], 1));
+}
 
 // Where a surface ends along one direction: where its points' density has fallen to half its
 // level inside. `along` holds the points' coordinates and the measured points each stands for.

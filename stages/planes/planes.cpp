@@ -331,7 +331,7 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
       std::unordered_set<std::uint64_t> cells;
       for (const auto& q : projected) cells.insert(cell_key(q, params.cluster_tolerance));
       std::vector<double> weight;  // the measured points each projected point stands for
-      for (auto i : c.plane.inliers) weight.push_back(cloud.counts.empty() ? 1.0 : double(std::max<std::uint32_t>(cloud.counts[i], 1)));
+      for (auto i : c.plane.inliers) weight.push_back(measured_points(cloud, i));
       if (k == 2 && params.outline_band > 0) {
         // A horizontal surface's outline from its top face only: the inliers reach down its
         // edge faces, where nearly horizontal beams put range noise across the edge.

@@ -35,7 +35,7 @@ struct Report {
   std::size_t small_parts = 0;       // connected parts dropped for size
   std::size_t sparse_parts = 0;      // dropped for filling too little of their outline
   bool found_floor = false, found_ceiling = false;
-  std::vector<int> face_ends;        // per plane: of a horizontal surface's four ends, those at an edge face
+  std::vector<int> face_ends;        // per plane: of a horizontal surface's four ends, those at a face (its edge's, a wall's)
 };
 
 // The cloud must have normals (see preprocess::estimate_normals); points with NaN normals
