@@ -132,11 +132,12 @@ double side_door_limit(double w, double wall_gap) {
   return std::min(kWidest, M_PI / 2 + std::asin(std::max(wall_gap, 0.0) / reach) - lean - kClearance);
 }
 
-// A door hinged on a vertical edge (left or right), opening outwards up to 100 degrees
-// (`wall_gap`: the free space between its hinge and the wall on that side).
+// A door hinged on a vertical edge (left or right), opening outwards up to 100 degrees; its
+// unit stands at `unit_x` along the run in a room `room_x` long (walls at 0 and room_x).
 void side_hinged_door(Builder& b, const std::string& name, int unit, double x0, double w, double z0, double h, bool hinge_left,
-                      const Palette& c, std::uint32_t colour, double wall_gap) {
+                      const Palette& c, std::uint32_t colour, double unit_x, double room_x) {
   const double hinge_x = hinge_left ? x0 : x0 + w;
+  const double wall_gap = hinge_left ? unit_x + hinge_x : room_x - (unit_x + hinge_x);
   // A left hinge has the panel at +x: rotating about +z swings its free edge into +y (out of
   // the cupboard); a right hinge has it at -x and turns about -z.
   const Eigen::Vector3d axis = hinge_left ? Eigen::Vector3d(Eigen::Vector3d::UnitZ()) : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
@@ -222,11 +223,10 @@ Scene generate_kitchen(const KitchenParams& p) {
         drawer(b, name + "_drawer" + std::to_string(k), unit, 0, w, z, h, c);
       }
     } else if (w >= 0.8) {
-      side_hinged_door(b, name + "_door_left", unit, 0, w / 2, 0, carcass_h, true, c, c.front, x);
-      side_hinged_door(b, name + "_door_right", unit, w / 2, w / 2, 0, carcass_h, false, c, c.front, X - (x + w));
+      side_hinged_door(b, name + "_door_left", unit, 0, w / 2, 0, carcass_h, true, c, c.front, x, X);
+      side_hinged_door(b, name + "_door_right", unit, w / 2, w / 2, 0, carcass_h, false, c, c.front, x, X);
     } else {
-      const bool hinge_left = rng.uniform() < 0.5;
-      side_hinged_door(b, name + "_door", unit, 0, w, 0, carcass_h, hinge_left, c, c.front, hinge_left ? x : X - (x + w));
+      side_hinged_door(b, name + "_door", unit, 0, w, 0, carcass_h, rng.uniform() < 0.5, c, c.front, x, X);
     }
     x += w;
   }
@@ -237,7 +237,7 @@ Scene generate_kitchen(const KitchenParams& p) {
   const double fridge_w = 0.6, fridge_h = 1.85;
   const int fridge = b.fixed("fridge", ObjectType::Appliance, root, {run_end + 0.01, 0, 0});
   carcass(b, fridge, fridge_w, fridge_h, c);
-  side_hinged_door(b, "fridge_door", fridge, 0, fridge_w, 0.02, fridge_h - 0.04, false, c, c.steel, X - (run_end + 0.01 + fridge_w));
+  side_hinged_door(b, "fridge_door", fridge, 0, fridge_w, 0.02, fridge_h - 0.04, false, c, c.steel, run_end + 0.01, X);
 
   if (p.table) {
     const double tw = 1.2, td = 0.8, th = 0.74;
