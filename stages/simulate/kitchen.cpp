@@ -185,12 +185,15 @@ Scene generate_kitchen(const KitchenParams& p) {
     b.box(w, {0, 0, 0}, walls[i].second, c.wall);
   }
 
-  // Counter run along the wall y = 0, fronts facing +y; the fridge closes it on the right.
+  // Counter run along the wall y = 0, fronts facing +y; the fridge closes it on the right. The
+  // run ends early where the next unit would leave the fridge no room before the wall x = X.
+  const double fridge_w = 0.6, fridge_h = 1.85, fridge_gap = 0.01;
   double x = 0.05;
   const double carcass_h = kCounterHeight - kPlinth;
   bool have_oven = false, have_dishwasher = false;
   for (int u = 0; u < p.base_units; ++u) {
     const double w = std::array<double, 4>{0.45, 0.6, 0.6, 0.9}[rng.below(4)];
+    if (x + w + fridge_gap + fridge_w > X) break;
     const std::string name = "unit" + std::to_string(u);
     const int unit = b.fixed(name, ObjectType::None, root, {x, 0, kPlinth});
     carcass(b, unit, w, carcass_h, c);
@@ -234,10 +237,9 @@ Scene generate_kitchen(const KitchenParams& p) {
   const int top = b.fixed("counter_top", ObjectType::CounterTop, root, {0.05 + (run_end - 0.05) / 2, (kCarcassDepth + 0.04) / 2, kCounterHeight + 0.02});
   b.box(top, {0, 0, 0}, {run_end - 0.05, kCarcassDepth + 0.04, 0.04}, c.counter);
   // Fridge: a tall appliance with one door hinged on the right.
-  const double fridge_w = 0.6, fridge_h = 1.85;
-  const int fridge = b.fixed("fridge", ObjectType::Appliance, root, {run_end + 0.01, 0, 0});
+  const int fridge = b.fixed("fridge", ObjectType::Appliance, root, {run_end + fridge_gap, 0, 0});
   carcass(b, fridge, fridge_w, fridge_h, c);
-  side_hinged_door(b, "fridge_door", fridge, 0, fridge_w, 0.02, fridge_h - 0.04, false, c, c.steel, run_end + 0.01, X);
+  side_hinged_door(b, "fridge_door", fridge, 0, fridge_w, 0.02, fridge_h - 0.04, false, c, c.steel, run_end + fridge_gap, X);
 
   if (p.table) {
     const double tw = 1.2, td = 0.8, th = 0.74;

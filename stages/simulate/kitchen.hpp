@@ -14,7 +14,7 @@ struct KitchenParams {
   double room_x = 6.0;       // m, along the counter run
   double room_y = 5.0;       // m
   double room_height = 2.7;  // m
-  int base_units = 8;        // units in the counter run (the fridge comes on top)
+  int base_units = 8;        // units in the counter run at most: it ends where the fridge still fits
   bool table = true;
   bool shelves = true;
   std::uint64_t seed = 0;

@@ -11,7 +11,7 @@ const std::vector<ParamSpec>& simulate_params() {
       real_param("room_x", 6.0, "m", "room length along the counter run", 2.5, 50.0),
       real_param("room_y", 5.0, "m", "room width", 2.5, 50.0),
       real_param("room_height", 2.7, "m", "floor to ceiling", 2.0, 10.0),
-      integer_param("base_units", 8, "units", "cupboards, drawer stacks and appliances in the counter run", 1, 60),
+      integer_param("base_units", 8, "units", "cupboards, drawer stacks and appliances in the counter run (at most: it ends where the fridge still fits)", 1, 60),
       bool_param("table", true, "a free-standing table"),
       bool_param("shelves", true, "open shelves against a side wall"),
       real_param("room_margin", 1.0, "m", "URDF scenes: floor, ceiling and walls this far around the furniture", 0.3, 20.0),

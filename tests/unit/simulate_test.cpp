@@ -200,8 +200,7 @@ TEST(Kitchen, OpeningAJointMovesItsFrontAndHandle) {
 
 // A door at either end of the run opens until it meets the wall, not through it (the robot
 // opens a door to its limit and nothing collides in the simulator): opened fully, every door
-// inside the room stays inside it (some seeds' runs are longer than the room: their fridge
-// stands in the wall already); one by the wall opens less than the others' 100 degrees.
+// inside the room stays inside it; one by the wall opens less than the others' 100 degrees.
 TEST(Kitchen, DoorsByAWallOpenUntilTheyMeetIt) {
   auto door_spans = [](const Scene& scene) {
     std::map<std::string, std::pair<double, double>> spans;  // x from, to
@@ -222,19 +221,46 @@ TEST(Kitchen, DoorsByAWallOpenUntilTheyMeetIt) {
     KitchenParams params;
     params.seed = seed;
     Scene scene = generate_kitchen(params);
-    const auto closed = door_spans(scene);
     for (const auto& j : scene.joints)
       if (j.type == JointType::Revolute && std::abs(j.axis.z()) > 0.9) {
         scene.set_joint_value(j.name, j.upper);
         by_a_wall += j.upper < 1.75 - 1e-9;
       }
     for (const auto& [door, open] : door_spans(scene)) {
-      if (closed.at(door).first < 0 || closed.at(door).second > params.room_x) continue;
       EXPECT_GE(open.first, 0.0) << "seed " << seed << " " << door;
       EXPECT_LE(open.second, params.room_x) << "seed " << seed << " " << door;
     }
   }
   EXPECT_GE(by_a_wall, 1);  // else these seeds do not test it
+}
+
+// The counter run ends where the fridge still fits: with 8 units of up to 0.9 m a 6 m room
+// overflows on some seeds (0 and 7 did), and a smaller room with more units on most.
+TEST(Kitchen, EveryPieceOfFurnitureStandsInsideTheRoom) {
+  for (const auto& [room_x, units] : {std::pair{6.0, 8}, std::pair{3.0, 8}}) {
+    int runs_cut = 0;
+    for (std::uint64_t seed = 0; seed < 10; ++seed) {
+      KitchenParams params;
+      params.seed = seed;
+      params.room_x = room_x;
+      params.base_units = units;
+      const Scene scene = generate_kitchen(params);
+      const TriangleSoup soup = tessellate(scene, 8);
+      float low = 1e9f, high = -1e9f;  // the furniture's extent along the run
+      for (std::size_t t = 0; t < soup.triangles.size(); ++t) {
+        const ObjectType type = scene.links[soup.triangle_link[t]].type;
+        if (type == ObjectType::Wall || type == ObjectType::Floor || type == ObjectType::Ceiling) continue;
+        for (int k = 0; k < 3; ++k) {
+          const float x = soup.vertices[soup.triangles[t][k]].x();
+          low = std::min(low, x), high = std::max(high, x);
+        }
+      }
+      EXPECT_GE(low, -1e-4f) << "seed " << seed;
+      EXPECT_LE(high, room_x + 1e-4f) << "seed " << seed << ", room " << room_x << " m";
+      runs_cut += scene.find_link("unit" + std::to_string(units - 1)) < 0;
+    }
+    EXPECT_GE(runs_cut, 1) << room_x << " m: no run was cut, so these seeds do not test it";
+  }
 }
 
 TEST(ScanPoses, KeepTheirClearanceAndSpreadOut) {
