@@ -44,7 +44,8 @@ const semap::StageSpec& spec() {
        integer_param("iterations", 500, "samples", "RANSAC samples per model", 1, 1000000),
        real_param("min_motion", 0.02, "m", "a trajectory that moves less did not articulate", 0.0, 10.0),
        real_param("min_decisive_motion", 0.10, "m", "a shorter trajectory cannot tell a door from a drawer: not articulated", 0.0, 10.0),
-       real_param("diff_radius", 0.03, "m", "a point of the scan after with a point of the scan before this close did not move", 0.001, 1.0),
+       real_param("diff_radius", 0.03, "m", "a point of the scan after with a point of the scan before this close did not move...", 0.001, 1.0),
+       real_param("beam_tolerance", 0.2, "deg", "...unless the scan before saw past it on beams this close to its own (one standpoint; 0: off)", 0.0, 5.0),
        real_param("min_common", 0.5, "share", "scans before and after sharing fewer of their points are not of one standpoint", 0.0, 1.0),
        real_param("outlier_radius", 0.05, "m", "radius outlier removal of the difference: neighbourhood...", 0.001, 1.0),
        integer_param("outlier_neighbours", 3, "points", "...and the neighbours a point needs in it", 0, 1000),
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
     params.min_decisive_motion = c.real("min_decisive_motion");
     in::DiffParams diff;
     diff.diff_radius = c.real("diff_radius");
+    diff.beam_tolerance_deg = c.real("beam_tolerance");
     diff.outlier_radius = c.real("outlier_radius");
     diff.min_common = c.real("min_common");
     diff.outlier_neighbours = std::size_t(c.integer("outlier_neighbours"));
@@ -120,9 +122,11 @@ int main(int argc, char** argv) {
       if (runs[r].second.filename() == "trajectory.h5" && fs::is_regular_file(episode / "before.h5") && fs::is_regular_file(episode / "after.h5")) {
         const semap::RawScan raw_before = semap::read_raw_scan(episode / "before.h5", false), raw_after = semap::read_raw_scan(episode / "after.h5", false);
         const auto before = scan_points(raw_before);
-        std::optional<Eigen::Vector3d> sensor;
-        if (raw_after.sweeps.size() == 1) sensor = raw_after.sweeps[0].base_from_sweep * raw_after.sweeps[0].sensor_origin.cast<double>();
-        fronts.back() = in::measure_front(before, scan_points(raw_after), f, positions, diff, sensor);
+        auto sensor_of = [](const semap::RawScan& scan) -> std::optional<Eigen::Vector3d> {
+          if (scan.sweeps.size() != 1) return std::nullopt;
+          return scan.sweeps[0].base_from_sweep * scan.sweeps[0].sensor_origin.cast<double>();
+        };
+        fronts.back() = in::measure_front(before, scan_points(raw_after), f, positions, diff, sensor_of(raw_after), sensor_of(raw_before));
         if (resolve)
           openings.push_back({runs[r].first, f, fronts.back(), positions, before,
                               semap::planar_isometry(raw_before.odometry_x, raw_before.odometry_y, raw_before.odometry_yaw)});

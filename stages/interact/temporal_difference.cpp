@@ -24,7 +24,7 @@ double percentile(std::vector<double> v, double q) {
 
 FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after, const Articulation& joint,
                            const std::vector<Eigen::Vector3d>& trajectory, const DiffParams& params,
-                           const std::optional<Eigen::Vector3d>& after_sensor) {
+                           const std::optional<Eigen::Vector3d>& after_sensor, const std::optional<Eigen::Vector3d>& before_sensor) {
   FrontMeasure out;
   if (joint.type != JointType::Prismatic && joint.type != JointType::Revolute) {
     out.why = "no joint to measure a front of";
@@ -34,14 +34,35 @@ FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std
     out.why = "a scan has no points";
     return out;
   }
-  // After-only points.
+  // After-only points: no before-point near, or in space the scan before saw through.
   const KdTree before_tree(before);
+  const bool by_beams = after_sensor && before_sensor && params.beam_tolerance_deg > 0 && (*after_sensor - *before_sensor).norm() <= 0.01;
+  std::vector<Eigen::Vector3f> before_beams;  // unit directions from the sensor before
+  std::vector<float> before_ranges;
+  if (by_beams) {
+    const Eigen::Vector3f origin = before_sensor->cast<float>();
+    for (const auto& p : before) {
+      const float range = (p - origin).norm();
+      before_beams.push_back(range > 0 ? Eigen::Vector3f((p - origin) / range) : Eigen::Vector3f::Zero());
+      before_ranges.push_back(range);
+    }
+  }
+  const KdTree beam_tree(before_beams);
+  const float beam_chord = float(2 * std::sin(params.beam_tolerance_deg * M_PI / 360));
   std::vector<char> moved(after.size(), 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, after.size(), 1024), [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<std::uint32_t> index;
     std::vector<float> d2;
-    for (std::size_t i = range.begin(); i != range.end(); ++i)
+    std::vector<std::pair<std::uint32_t, float>> same_beam;
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
       moved[i] = before_tree.knn(after[i], 1, index, d2) == 0 || d2[0] > params.diff_radius * params.diff_radius;
+      if (moved[i] || !by_beams) continue;
+      const Eigen::Vector3f ray = after[i] - after_sensor->cast<float>();
+      const float reach = ray.norm();
+      if (reach <= 0 || beam_tree.radius(ray / reach, beam_chord, same_beam, false) == 0) continue;
+      moved[i] = std::all_of(same_beam.begin(), same_beam.end(),
+                             [&](const auto& b) { return before_ranges[b.first] > reach + float(params.diff_radius); });
+    }
   });
   std::vector<Eigen::Vector3f> candidates;
   for (std::size_t i = 0; i < after.size(); ++i)
@@ -164,14 +185,22 @@ FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std
     return out;
   }
   // The outline from trimmed extents: the outermost share of the points on each side is dropped
-  // and the length it covered added back (at the density of the whole face). A few points of
-  // the front's edge strip or of a handle's end survive any cut; the hull would follow them.
+  // and the length it covered added back at the density next to that side (a tall door's
+  // bottom, far and steep below the laser, holds a sixth of its middle's points per cm). A few
+  // points of the front's edge strip or of a handle's end survive any cut; the hull would
+  // follow them.
   std::vector<double> across_face, up_face;
   for (const auto& f : out.face) across_face.push_back(u.dot(f.cast<double>())), up_face.push_back(v.dot(f.cast<double>()));
-  constexpr double kTrim = 0.005;
-  auto trimmed = [&](const std::vector<double>& values, double& lo, double& hi) {
-    const double a = percentile(values, kTrim), b = percentile(values, 1 - kTrim), pad = kTrim * (b - a) / (1 - 2 * kTrim);
-    lo = a - pad, hi = b + pad;
+  constexpr double kTrim = 0.005, kEdgeWindow = 0.05;  // m: the density next to a side, over this much of the face
+  auto trimmed = [&](std::vector<double> values, double& lo, double& hi) {
+    std::sort(values.begin(), values.end());
+    const double a = percentile(values, kTrim), b = percentile(values, 1 - kTrim), dropped = kTrim * double(values.size());
+    const double window = std::min(kEdgeWindow, (b - a) / 4);
+    auto pad = [&](double from, double to) {
+      const auto inside = std::upper_bound(values.begin(), values.end(), to) - std::lower_bound(values.begin(), values.end(), from);
+      return inside > 0 ? dropped * window / double(inside) : kTrim * (b - a) / (1 - 2 * kTrim);
+    };
+    lo = a - pad(a, a + window), hi = b + pad(b - window, b);
   };
   double ulo, uhi, vlo, vhi;
   trimmed(across_face, ulo, uhi);

@@ -1,6 +1,8 @@
 #pragma once
 // The front that moved (Blodow et al. V-C): the points of the scan after opening with no point
-// of the scan before within a radius, cleaned of isolated points, clustered; the cluster at the
+// of the scan before within a radius, or, with both scans' sensors known, where the scan before
+// saw past them along their beams (a front's edge a few cm from a static surface: a fridge
+// door's bottom 2 cm over the floor), cleaned of isolated points, clustered; the cluster at the
 // gripper's final position is the front. Seen along its opening direction (a drawer's axis, an
 // opened door's normal) its extent gives width and height; the depth comes from what opening
 // uncovered.
@@ -14,7 +16,8 @@
 namespace semap::interact {
 
 struct DiffParams {
-  double diff_radius = 0.03;       // m: an after-point with a before-point this close did not move
+  double diff_radius = 0.03;       // m: an after-point with a before-point this close did not move ...
+  double beam_tolerance_deg = 0.2;  // ... unless the before-points on beams this close to its own all lie diff_radius farther (0: off)
   double min_common = 0.5;         // share of the after-points unmoved: less, the scans are not of one standpoint
   double outlier_radius = 0.05;    // m: radius outlier removal of the difference ...
   std::size_t outlier_neighbours = 3;  // ... keeps points with this many neighbours
@@ -42,8 +45,11 @@ struct FrontMeasure {
 // `after_sensor`: where the laser of the scan after was (its frame); given, the front's face
 // points are moved along their beams onto the face's plane before its outline is taken (range
 // noise runs along the beam, and the outline of noisy points grows with their number).
+// `before_sensor`: the laser of the scan before; given both (within 1 cm of each other: one
+// standpoint), an after-point the scan before saw past is new however near a before-point is.
 FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after, const Articulation& joint,
                            const std::vector<Eigen::Vector3d>& trajectory, const DiffParams& params,
-                           const std::optional<Eigen::Vector3d>& after_sensor = std::nullopt);
+                           const std::optional<Eigen::Vector3d>& after_sensor = std::nullopt,
+                           const std::optional<Eigen::Vector3d>& before_sensor = std::nullopt);
 
 }  // namespace semap::interact

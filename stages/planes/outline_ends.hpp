@@ -15,11 +15,6 @@
 
 namespace semap::planes {
 
-// The measured points a cloud's point stands for: its voxel's count in a sampled map, else 1.
-inline double measured_points(const PointCloud& cloud, std::size_t i) {
-  return cloud.counts.empty() ? 1.0 : double(std::max<std::uint32_t>(cloud.counts[i], 1));
-}
-
 // Where a surface ends along one direction: where its points' density has fallen to half its
 // level inside. `along` holds the points' coordinates and the measured points each stands for.
 // Returns {low end, high end}.

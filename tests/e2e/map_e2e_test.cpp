@@ -190,19 +190,25 @@ TEST_F(MapE2E, TheRunsReportRendersInChromiumWithItsPicturesAndFigures) {
   const fs::path artifacts = fs::path(SEMAP_BIN_DIR).parent_path() / "test-artifacts";
   fs::create_directories(artifacts);
   // How many pixels of the page are not white background, as Chromium draws it (the window
-  // taller than the page).
+  // taller than the page: its last rows are background, else the page was cut).
   auto render = [&](const fs::path& page, const fs::path& shot) {
     fs::remove(shot);
     const auto r = run({"timeout", "120", "chromium", "--headless", "--no-sandbox", "--disable-gpu", "--user-data-dir=" + (dir / "chromium").string(),
-                        "--enable-logging=stderr", "--window-size=1200,12000", "--screenshot=" + shot.string(), "file://" + fs::absolute(page).string()});
+                        "--enable-logging=stderr", "--hide-scrollbars", "--window-size=1200,20000", "--screenshot=" + shot.string(), "file://" + fs::absolute(page).string()});
     EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
     EXPECT_EQ(r.stderr_text.find("Failed to load resource"), std::string::npos) << r.stderr_text;
     EXPECT_EQ(r.stderr_text.find("Uncaught"), std::string::npos) << r.stderr_text;
     if (!fs::exists(shot)) return std::size_t(0);
     const std::string bytes = testing::read_text(shot);
     const Image image = decode_png(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), shot.string());
-    std::size_t coloured = 0;
-    for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3) coloured += image.rgb[i] < 200 || image.rgb[i + 1] < 200 || image.rgb[i + 2] < 200;
+    std::size_t coloured = 0, coloured_at_bottom = 0;
+    const std::size_t bottom = image.rgb.size() - std::min<std::size_t>(image.rgb.size(), std::size_t(image.width) * 3 * 100);
+    for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3) {
+      const bool drawn = image.rgb[i] < 200 || image.rgb[i + 1] < 200 || image.rgb[i + 2] < 200;
+      coloured += drawn;
+      coloured_at_bottom += drawn && i >= bottom;
+    }
+    EXPECT_EQ(coloured_at_bottom, 0u) << page << " is taller than the window";
     return coloured;
   };
   const std::size_t with_pictures = render(report, artifacts / "report.png");

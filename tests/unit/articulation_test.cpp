@@ -203,5 +203,60 @@ TEST(MeasureFront, ADrawersOutlineAndTravelFromNoisyScans) {
   EXPECT_GT(without.height - 0.2, with_beams.height - 0.2);
 }
 
+// A panel 40 cm wide whose bottom edge is 2 cm over the floor (a fridge door's), pulled
+// 40 cm towards the laser from 1.3 m (a wall 30 cm behind): its lowest 3 cm lie within the
+// difference radius of the floor scanned before.
+std::vector<Eigen::Vector3f> scan_of_low_panel(double travel, Rng& rng, double top = 0.4) {
+  const Eigen::Vector3d sensor(0, 0, 1.2);
+  const double wall = 1.6, face = 1.3 - travel, bottom = 0.02, half_width = 0.2;
+  std::vector<Eigen::Vector3f> points;
+  for (double tilt = -60; tilt <= 40; tilt += 0.5)
+    for (double azimuth = -30; azimuth <= 30; azimuth += 0.25) {
+      const double t = tilt * M_PI / 180, a = azimuth * M_PI / 180;
+      const Eigen::Vector3d ray(std::cos(t) * std::cos(a), std::cos(t) * std::sin(a), std::sin(t));
+      double range = (wall - sensor.x()) / ray.x();
+      if (ray.z() < 0) range = std::min(range, -sensor.z() / ray.z());  // the floor
+      const Eigen::Vector3d on_face = sensor + (face - sensor.x()) / ray.x() * ray;
+      if (std::abs(on_face.y()) <= half_width && on_face.z() >= bottom && on_face.z() <= top) range = (face - sensor.x()) / ray.x();
+      points.push_back((sensor + (range + rng.normal(0, 0.01)) * ray).cast<float>());
+    }
+  return points;
+}
+
+TEST(MeasureFront, AFrontsEdgeNearTheFloorIsWhereTheScanBeforeSawPastIt) {
+  Rng rng(5);
+  const auto before = scan_of_low_panel(0.0, rng), after = scan_of_low_panel(0.4, rng);
+  std::vector<Eigen::Vector3d> trajectory;
+  for (double s = 0; s <= 0.4; s += 0.01) trajectory.emplace_back(1.26 - s + rng.normal(0, 0.002), rng.normal(0, 0.002), 0.3);
+  const Articulation joint = fit_articulation(trajectory, Params{}, 1);
+  ASSERT_EQ(joint.type, JointType::Prismatic);
+  const Eigen::Vector3d sensor(0, 0, 1.2);
+  const FrontMeasure by_beams = measure_front(before, after, joint, trajectory, DiffParams{}, sensor, sensor);
+  ASSERT_TRUE(by_beams.valid) << by_beams.why;
+  EXPECT_NEAR(by_beams.width, 0.4, 0.01);
+  EXPECT_NEAR(by_beams.height, 0.38, 0.005);
+  // By the radius alone the floor hides the panel's lowest centimetres.
+  const FrontMeasure by_radius = measure_front(before, after, joint, trajectory, DiffParams{}, sensor);
+  ASSERT_TRUE(by_radius.valid) << by_radius.why;
+  EXPECT_LT(by_radius.height, 0.38 - 0.01);
+}
+
+// A fridge-tall panel (0.02-1.8 m) 0.9 m from the laser: its bottom, far and steep below it,
+// holds a fraction of its middle's points per cm, and trimming its outline's outermost points
+// at the whole face's density would cut the bottom short.
+TEST(MeasureFront, ATallFrontsSparseBottomIsNotTrimmedAway) {
+  Rng rng(7);
+  const auto before = scan_of_low_panel(0.0, rng, 1.8), after = scan_of_low_panel(0.4, rng, 1.8);
+  std::vector<Eigen::Vector3d> trajectory;
+  for (double s = 0; s <= 0.4; s += 0.01) trajectory.emplace_back(1.26 - s + rng.normal(0, 0.002), rng.normal(0, 0.002), 1.0);
+  const Articulation joint = fit_articulation(trajectory, Params{}, 1);
+  ASSERT_EQ(joint.type, JointType::Prismatic);
+  const Eigen::Vector3d sensor(0, 0, 1.2);
+  const FrontMeasure front = measure_front(before, after, joint, trajectory, DiffParams{}, sensor, sensor);
+  ASSERT_TRUE(front.valid) << front.why;
+  EXPECT_NEAR(front.width, 0.4, 0.01);
+  EXPECT_NEAR(front.height, 1.78, 0.01);
+}
+
 }  // namespace
 }  // namespace semap::interact

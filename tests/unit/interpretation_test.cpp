@@ -221,6 +221,34 @@ TEST(Fixtures, AKnobSizedPieceOnAShortLeaningPiecesLineIsPartOfTheBar) {
   EXPECT_NEAR(bar[0].length(), 0.25, 0.03);
 }
 
+// In a sampled map a knob's voxels are hit by many beams; a handful of single-beam range
+// outliers 3 cm in front of a front (a grazing view of a tall door) stand for one each.
+TEST(Fixtures, AFewLoneRangeOutliersInFrontOfAFrontAreNoKnob) {
+  auto room = testing::synthetic_room();
+  room.cloud.counts.assign(room.cloud.size(), 4);  // every voxel of the room's surfaces: 4 beams
+  Rng rng(6);
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Vector3d stray(0.8 + rng.uniform(-0.02, 0.02), testing::SyntheticRoom::kFrontY + 0.03, 0.4 + rng.uniform(-0.02, 0.02));
+    room.cloud.points.push_back((room.world_from_room * stray).cast<float>());
+    room.cloud.normals.push_back(Eigen::Vector3f::UnitY());
+    room.cloud.rgb.push_back(0);
+    room.cloud.counts.push_back(1);
+  }
+  room.cloud.width = std::uint32_t(room.cloud.size());
+  planes::Report pr;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  auto knobs = [&](double min_measurements) {
+    fixtures::Params params;
+    params.knob_min_measurements = min_measurements;
+    fixtures::Report fr;
+    return fixtures::find_fixtures(room.cloud, set, params, 1, fr).knobs;
+  };
+  const auto found = knobs(fixtures::Params{}.knob_min_measurements);
+  ASSERT_EQ(found.size(), 1u);  // the room's own knob, 13 points of 4 beams each
+  EXPECT_LT((found[0].centre - room.world_from_room * room.knob_centre).norm(), 0.01);
+  EXPECT_EQ(knobs(0).size(), 2u);  // by its shape alone the outliers' cluster is a knob
+}
+
 TEST(Planes, AllPointsOnOnePlaneGiveOnePlaneAndNoRoom) {
   PointCloud c;
   Rng rng(2);

@@ -3,6 +3,7 @@
 // empty when absent. Kept free of PCL so that widely included code compiles fast.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -36,6 +37,12 @@ struct PointCloud {
   // Appends the points of `other` with their attributes (both must carry the same ones).
   void append(const PointCloud& other);
 };
+
+// The measured points a cloud's point stands for: its voxel's count in a sampled cloud (see
+// VoxelSampler), else 1.
+inline double measured_points(const PointCloud& cloud, std::size_t i) {
+  return cloud.counts.empty() ? 1.0 : double(std::max<std::uint32_t>(cloud.counts[i], 1));
+}
 
 // A voxel's key: 21 bits per axis, a million voxels either way of the origin (1 km at 1 mm).
 std::uint64_t voxel_key(const Eigen::Vector3f& point, double voxel);
