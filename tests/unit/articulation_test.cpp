@@ -159,40 +159,55 @@ TEST(ResolveFronts, AnOpenedFrontReplacesTheAmbiguousRegion) {
 namespace semap::interact {
 namespace {
 
-std::vector<Eigen::Vector3f> scan_of_drawer(double travel, Rng& rng) {
-  const Eigen::Vector3d sensor(0, 0, 1.2);
-  const double wall = 1.3, face = wall - travel, top = 0.5, bottom = 0.3, half_width = 0.2;
+const Eigen::Vector3d kSensor(0, 0, 1.2);
+
+// The laser at kSensor looking along +x: lines tilted from -60 degrees to `max_tilt` every 0.5,
+// beams every 0.25 degrees over 60; `range(ray)` is a beam's true range.
+template <class Range>
+std::vector<Eigen::Vector3f> tilting_scan(const Range& range, Rng& rng, double max_tilt) {
   std::vector<Eigen::Vector3f> points;
-  for (double tilt = -60; tilt <= 10; tilt += 0.5)
+  for (double tilt = -60; tilt <= max_tilt; tilt += 0.5)
     for (double azimuth = -30; azimuth <= 30; azimuth += 0.25) {
       const double t = tilt * M_PI / 180, a = azimuth * M_PI / 180;
       const Eigen::Vector3d ray(std::cos(t) * std::cos(a), std::cos(t) * std::sin(a), std::sin(t));
-      double range = (wall - sensor.x()) / ray.x();  // the wall, unless the drawer is in the way
-      const Eigen::Vector3d on_face = sensor + (face - sensor.x()) / ray.x() * ray;
-      if (std::abs(on_face.y()) <= half_width && on_face.z() >= bottom && on_face.z() <= top) {
-        range = (face - sensor.x()) / ray.x();
-      } else if (ray.z() < 0) {
-        // Over the panel: its top edge, then the drawer's box 3 cm lower back to the wall.
-        const double to_top = (top - sensor.z()) / ray.z(), to_box = (top - 0.03 - sensor.z()) / ray.z();
-        const Eigen::Vector3d on_top = sensor + to_top * ray, on_box = sensor + to_box * ray;
-        if (on_top.x() >= face && on_top.x() <= face + 0.02 && std::abs(on_top.y()) <= half_width)
-          range = to_top;
-        else if (on_box.x() >= face + 0.02 && on_box.x() <= wall && std::abs(on_box.y()) <= half_width)
-          range = to_box;
-      }
-      points.push_back((sensor + (range + rng.normal(0, 0.01)) * ray).cast<float>());
+      const double true_range = range(ray);
+      points.push_back((kSensor + (true_range + rng.normal(0, 0.01)) * ray).cast<float>());
     }
   return points;
+}
+
+// The gripper pulling a front 40 cm towards the laser from 1.26 m at `height`.
+std::vector<Eigen::Vector3d> pull_towards_laser(double height, Rng& rng) {
+  std::vector<Eigen::Vector3d> trajectory;
+  for (double s = 0; s <= 0.4; s += 0.01) trajectory.emplace_back(1.26 - s + rng.normal(0, 0.002), rng.normal(0, 0.002), height);
+  return trajectory;
+}
+
+std::vector<Eigen::Vector3f> scan_of_drawer(double travel, Rng& rng) {
+  const double wall = 1.3, face = wall - travel, top = 0.5, bottom = 0.3, half_width = 0.2;
+  return tilting_scan(
+      [&](const Eigen::Vector3d& ray) {
+        const Eigen::Vector3d on_face = kSensor + (face - kSensor.x()) / ray.x() * ray;
+        if (std::abs(on_face.y()) <= half_width && on_face.z() >= bottom && on_face.z() <= top) return (face - kSensor.x()) / ray.x();
+        if (ray.z() < 0) {
+          // Over the panel: its top edge, then the drawer's box 3 cm lower back to the wall.
+          const double to_top = (top - kSensor.z()) / ray.z(), to_box = (top - 0.03 - kSensor.z()) / ray.z();
+          const Eigen::Vector3d on_top = kSensor + to_top * ray, on_box = kSensor + to_box * ray;
+          if (on_top.x() >= face && on_top.x() <= face + 0.02 && std::abs(on_top.y()) <= half_width) return to_top;
+          if (on_box.x() >= face + 0.02 && on_box.x() <= wall && std::abs(on_box.y()) <= half_width) return to_box;
+        }
+        return (wall - kSensor.x()) / ray.x();  // the wall
+      },
+      rng, 10);
 }
 
 TEST(MeasureFront, ADrawersOutlineAndTravelFromNoisyScans) {
   Rng rng(4);
   const auto before = scan_of_drawer(0.0, rng), after = scan_of_drawer(0.4, rng);
-  std::vector<Eigen::Vector3d> trajectory;
-  for (double s = 0; s <= 0.4; s += 0.01) trajectory.emplace_back(1.26 - s + rng.normal(0, 0.002), rng.normal(0, 0.002), 0.45);
+  const auto trajectory = pull_towards_laser(0.45, rng);
   const Articulation joint = fit_articulation(trajectory, Params{}, 1);
   ASSERT_EQ(joint.type, JointType::Prismatic);
-  const FrontMeasure with_beams = measure_front(before, after, joint, trajectory, DiffParams{}, Eigen::Vector3d(0, 0, 1.2));
+  const FrontMeasure with_beams = measure_front(before, after, joint, trajectory, DiffParams{}, kSensor);
   ASSERT_TRUE(with_beams.valid) << with_beams.why;
   EXPECT_NEAR(with_beams.width, 0.4, 0.01);
   EXPECT_NEAR(with_beams.height, 0.2, 0.01);
@@ -207,36 +222,29 @@ TEST(MeasureFront, ADrawersOutlineAndTravelFromNoisyScans) {
 // 40 cm towards the laser from 1.3 m (a wall 30 cm behind): its lowest 3 cm lie within the
 // difference radius of the floor scanned before.
 std::vector<Eigen::Vector3f> scan_of_low_panel(double travel, Rng& rng, double top = 0.4) {
-  const Eigen::Vector3d sensor(0, 0, 1.2);
   const double wall = 1.6, face = 1.3 - travel, bottom = 0.02, half_width = 0.2;
-  std::vector<Eigen::Vector3f> points;
-  for (double tilt = -60; tilt <= 40; tilt += 0.5)
-    for (double azimuth = -30; azimuth <= 30; azimuth += 0.25) {
-      const double t = tilt * M_PI / 180, a = azimuth * M_PI / 180;
-      const Eigen::Vector3d ray(std::cos(t) * std::cos(a), std::cos(t) * std::sin(a), std::sin(t));
-      double range = (wall - sensor.x()) / ray.x();
-      if (ray.z() < 0) range = std::min(range, -sensor.z() / ray.z());  // the floor
-      const Eigen::Vector3d on_face = sensor + (face - sensor.x()) / ray.x() * ray;
-      if (std::abs(on_face.y()) <= half_width && on_face.z() >= bottom && on_face.z() <= top) range = (face - sensor.x()) / ray.x();
-      points.push_back((sensor + (range + rng.normal(0, 0.01)) * ray).cast<float>());
-    }
-  return points;
+  return tilting_scan(
+      [&](const Eigen::Vector3d& ray) {
+        const Eigen::Vector3d on_face = kSensor + (face - kSensor.x()) / ray.x() * ray;
+        if (std::abs(on_face.y()) <= half_width && on_face.z() >= bottom && on_face.z() <= top) return (face - kSensor.x()) / ray.x();
+        const double to_wall = (wall - kSensor.x()) / ray.x();
+        return ray.z() < 0 ? std::min(to_wall, -kSensor.z() / ray.z()) : to_wall;  // the floor or the wall
+      },
+      rng, 40);
 }
 
 TEST(MeasureFront, AFrontsEdgeNearTheFloorIsWhereTheScanBeforeSawPastIt) {
   Rng rng(5);
   const auto before = scan_of_low_panel(0.0, rng), after = scan_of_low_panel(0.4, rng);
-  std::vector<Eigen::Vector3d> trajectory;
-  for (double s = 0; s <= 0.4; s += 0.01) trajectory.emplace_back(1.26 - s + rng.normal(0, 0.002), rng.normal(0, 0.002), 0.3);
+  const auto trajectory = pull_towards_laser(0.3, rng);
   const Articulation joint = fit_articulation(trajectory, Params{}, 1);
   ASSERT_EQ(joint.type, JointType::Prismatic);
-  const Eigen::Vector3d sensor(0, 0, 1.2);
-  const FrontMeasure by_beams = measure_front(before, after, joint, trajectory, DiffParams{}, sensor, sensor);
+  const FrontMeasure by_beams = measure_front(before, after, joint, trajectory, DiffParams{}, kSensor, kSensor);
   ASSERT_TRUE(by_beams.valid) << by_beams.why;
   EXPECT_NEAR(by_beams.width, 0.4, 0.01);
   EXPECT_NEAR(by_beams.height, 0.38, 0.005);
   // By the radius alone the floor hides the panel's lowest centimetres.
-  const FrontMeasure by_radius = measure_front(before, after, joint, trajectory, DiffParams{}, sensor);
+  const FrontMeasure by_radius = measure_front(before, after, joint, trajectory, DiffParams{}, kSensor);
   ASSERT_TRUE(by_radius.valid) << by_radius.why;
   EXPECT_LT(by_radius.height, 0.38 - 0.01);
 }
@@ -247,12 +255,10 @@ TEST(MeasureFront, AFrontsEdgeNearTheFloorIsWhereTheScanBeforeSawPastIt) {
 TEST(MeasureFront, ATallFrontsSparseBottomIsNotTrimmedAway) {
   Rng rng(7);
   const auto before = scan_of_low_panel(0.0, rng, 1.8), after = scan_of_low_panel(0.4, rng, 1.8);
-  std::vector<Eigen::Vector3d> trajectory;
-  for (double s = 0; s <= 0.4; s += 0.01) trajectory.emplace_back(1.26 - s + rng.normal(0, 0.002), rng.normal(0, 0.002), 1.0);
+  const auto trajectory = pull_towards_laser(1.0, rng);
   const Articulation joint = fit_articulation(trajectory, Params{}, 1);
   ASSERT_EQ(joint.type, JointType::Prismatic);
-  const Eigen::Vector3d sensor(0, 0, 1.2);
-  const FrontMeasure front = measure_front(before, after, joint, trajectory, DiffParams{}, sensor, sensor);
+  const FrontMeasure front = measure_front(before, after, joint, trajectory, DiffParams{}, kSensor, kSensor);
   ASSERT_TRUE(front.valid) << front.why;
   EXPECT_NEAR(front.width, 0.4, 0.01);
   EXPECT_NEAR(front.height, 1.78, 0.01);
