@@ -176,11 +176,22 @@ std::vector<Eigen::Vector3f> tilting_scan(const Range& range, Rng& rng, double m
   return points;
 }
 
-// The gripper pulling a front 40 cm towards the laser from 1.26 m at `height`.
-std::vector<Eigen::Vector3d> pull_towards_laser(double height, Rng& rng) {
+// A front pulled 40 cm towards the laser from 1.26 m, the gripper at `height`: the scans
+// before and after (`scan(travel, rng)`), the gripper's path and the joint fitted to it.
+struct Pull {
+  std::vector<Eigen::Vector3f> before, after;
   std::vector<Eigen::Vector3d> trajectory;
-  for (double s = 0; s <= 0.4; s += 0.01) trajectory.emplace_back(1.26 - s + rng.normal(0, 0.002), rng.normal(0, 0.002), height);
-  return trajectory;
+  Articulation joint;
+};
+template <class Scan>
+Pull pull_towards_laser(const Scan& scan, double height, std::uint64_t seed) {
+  Rng rng(seed);
+  Pull pull;
+  pull.before = scan(0.0, rng);
+  pull.after = scan(0.4, rng);
+  for (double s = 0; s <= 0.4; s += 0.01) pull.trajectory.emplace_back(1.26 - s + rng.normal(0, 0.002), rng.normal(0, 0.002), height);
+  pull.joint = fit_articulation(pull.trajectory, Params{}, 1);
+  return pull;
 }
 
 std::vector<Eigen::Vector3f> scan_of_drawer(double travel, Rng& rng) {
@@ -202,18 +213,15 @@ std::vector<Eigen::Vector3f> scan_of_drawer(double travel, Rng& rng) {
 }
 
 TEST(MeasureFront, ADrawersOutlineAndTravelFromNoisyScans) {
-  Rng rng(4);
-  const auto before = scan_of_drawer(0.0, rng), after = scan_of_drawer(0.4, rng);
-  const auto trajectory = pull_towards_laser(0.45, rng);
-  const Articulation joint = fit_articulation(trajectory, Params{}, 1);
-  ASSERT_EQ(joint.type, JointType::Prismatic);
-  const FrontMeasure with_beams = measure_front(before, after, joint, trajectory, DiffParams{}, kSensor);
+  const Pull pull = pull_towards_laser(scan_of_drawer, 0.45, 4);
+  ASSERT_EQ(pull.joint.type, JointType::Prismatic);
+  const FrontMeasure with_beams = measure_front(pull.before, pull.after, pull.joint, pull.trajectory, DiffParams{}, kSensor);
   ASSERT_TRUE(with_beams.valid) << with_beams.why;
   EXPECT_NEAR(with_beams.width, 0.4, 0.01);
   EXPECT_NEAR(with_beams.height, 0.2, 0.01);
   EXPECT_NEAR(with_beams.depth, 0.4, 0.01);  // the front planes' distance: how far it came out
   // Without the sensor the noisy points' outline is wider than the panel.
-  const FrontMeasure without = measure_front(before, after, joint, trajectory, DiffParams{});
+  const FrontMeasure without = measure_front(pull.before, pull.after, pull.joint, pull.trajectory, DiffParams{});
   ASSERT_TRUE(without.valid) << without.why;
   EXPECT_GT(without.height - 0.2, with_beams.height - 0.2);
 }
@@ -234,17 +242,14 @@ std::vector<Eigen::Vector3f> scan_of_low_panel(double travel, Rng& rng, double t
 }
 
 TEST(MeasureFront, AFrontsEdgeNearTheFloorIsWhereTheScanBeforeSawPastIt) {
-  Rng rng(5);
-  const auto before = scan_of_low_panel(0.0, rng), after = scan_of_low_panel(0.4, rng);
-  const auto trajectory = pull_towards_laser(0.3, rng);
-  const Articulation joint = fit_articulation(trajectory, Params{}, 1);
-  ASSERT_EQ(joint.type, JointType::Prismatic);
-  const FrontMeasure by_beams = measure_front(before, after, joint, trajectory, DiffParams{}, kSensor, kSensor);
+  const Pull pull = pull_towards_laser([](double travel, Rng& rng) { return scan_of_low_panel(travel, rng); }, 0.3, 5);
+  ASSERT_EQ(pull.joint.type, JointType::Prismatic);
+  const FrontMeasure by_beams = measure_front(pull.before, pull.after, pull.joint, pull.trajectory, DiffParams{}, kSensor, kSensor);
   ASSERT_TRUE(by_beams.valid) << by_beams.why;
   EXPECT_NEAR(by_beams.width, 0.4, 0.01);
   EXPECT_NEAR(by_beams.height, 0.38, 0.005);
   // By the radius alone the floor hides the panel's lowest centimetres.
-  const FrontMeasure by_radius = measure_front(before, after, joint, trajectory, DiffParams{}, kSensor);
+  const FrontMeasure by_radius = measure_front(pull.before, pull.after, pull.joint, pull.trajectory, DiffParams{}, kSensor);
   ASSERT_TRUE(by_radius.valid) << by_radius.why;
   EXPECT_LT(by_radius.height, 0.38 - 0.01);
 }
@@ -253,12 +258,9 @@ TEST(MeasureFront, AFrontsEdgeNearTheFloorIsWhereTheScanBeforeSawPastIt) {
 // holds a fraction of its middle's points per cm, and trimming its outline's outermost points
 // at the whole face's density would cut the bottom short.
 TEST(MeasureFront, ATallFrontsSparseBottomIsNotTrimmedAway) {
-  Rng rng(7);
-  const auto before = scan_of_low_panel(0.0, rng, 1.8), after = scan_of_low_panel(0.4, rng, 1.8);
-  const auto trajectory = pull_towards_laser(1.0, rng);
-  const Articulation joint = fit_articulation(trajectory, Params{}, 1);
-  ASSERT_EQ(joint.type, JointType::Prismatic);
-  const FrontMeasure front = measure_front(before, after, joint, trajectory, DiffParams{}, kSensor, kSensor);
+  const Pull pull = pull_towards_laser([](double travel, Rng& rng) { return scan_of_low_panel(travel, rng, 1.8); }, 1.0, 7);
+  ASSERT_EQ(pull.joint.type, JointType::Prismatic);
+  const FrontMeasure front = measure_front(pull.before, pull.after, pull.joint, pull.trajectory, DiffParams{}, kSensor, kSensor);
   ASSERT_TRUE(front.valid) << front.why;
   EXPECT_NEAR(front.width, 0.4, 0.01);
   EXPECT_NEAR(front.height, 1.78, 0.01);
