@@ -249,6 +249,37 @@ TEST(Fixtures, AFewLoneRangeOutliersInFrontOfAFrontAreNoKnob) {
   EXPECT_EQ(knobs(0).size(), 2u);  // by its shape alone the outliers' cluster is a knob
 }
 
+// A far scan's range noise reaches past a front's own voxel layer along its scan lines: a row
+// of voxels a beam or two reached, 3 cm in front of the front, is a bar by its shape; the room's
+// bars are seen from the front's poses (here 4 laser points per voxel against its 10).
+TEST(Fixtures, ARowOfSingleBeamNoiseInFrontOfAFrontIsNoBar) {
+  auto room = testing::synthetic_room();
+  room.cloud.counts.assign(room.cloud.size(), 10);
+  for (std::size_t i = 0; i < room.cloud.size(); ++i)
+    if (room.cloud.rgb[i] == pack_rgb(30, 30, 30)) room.cloud.counts[i] = 4;  // the handles and the knob
+  Rng rng(7);
+  for (double x = 0.7; x <= 0.9001; x += 0.015) {
+    const Eigen::Vector3d stray(x, testing::SyntheticRoom::kFrontY + 0.03 + rng.normal(0, 0.003), 0.4 + rng.normal(0, 0.003));
+    room.cloud.points.push_back((room.world_from_room * stray).cast<float>());
+    room.cloud.normals.push_back(Eigen::Vector3f::UnitY());
+    room.cloud.rgb.push_back(0);
+    room.cloud.counts.push_back(1);
+  }
+  room.cloud.width = std::uint32_t(room.cloud.size());
+  planes::Report pr;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  auto handles = [&](double min_relative_support) {
+    fixtures::Params params;
+    params.min_relative_support = min_relative_support;
+    fixtures::Report fr;
+    return fixtures::find_fixtures(room.cloud, set, params, 1, fr).handles;
+  };
+  const auto found = handles(fixtures::Params{}.min_relative_support);
+  ASSERT_EQ(found.size(), 2u);  // the room's two bars
+  for (const auto& h : found) EXPECT_GT((room.world_from_room.inverse() * h.centre()).z(), 0.6);
+  EXPECT_EQ(handles(0).size(), 3u);  // by its shape alone the row is a bar
+}
+
 TEST(Planes, AllPointsOnOnePlaneGiveOnePlaneAndNoRoom) {
   PointCloud c;
   Rng rng(2);
