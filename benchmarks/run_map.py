@@ -2,8 +2,8 @@
 1. the kernels (bench_map): assembling the map, OWL and URDF exports, the queries;
 2. semap-map, semap-export and semap-query end to end (runner's manifest), beside the real
    clients reading the same OWL file: rapper parsing it, SWI-Prolog answering the paper's queries;
-3. the maps of the default kitchen, three more generated kitchens (pipelines/map_sweep.toml, the
-   generator's seeds 2 to 4) and the IAS kitchen against the simulator's truth;
+3. the maps of the default kitchen, six more generated kitchens (pipelines/map_sweep.toml, the
+   generator's seeds 0, 2 to 5 and 7) and the IAS kitchen against the simulator's truth;
 4. the IAS kitchen's map beside KnowRob's reference map of it (counts per class; matched
    containers' size and position), a reference from the same lab, not survey truth.
 Usage: /usr/bin/python3 benchmarks/run_map.py [--build build] [--repetitions 3]"""
@@ -107,7 +107,7 @@ def main():
               "truth's own objects, compared as truth fronts.", "",
               "| dataset | containers / truth fronts | type right | width / height error cm median (worst) | within 2 cm | handles on a truth handle / on the right front / on none | 2+ handles equal | handle and knob equal | counter tops and tables equal |",
               "|---|---|---|---|---|---|---|---|---|"]
-    evaluated = [("default kitchen", "runs/quickstart")] + [(f"generated kitchen, seed {seed}", f"runs/map_sweep/seed-{seed}") for seed in (2, 3, 4)] + \
+    evaluated = [("default kitchen", "runs/quickstart")] + [(f"generated kitchen, seed {seed}", f"runs/map_sweep/seed-{seed}") for seed in (0, 2, 3, 4, 5, 7)] + \
         [("IAS kitchen", "runs/ias_kitchen")]
     for label, run_dir in evaluated:
         m = json.loads((ROOT / run_dir / "map/evaluation.json").read_text())
