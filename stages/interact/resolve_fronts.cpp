@@ -69,8 +69,31 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
       const double dist = (grasp - (bar.a + t * d)).norm();
       if (dist < nearest) nearest = dist, handle = int(h);
     }
+    // The measured front as it was closed, a rectangle in a front plane's frame.
+    const auto outline = closed_outline(o);
+    auto rectangle = [&](const PlaneFrame& frame, Eigen::Vector2d& low, Eigen::Vector2d& high) {
+      low = Eigen::Vector2d::Constant(1e9), high = Eigen::Vector2d::Constant(-1e9);
+      for (const auto& p : outline) {
+        const Eigen::Vector2d q = frame.to_plane(map_from_stand * p);
+        low = low.cwiseMin(q), high = high.cwiseMax(q);
+      }
+    };
     if (handle < 0) {
-      report.notes.push_back(o.name + ": no handle of the map within 10 cm of the grasp");
+      // The bar grasped may be missing from the map (one of a wide drawer's two, seen too
+      // sparsely): the front that moved is measured, so the map's handle inside its closed
+      // outline, nearest the grasp, stands for it.
+      nearest = 1e9;
+      for (std::size_t k = 0; k < fixtures.handles.size(); ++k) {
+        const auto& bar = fixtures.handles[k];
+        Eigen::Vector2d low, high;
+        rectangle(planes.planes[std::size_t(bar.front)].frame(up), low, high);
+        const Eigen::Vector2d q = planes.planes[std::size_t(bar.front)].frame(up).to_plane(bar.centre());
+        const bool on_it = (q.array() >= low.array()).all() && (q.array() <= high.array()).all();
+        if (on_it && (bar.centre() - grasp).norm() < nearest) nearest = (bar.centre() - grasp).norm(), handle = int(k);
+      }
+    }
+    if (handle < 0) {
+      report.notes.push_back(o.name + ": no handle of the map within 10 cm of the grasp or on the front that moved");
       continue;
     }
     report.handle[index] = handle;
@@ -78,12 +101,7 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
     const PlaneFrame frame = planes.planes[std::size_t(plane_index)].frame(up);
     fronts::Hypothesis h;
     h.plane = plane_index;
-    h.low = Eigen::Vector2d::Constant(1e9);
-    h.high = Eigen::Vector2d::Constant(-1e9);
-    for (const auto& p : closed_outline(o)) {
-      const Eigen::Vector2d q = frame.to_plane(map_from_stand * p);
-      h.low = h.low.cwiseMin(q), h.high = h.high.cwiseMax(q);
-    }
+    rectangle(frame, h.low, h.high);
     h.corners = {frame.from_plane(h.low), frame.from_plane({h.high.x(), h.low.y()}), frame.from_plane(h.high), frame.from_plane({h.low.x(), h.high.y()})};
     // Its fixtures: every handle and knob of that plane inside the rectangle; its points: the
     // plane's inside it.

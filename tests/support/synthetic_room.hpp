@@ -79,4 +79,12 @@ inline SyntheticRoom synthetic_room(double yaw = 0.0, double noise = 0.003, std:
   return room;
 }
 
+// The room with both fronts red: one colour region over the two.
+inline SyntheticRoom one_colour_room() {
+  SyntheticRoom room = synthetic_room();
+  for (auto& rgb : room.cloud.rgb)
+    if (rgb == pack_rgb(40, 60, 170)) rgb = pack_rgb(190, 50, 40);
+  return room;
+}
+
 }  // namespace semap::testing

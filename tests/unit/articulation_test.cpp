@@ -111,19 +111,8 @@ TEST(Articulation, TheSameSeedGivesTheSameFit) {
 namespace semap::interact {
 namespace {
 
-TEST(ResolveFronts, AnOpenedFrontReplacesTheAmbiguousRegion) {
-  auto room = testing::synthetic_room();
-  for (auto& rgb : room.cloud.rgb)
-    if (rgb == pack_rgb(40, 60, 170)) rgb = pack_rgb(190, 50, 40);  // both fronts red
-  planes::Report pr;
-  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
-  fixtures::Report fr;
-  const auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
-  fronts::Report report;
-  const auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
-  ASSERT_EQ(hypotheses.size(), 1u);
-  ASSERT_TRUE(hypotheses[0].ambiguous);
-  // The first front (x 0.5-1.5) pulled 0.4 m out along +y, as a drawer: its points and outline after.
+// The first front (x 0.5-1.5) pulled 0.4 m out along +y, as a drawer: its points and outline after.
+Opening first_front_pulled(const testing::SyntheticRoom& room) {
   Opening o;
   o.name = "interaction_000";
   o.joint.type = JointType::Prismatic;
@@ -140,14 +129,52 @@ TEST(ResolveFronts, AnOpenedFrontReplacesTheAmbiguousRegion) {
     o.front.outline.push_back(room.world_from_room * corner);  // as measure_front gives it
   o.trajectory = {room.world_from_room * room.handle_centre[0], room.world_from_room * (room.handle_centre[0] + Eigen::Vector3d(0, 0.4, 0))};
   o.before = room.cloud.points;  // the standpoint is the map's frame here
+  return o;
+}
+
+TEST(ResolveFronts, AnOpenedFrontReplacesTheAmbiguousRegion) {
+  const auto room = testing::one_colour_room();
+  planes::Report pr;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  fixtures::Report fr;
+  const auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
+  fronts::Report report;
+  const auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
+  ASSERT_EQ(hypotheses.size(), 1u);
+  ASSERT_TRUE(hypotheses[0].ambiguous);
   ResolveReport rr;
-  const auto resolved = resolve_fronts(room.cloud, set, found, hypotheses, {o}, rr);
+  const auto resolved = resolve_fronts(room.cloud, set, found, hypotheses, {first_front_pulled(room)}, rr);
   EXPECT_EQ(rr.resolved, 1u);
   ASSERT_EQ(resolved.size(), 1u);  // the ambiguous region (it held the pulled handle) is replaced
   EXPECT_FALSE(resolved[0].ambiguous);
   EXPECT_NEAR(resolved[0].width(), 1.0, 0.02);
   EXPECT_NEAR(resolved[0].height(), 0.76, 0.02);
   EXPECT_EQ(resolved[0].fixtures.size(), 1u);  // the pulled handle, not the other front's
+}
+
+// The bar grasped is missing from the map (one of a wide drawer's two, seen too sparsely): the
+// front that moved still resolves, by the map's other handle inside its outline.
+TEST(ResolveFronts, AFrontWhoseGraspedBarTheMapMissedResolvesByItsOtherBar) {
+  const auto room = testing::one_colour_room();
+  planes::Report pr;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  fixtures::Report fr;
+  auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
+  const Eigen::Vector3d grasped = room.world_from_room * room.handle_centre[0];
+  auto bar = std::find_if(found.handles.begin(), found.handles.end(), [&](const fixtures::Handle& h) { return (h.centre() - grasped).norm() < 0.02; });
+  ASSERT_NE(bar, found.handles.end());
+  const Eigen::Vector3d shift = room.world_from_room.linear() * Eigen::Vector3d(0.3, 0, 0);  // the drawer's other bar, 30 cm along
+  bar->a += shift, bar->b += shift;
+  fronts::Report report;
+  const auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
+  ResolveReport rr;
+  const auto resolved = resolve_fronts(room.cloud, set, found, hypotheses, {first_front_pulled(room)}, rr);
+  EXPECT_EQ(rr.resolved, 1u) << (rr.notes.empty() ? "" : rr.notes[0]);
+  ASSERT_EQ(rr.handle.size(), 1u);
+  EXPECT_EQ(rr.handle[0], int(bar - found.handles.begin()));
+  const auto opened = std::find_if(resolved.begin(), resolved.end(), [](const fronts::Hypothesis& h) { return h.why.rfind("opened", 0) == 0; });
+  ASSERT_NE(opened, resolved.end());
+  EXPECT_NEAR(opened->width(), 1.0, 0.02);
 }
 
 }  // namespace

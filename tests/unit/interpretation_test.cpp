@@ -115,9 +115,7 @@ TEST_P(Interpretation, FrontsOfDifferentColoursAreSeparateRectangles) {
 INSTANTIATE_TEST_SUITE_P(Yaw, Interpretation, ::testing::Values(0.0, 0.35));
 
 TEST(Fronts, SameColourFrontsAreOneAmbiguousRegion) {
-  auto room = testing::synthetic_room();
-  for (auto& rgb : room.cloud.rgb)
-    if (rgb == pack_rgb(40, 60, 170)) rgb = pack_rgb(190, 50, 40);
+  const auto room = testing::one_colour_room();
   planes::Report pr;
   const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
   fixtures::Report fr;
@@ -221,32 +219,40 @@ TEST(Fixtures, AKnobSizedPieceOnAShortLeaningPiecesLineIsPartOfTheBar) {
   EXPECT_NEAR(bar[0].length(), 0.25, 0.03);
 }
 
+// Points a single laser point reached each (a sampled map's count), facing +y as the fronts.
+void add_single_beam_points(testing::SyntheticRoom& room, const std::vector<Eigen::Vector3d>& at) {
+  for (const auto& p : at) {
+    room.cloud.points.push_back((room.world_from_room * p).cast<float>());
+    room.cloud.normals.push_back(Eigen::Vector3f::UnitY());
+    room.cloud.rgb.push_back(0);
+    room.cloud.counts.push_back(1);
+  }
+  room.cloud.width = std::uint32_t(room.cloud.size());
+}
+
+fixtures::FixtureSet room_fixtures(const testing::SyntheticRoom& room, const fixtures::Params& params) {
+  planes::Report pr;
+  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  fixtures::Report fr;
+  return fixtures::find_fixtures(room.cloud, set, params, 1, fr);
+}
+
 // In a sampled map a knob's voxels are hit by many beams; a handful of single-beam range
 // outliers 3 cm in front of a front (a grazing view of a tall door) stand for one each.
 TEST(Fixtures, AFewLoneRangeOutliersInFrontOfAFrontAreNoKnob) {
   auto room = testing::synthetic_room();
   room.cloud.counts.assign(room.cloud.size(), 4);  // every voxel of the room's surfaces: 4 beams
   Rng rng(6);
-  for (int k = 0; k < 6; ++k) {
-    const Eigen::Vector3d stray(0.8 + rng.uniform(-0.02, 0.02), testing::SyntheticRoom::kFrontY + 0.03, 0.4 + rng.uniform(-0.02, 0.02));
-    room.cloud.points.push_back((room.world_from_room * stray).cast<float>());
-    room.cloud.normals.push_back(Eigen::Vector3f::UnitY());
-    room.cloud.rgb.push_back(0);
-    room.cloud.counts.push_back(1);
-  }
-  room.cloud.width = std::uint32_t(room.cloud.size());
-  planes::Report pr;
-  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
-  auto knobs = [&](double min_measurements) {
-    fixtures::Params params;
-    params.knob_min_measurements = min_measurements;
-    fixtures::Report fr;
-    return fixtures::find_fixtures(room.cloud, set, params, 1, fr).knobs;
-  };
-  const auto found = knobs(fixtures::Params{}.knob_min_measurements);
+  std::vector<Eigen::Vector3d> strays;
+  for (int k = 0; k < 6; ++k)
+    strays.emplace_back(0.8 + rng.uniform(-0.02, 0.02), testing::SyntheticRoom::kFrontY + 0.03, 0.4 + rng.uniform(-0.02, 0.02));
+  add_single_beam_points(room, strays);
+  fixtures::Params without;
+  without.knob_min_measurements = 0;
+  const auto found = room_fixtures(room, fixtures::Params{}).knobs;
   ASSERT_EQ(found.size(), 1u);  // the room's own knob, 13 points of 4 beams each
   EXPECT_LT((found[0].centre - room.world_from_room * room.knob_centre).norm(), 0.01);
-  EXPECT_EQ(knobs(0).size(), 2u);  // by its shape alone the outliers' cluster is a knob
+  EXPECT_EQ(room_fixtures(room, without).knobs.size(), 2u);  // by its shape alone the outliers' cluster is a knob
 }
 
 // A far scan's range noise reaches past a front's own voxel layer along its scan lines: a row
@@ -258,26 +264,16 @@ TEST(Fixtures, ARowOfSingleBeamNoiseInFrontOfAFrontIsNoBar) {
   for (std::size_t i = 0; i < room.cloud.size(); ++i)
     if (room.cloud.rgb[i] == pack_rgb(30, 30, 30)) room.cloud.counts[i] = 4;  // the handles and the knob
   Rng rng(7);
-  for (double x = 0.7; x <= 0.9001; x += 0.015) {
-    const Eigen::Vector3d stray(x, testing::SyntheticRoom::kFrontY + 0.03 + rng.normal(0, 0.003), 0.4 + rng.normal(0, 0.003));
-    room.cloud.points.push_back((room.world_from_room * stray).cast<float>());
-    room.cloud.normals.push_back(Eigen::Vector3f::UnitY());
-    room.cloud.rgb.push_back(0);
-    room.cloud.counts.push_back(1);
-  }
-  room.cloud.width = std::uint32_t(room.cloud.size());
-  planes::Report pr;
-  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
-  auto handles = [&](double min_relative_support) {
-    fixtures::Params params;
-    params.min_relative_support = min_relative_support;
-    fixtures::Report fr;
-    return fixtures::find_fixtures(room.cloud, set, params, 1, fr).handles;
-  };
-  const auto found = handles(fixtures::Params{}.min_relative_support);
+  std::vector<Eigen::Vector3d> row;
+  for (double x = 0.7; x <= 0.9001; x += 0.015)
+    row.emplace_back(x, testing::SyntheticRoom::kFrontY + 0.03 + rng.normal(0, 0.003), 0.4 + rng.normal(0, 0.003));
+  add_single_beam_points(room, row);
+  fixtures::Params without;
+  without.min_relative_support = 0;
+  const auto found = room_fixtures(room, fixtures::Params{}).handles;
   ASSERT_EQ(found.size(), 2u);  // the room's two bars
   for (const auto& h : found) EXPECT_GT((room.world_from_room.inverse() * h.centre()).z(), 0.6);
-  EXPECT_EQ(handles(0).size(), 3u);  // by its shape alone the row is a bar
+  EXPECT_EQ(room_fixtures(room, without).handles.size(), 3u);  // by its shape alone the row is a bar
 }
 
 TEST(Planes, AllPointsOnOnePlaneGiveOnePlaneAndNoRoom) {
