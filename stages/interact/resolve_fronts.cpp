@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "pairwise.hpp"
 #include "preprocess.hpp"
@@ -30,6 +31,7 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
                                                const std::vector<fronts::Hypothesis>& hypotheses, const std::vector<Opening>& openings,
                                                ResolveReport& report) {
   std::vector<fronts::Hypothesis> out = hypotheses;
+  const auto opened = [](const fronts::Hypothesis& x) { return x.why.rfind("opened", 0) == 0; };
   const KdTree map_tree(map.points);
   const auto intensity = fronts::intensities(map);
   const Eigen::Vector3d up = planes.up();
@@ -121,19 +123,24 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
     h.median = model.median;
     h.mad = model.mad;
     h.why = "opened (" + o.name + ")";
-    // It replaces every hypothesis grown from the handle pulled, and those whose fixtures all
-    // moved with it (a wide drawer's second handle grew a region of its own).
-    auto moved_with_it = [&](const fronts::Hypothesis& x) {
-      if (x.why.rfind("opened", 0) == 0) return false;
-      if (std::find(x.fixtures.begin(), x.fixtures.end(), handle) != x.fixtures.end()) return true;
-      return !x.fixtures.empty() && std::all_of(x.fixtures.begin(), x.fixtures.end(), [&](int f) {
-        return std::find(h.fixtures.begin(), h.fixtures.end(), f) != h.fixtures.end();
-      });
+    // It replaces every hypothesis grown from the handle pulled.
+    auto grown_from_it = [&](const fronts::Hypothesis& x) {
+      return !opened(x) && std::find(x.fixtures.begin(), x.fixtures.end(), handle) != x.fixtures.end();
     };
-    out.erase(std::remove_if(out.begin(), out.end(), moved_with_it), out.end());
+    out.erase(std::remove_if(out.begin(), out.end(), grown_from_it), out.end());
     out.push_back(std::move(h));
     ++report.resolved;
   }
+  // And every hypothesis whose fixtures all moved with opened fronts stands for nothing more: a
+  // wide drawer's second handle grew a region of its own, and one colour region may hold the
+  // second handles of two wide drawers, neither pulled (seed 4 of the generated kitchens).
+  std::set<int> moved;
+  for (const auto& x : out)
+    if (opened(x)) moved.insert(x.fixtures.begin(), x.fixtures.end());
+  auto explained = [&](const fronts::Hypothesis& x) {
+    return !opened(x) && !x.fixtures.empty() && std::all_of(x.fixtures.begin(), x.fixtures.end(), [&](int f) { return moved.count(f) > 0; });
+  };
+  out.erase(std::remove_if(out.begin(), out.end(), explained), out.end());
   return out;
 }
 

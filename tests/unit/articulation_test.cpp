@@ -111,10 +111,11 @@ TEST(Articulation, TheSameSeedGivesTheSameFit) {
 namespace semap::interact {
 namespace {
 
-// The first front (x 0.5-1.5) pulled 0.4 m out along +y, as a drawer: its points and outline after.
-Opening first_front_pulled(const testing::SyntheticRoom& room) {
+// Front `k` (0: x 0.5-1.5, 1: 1.5-2.5) pulled 0.4 m out along +y, as a drawer: its points and outline after.
+Opening front_pulled(const testing::SyntheticRoom& room, int k = 0) {
+  const double x0 = 0.5 + k;
   Opening o;
-  o.name = "interaction_000";
+  o.name = "interaction_00" + std::to_string(k);
   o.joint.type = JointType::Prismatic;
   o.joint.prismatic.valid = true;
   o.joint.prismatic.axis = room.world_from_room.linear() * Eigen::Vector3d::UnitY();
@@ -122,28 +123,35 @@ Opening first_front_pulled(const testing::SyntheticRoom& room) {
   o.front.valid = true;
   Rng rng(8);
   PointCloud moved;
-  testing::add_rectangle(moved, {0.5, 0.6 + 0.4, 0.1}, {1.0, 0, 0}, {0, 0, 0.76}, {0, 1, 0}, 0.02, 0, rng, 0.002);
+  testing::add_rectangle(moved, {x0, 0.6 + 0.4, 0.1}, {1.0, 0, 0}, {0, 0, 0.76}, {0, 1, 0}, 0.02, 0, rng, 0.002);
   for (const auto& p : moved.points) o.front.difference.push_back((room.world_from_room * p.cast<double>()).cast<float>());
   for (std::uint32_t i = 0; i < o.front.difference.size(); ++i) o.front.front.push_back(i);
-  for (const auto& corner : {Eigen::Vector3d(0.5, 1.0, 0.1), Eigen::Vector3d(1.5, 1.0, 0.1), Eigen::Vector3d(1.5, 1.0, 0.86), Eigen::Vector3d(0.5, 1.0, 0.86)})
+  for (const auto& corner : {Eigen::Vector3d(x0, 1.0, 0.1), Eigen::Vector3d(x0 + 1, 1.0, 0.1), Eigen::Vector3d(x0 + 1, 1.0, 0.86), Eigen::Vector3d(x0, 1.0, 0.86)})
     o.front.outline.push_back(room.world_from_room * corner);  // as measure_front gives it
-  o.trajectory = {room.world_from_room * room.handle_centre[0], room.world_from_room * (room.handle_centre[0] + Eigen::Vector3d(0, 0.4, 0))};
+  const Eigen::Vector3d& grasp = room.handle_centre[k];
+  o.trajectory = {room.world_from_room * grasp, room.world_from_room * (grasp + Eigen::Vector3d(0, 0.4, 0))};
   o.before = room.cloud.points;  // the standpoint is the map's frame here
   return o;
 }
 
+// The room's planes and fixtures, as semap-planes and semap-fixtures find them.
+std::pair<planes::PlaneSet, fixtures::FixtureSet> planes_and_fixtures(const testing::SyntheticRoom& room) {
+  planes::Report pr;
+  auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
+  fixtures::Report fr;
+  auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
+  return {std::move(set), std::move(found)};
+}
+
 TEST(ResolveFronts, AnOpenedFrontReplacesTheAmbiguousRegion) {
   const auto room = testing::one_colour_room();
-  planes::Report pr;
-  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
-  fixtures::Report fr;
-  const auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
+  const auto [set, found] = planes_and_fixtures(room);
   fronts::Report report;
   const auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
   ASSERT_EQ(hypotheses.size(), 1u);
   ASSERT_TRUE(hypotheses[0].ambiguous);
   ResolveReport rr;
-  const auto resolved = resolve_fronts(room.cloud, set, found, hypotheses, {first_front_pulled(room)}, rr);
+  const auto resolved = resolve_fronts(room.cloud, set, found, hypotheses, {front_pulled(room)}, rr);
   EXPECT_EQ(rr.resolved, 1u);
   ASSERT_EQ(resolved.size(), 1u);  // the ambiguous region (it held the pulled handle) is replaced
   EXPECT_FALSE(resolved[0].ambiguous);
@@ -156,10 +164,7 @@ TEST(ResolveFronts, AnOpenedFrontReplacesTheAmbiguousRegion) {
 // front that moved still resolves, by the map's other handle inside its outline.
 TEST(ResolveFronts, AFrontWhoseGraspedBarTheMapMissedResolvesByItsOtherBar) {
   const auto room = testing::one_colour_room();
-  planes::Report pr;
-  const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
-  fixtures::Report fr;
-  auto found = fixtures::find_fixtures(room.cloud, set, fixtures::Params{}, 1, fr);
+  auto [set, found] = planes_and_fixtures(room);
   const Eigen::Vector3d grasped = room.world_from_room * room.handle_centre[0];
   auto bar = std::find_if(found.handles.begin(), found.handles.end(), [&](const fixtures::Handle& h) { return (h.centre() - grasped).norm() < 0.02; });
   ASSERT_NE(bar, found.handles.end());
@@ -168,13 +173,40 @@ TEST(ResolveFronts, AFrontWhoseGraspedBarTheMapMissedResolvesByItsOtherBar) {
   fronts::Report report;
   const auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
   ResolveReport rr;
-  const auto resolved = resolve_fronts(room.cloud, set, found, hypotheses, {first_front_pulled(room)}, rr);
+  const auto resolved = resolve_fronts(room.cloud, set, found, hypotheses, {front_pulled(room)}, rr);
   EXPECT_EQ(rr.resolved, 1u) << (rr.notes.empty() ? "" : rr.notes[0]);
   ASSERT_EQ(rr.handle.size(), 1u);
   EXPECT_EQ(rr.handle[0], int(bar - found.handles.begin()));
   const auto opened = std::find_if(resolved.begin(), resolved.end(), [](const fronts::Hypothesis& h) { return h.why.rfind("opened", 0) == 0; });
   ASSERT_NE(opened, resolved.end());
   EXPECT_NEAR(opened->width(), 1.0, 0.02);
+}
+
+// One colour region may hold the second bars of two wide drawers, neither pulled: once both
+// drawers are opened, every fixture of it moved with an opened front, and it stands for none.
+TEST(ResolveFronts, ARegionWhoseFixturesAllMovedWithOpenedFrontsIsGone) {
+  const auto room = testing::one_colour_room();
+  auto [set, found] = planes_and_fixtures(room);
+  const Eigen::Vector3d first_bar = room.world_from_room * room.handle_centre[0];
+  const auto bar = std::find_if(found.handles.begin(), found.handles.end(), [&](const fixtures::Handle& h) { return (h.centre() - first_bar).norm() < 0.02; });
+  ASSERT_NE(bar, found.handles.end());
+  ASSERT_EQ(found.knobs.size(), 1u);  // on the second front
+  fixtures::Handle second_bar = *bar;  // the first drawer's other bar, 30 cm along
+  const Eigen::Vector3d shift = room.world_from_room.linear() * Eigen::Vector3d(0.3, 0, 0);
+  second_bar.a += shift, second_bar.b += shift;
+  found.handles.push_back(second_bar);
+  fronts::Report report;
+  auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
+  ASSERT_FALSE(hypotheses.empty());
+  fronts::Hypothesis unpulled = hypotheses[0];
+  unpulled.fixtures = {int(found.handles.size()) - 1, int(found.handles.size())};  // the second bar and the knob
+  unpulled.why = "grown from fixtures that were not pulled";
+  hypotheses.push_back(unpulled);
+  ResolveReport rr;
+  const auto resolved = resolve_fronts(room.cloud, set, found, hypotheses, {front_pulled(room, 0), front_pulled(room, 1)}, rr);
+  EXPECT_EQ(rr.resolved, 2u);
+  ASSERT_EQ(resolved.size(), 2u);
+  for (const auto& h : resolved) EXPECT_EQ(h.why.rfind("opened", 0), 0u) << h.why;
 }
 
 }  // namespace

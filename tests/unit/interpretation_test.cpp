@@ -219,15 +219,28 @@ TEST(Fixtures, AKnobSizedPieceOnAShortLeaningPiecesLineIsPartOfTheBar) {
   EXPECT_NEAR(bar[0].length(), 0.25, 0.03);
 }
 
-// Points a single laser point reached each (a sampled map's count), facing +y as the fronts.
-void add_single_beam_points(testing::SyntheticRoom& room, const std::vector<Eigen::Vector3d>& at) {
+// Points facing +y as the fronts, in the room's frame.
+void add_front_facing_points(testing::SyntheticRoom& room, const std::vector<Eigen::Vector3d>& at) {
   for (const auto& p : at) {
     room.cloud.points.push_back((room.world_from_room * p).cast<float>());
     room.cloud.normals.push_back(Eigen::Vector3f::UnitY());
     room.cloud.rgb.push_back(0);
-    room.cloud.counts.push_back(1);
   }
   room.cloud.width = std::uint32_t(room.cloud.size());
+}
+
+// Such points a single laser point reached each (a sampled map's count).
+void add_single_beam_points(testing::SyntheticRoom& room, const std::vector<Eigen::Vector3d>& at) {
+  add_front_facing_points(room, at);
+  room.cloud.counts.resize(room.cloud.size(), 1);
+}
+
+// The handles whose centre is within 2 cm of height z in the room.
+std::vector<fixtures::Handle> handles_at_height(const fixtures::FixtureSet& set, const testing::SyntheticRoom& room, double z) {
+  std::vector<fixtures::Handle> out;
+  for (const auto& h : set.handles)
+    if (std::abs((room.world_from_room.inverse() * h.centre()).z() - z) <= 0.02) out.push_back(h);
+  return out;
 }
 
 fixtures::FixtureSet room_fixtures(const testing::SyntheticRoom& room, const fixtures::Params& params) {
@@ -235,6 +248,71 @@ fixtures::FixtureSet room_fixtures(const testing::SyntheticRoom& room, const fix
   const auto set = planes::find_planes(room.cloud, planes::Params{}, 1, pr);
   fixtures::Report fr;
   return fixtures::find_fixtures(room.cloud, set, params, 1, fr);
+}
+
+// A short bar seen from afar in a dozen points: its ends' points lie farther apart than its
+// middle's, so it spans 9 cm between its 5th and 95th percentiles (seed 7's wide drawer's
+// 16 cm bar: 9.6 cm), too long for a knob. It is a 14 cm bar, not an unclassified blob.
+TEST(Fixtures, AFewPointsOfAShortBarAreABar) {
+  auto room = testing::synthetic_room();
+  std::vector<double> along = {0.80, 0.94};
+  for (double x = 0.825; x <= 0.9151; x += 0.01) along.push_back(x);
+  Rng rng(9);
+  std::vector<Eigen::Vector3d> bar;
+  for (double x : along) bar.emplace_back(x, testing::SyntheticRoom::kFrontY + 0.04, 0.4 + rng.normal(0, 0.003));
+  add_front_facing_points(room, bar);
+  const auto found = room_fixtures(room, fixtures::Params{});
+  const auto bars = handles_at_height(found, room, 0.4);
+  ASSERT_EQ(bars.size(), 1u);
+  EXPECT_NEAR(bars[0].length(), 0.14, 0.01);
+  EXPECT_NEAR((room.world_from_room.inverse() * bars[0].centre()).x(), 0.87, 0.01);
+  for (const auto& k : found.knobs) EXPECT_GT((room.world_from_room.inverse() * k.centre - Eigen::Vector3d(0.87, 0, 0.4)).norm(), 0.3);
+}
+
+// A short piece's points scatter across its band (a thin bar seen by slightly misaligned
+// scans): its direction is its points' own line, not that of the two RANSAC drew, which may
+// lean by twice the line tolerance over their distance (11 degrees on a 10 cm piece) and then
+// keeps the bar's other piece from joining it.
+TEST(Fixtures, AShortBarsDirectionIsItsPointsLine) {
+  auto room = testing::synthetic_room();
+  Rng rng(10);
+  std::vector<Eigen::Vector3d> bar;
+  for (double x = 0.80; x <= 0.9101; x += 0.0025) bar.emplace_back(x, testing::SyntheticRoom::kFrontY + 0.04, 0.4 + rng.uniform(-0.006, 0.006));
+  add_front_facing_points(room, bar);
+  const auto bars = handles_at_height(room_fixtures(room, fixtures::Params{}), room, 0.4);
+  ASSERT_EQ(bars.size(), 1u);
+  const Eigen::Vector3d along = room.world_from_room.linear().inverse() * (bars[0].b - bars[0].a);
+  EXPECT_LT(std::abs(along.normalized().z()), std::sin(3.0 * M_PI / 180));
+}
+
+// A counter top's inliers stop short of its edge where the normals bend (on seed 7's map, 6 to
+// 10 cm from the edge face's points over one drawer); its hull reaches the edge face it was
+// measured to (semap-planes). That face, 3.5 cm in front of the fronts and within the top's
+// thickness below it, is the counter top's edge, not a bar.
+TEST(Fixtures, ACounterTopsEdgeFaceUnderItsHullIsNoBar) {
+  auto room = testing::synthetic_room();
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < room.cloud.size(); ++i)
+    if (room.cloud.rgb[i] != pack_rgb(60, 60, 60)) keep.push_back(i);
+  room.cloud = room.cloud.subset(keep);
+  PointCloud added;
+  Rng rng(11);
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  const double top = testing::SyntheticRoom::kCounterHeight, edge = testing::SyntheticRoom::kFrontY + 0.035;
+  testing::add_rectangle(added, {0.5, 0, top}, 2.0 * X, edge * Y, Z, 0.02, pack_rgb(60, 60, 60), rng, 0.0);
+  testing::add_rectangle(added, {0.5, edge, top - 0.035}, 2.0 * X, 0.03 * Z, Y, 0.01, pack_rgb(60, 60, 60), rng, 0.0);  // its edge face
+  testing::add_rectangle(added, {2.5, testing::SyntheticRoom::kFrontY, 0.1}, 0.5 * X, 1.7 * Z, Y, 0.02, pack_rgb(190, 50, 40), rng, 0.0);  // a tall front
+  for (std::size_t i = 0; i < added.size(); ++i) {
+    const Eigen::Vector3d p = added.points[i].cast<double>();
+    if (std::abs(p.z() - top) < 1e-4 && p.x() >= 0.95 && p.x() <= 1.25 && p.y() > edge - 0.1) continue;  // the top's points 10 cm short of its edge
+    room.cloud.points.push_back((room.world_from_room * p).cast<float>());
+    room.cloud.normals.push_back((room.world_from_room.linear() * added.normals[i].cast<double>()).cast<float>());
+    room.cloud.rgb.push_back(added.rgb[i]);
+  }
+  room.cloud.width = std::uint32_t(room.cloud.size());
+  const auto found = room_fixtures(room, fixtures::Params{});
+  EXPECT_EQ(handles_at_height(found, room, 0.7).size(), 2u);      // the room's bars
+  EXPECT_TRUE(handles_at_height(found, room, top - 0.02).empty());  // none along the edge face
 }
 
 // In a sampled map a knob's voxels are hit by many beams; a handful of single-beam range
@@ -274,6 +352,35 @@ TEST(Fixtures, ARowOfSingleBeamNoiseInFrontOfAFrontIsNoBar) {
   ASSERT_EQ(found.size(), 2u);  // the room's two bars
   for (const auto& h : found) EXPECT_GT((room.world_from_room.inverse() * h.centre()).z(), 0.6);
   EXPECT_EQ(room_fixtures(room, without).handles.size(), 3u);  // by its shape alone the row is a bar
+}
+
+// The same noise in a row between two bars chains them into one cluster: a line through both
+// and the row is one bar 1.2 m long by its shape, and its points stand for enough laser points
+// on the whole to pass the bar's support. The line is drawn through the points many beams hit
+// (seed 5's fronts: about 20 laser points per voxel, its bars 8).
+TEST(Fixtures, SingleBeamNoiseBetweenTwoBarsDoesNotJoinThem) {
+  auto room = testing::synthetic_room();
+  room.cloud.counts.assign(room.cloud.size(), 20);
+  for (std::size_t i = 0; i < room.cloud.size(); ++i)
+    if (room.cloud.rgb[i] == pack_rgb(30, 30, 30)) room.cloud.counts[i] = 8;
+  Rng rng(8);
+  std::vector<Eigen::Vector3d> row;
+  for (double x = 1.11; x <= 1.8901; x += 0.015)
+    row.emplace_back(x, testing::SyntheticRoom::kFrontY + 0.03 + rng.normal(0, 0.003), 0.7 + rng.normal(0, 0.003));
+  add_single_beam_points(room, row);
+  fixtures::Params without;
+  without.min_point_support = 0;
+  const auto joined = room_fixtures(room, without).handles;
+  ASSERT_EQ(joined.size(), 1u);
+  EXPECT_GT(joined[0].length(), 1.0);
+  const auto found = room_fixtures(room, fixtures::Params{}).handles;
+  ASSERT_EQ(found.size(), 2u);
+  for (const auto& h : found) {
+    EXPECT_NEAR(h.length(), 0.2, 0.02);
+    const double to_nearest = std::min((h.centre() - room.world_from_room * room.handle_centre[0]).norm(),
+                                       (h.centre() - room.world_from_room * room.handle_centre[1]).norm());
+    EXPECT_LT(to_nearest, 0.02);
+  }
 }
 
 TEST(Planes, AllPointsOnOnePlaneGiveOnePlaneAndNoRoom) {
