@@ -333,19 +333,31 @@ TEST(Fixtures, AFewLoneRangeOutliersInFrontOfAFrontAreNoKnob) {
   EXPECT_EQ(room_fixtures(room, without).knobs.size(), 2u);  // by its shape alone the outliers' cluster is a knob
 }
 
+// The room as a sampled map: each surface point stands for `surface` laser points, the bars'
+// and the knob's for `fixture`.
+testing::SyntheticRoom counted_room(std::uint32_t surface, std::uint32_t fixture) {
+  auto room = testing::synthetic_room();
+  room.cloud.counts.assign(room.cloud.size(), surface);
+  for (std::size_t i = 0; i < room.cloud.size(); ++i)
+    if (room.cloud.rgb[i] == pack_rgb(30, 30, 30)) room.cloud.counts[i] = fixture;
+  return room;
+}
+
+// A row of single-beam noise 3 cm in front of the fronts at height z, from x0 to x1, every 1.5 cm.
+void add_noise_row(testing::SyntheticRoom& room, double x0, double x1, double z, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Eigen::Vector3d> row;
+  for (double x = x0; x <= x1 + 1e-4; x += 0.015)
+    row.emplace_back(x, testing::SyntheticRoom::kFrontY + 0.03 + rng.normal(0, 0.003), z + rng.normal(0, 0.003));
+  add_single_beam_points(room, row);
+}
+
 // A far scan's range noise reaches past a front's own voxel layer along its scan lines: a row
 // of voxels a beam or two reached, 3 cm in front of the front, is a bar by its shape; the room's
 // bars are seen from the front's poses (here 4 laser points per voxel against its 10).
 TEST(Fixtures, ARowOfSingleBeamNoiseInFrontOfAFrontIsNoBar) {
-  auto room = testing::synthetic_room();
-  room.cloud.counts.assign(room.cloud.size(), 10);
-  for (std::size_t i = 0; i < room.cloud.size(); ++i)
-    if (room.cloud.rgb[i] == pack_rgb(30, 30, 30)) room.cloud.counts[i] = 4;  // the handles and the knob
-  Rng rng(7);
-  std::vector<Eigen::Vector3d> row;
-  for (double x = 0.7; x <= 0.9001; x += 0.015)
-    row.emplace_back(x, testing::SyntheticRoom::kFrontY + 0.03 + rng.normal(0, 0.003), 0.4 + rng.normal(0, 0.003));
-  add_single_beam_points(room, row);
+  auto room = counted_room(10, 4);
+  add_noise_row(room, 0.7, 0.9, 0.4, 7);
   fixtures::Params without;
   without.min_relative_support = 0;
   const auto found = room_fixtures(room, fixtures::Params{}).handles;
@@ -359,15 +371,8 @@ TEST(Fixtures, ARowOfSingleBeamNoiseInFrontOfAFrontIsNoBar) {
 // on the whole to pass the bar's support. The line is drawn through the points many beams hit
 // (seed 5's fronts: about 20 laser points per voxel, its bars 8).
 TEST(Fixtures, SingleBeamNoiseBetweenTwoBarsDoesNotJoinThem) {
-  auto room = testing::synthetic_room();
-  room.cloud.counts.assign(room.cloud.size(), 20);
-  for (std::size_t i = 0; i < room.cloud.size(); ++i)
-    if (room.cloud.rgb[i] == pack_rgb(30, 30, 30)) room.cloud.counts[i] = 8;
-  Rng rng(8);
-  std::vector<Eigen::Vector3d> row;
-  for (double x = 1.11; x <= 1.8901; x += 0.015)
-    row.emplace_back(x, testing::SyntheticRoom::kFrontY + 0.03 + rng.normal(0, 0.003), 0.7 + rng.normal(0, 0.003));
-  add_single_beam_points(room, row);
+  auto room = counted_room(20, 8);
+  add_noise_row(room, 1.11, 1.89, 0.7, 8);
   fixtures::Params without;
   without.min_point_support = 0;
   const auto joined = room_fixtures(room, without).handles;
