@@ -89,7 +89,10 @@ double wall_face_end(const PointCloud& cloud, const SurfaceEnd& at, const std::v
   constexpr double kRisesAbove = 0.10, kReachesDown = 0.02;  // m: from the top's height or below it to this far above
   constexpr double kOffFace = 0.015;  // m: points this close to the face may be the face's own
   constexpr double kNearGap = 0.005;  // m: a narrower gap needs no filling
-  constexpr double kMinFill = 0.5;
+  // Measured on eight maps: 0.33 to 4.8 up to a wall or a tall block's side the top reaches
+  // (0.33, 0.46 and 0.49 beside a refrigerator, whose corner the laser sees past at a grazing
+  // angle), 0.02 to 0.17 past a free end 5 cm off a wall.
+  constexpr double kMinFill = 0.25;
   const double cos_facing = std::cos(10 * M_PI / 180);
   const double length = at.across.second - at.across.first, middle = (at.across.first + at.across.second) / 2;
   double face = NAN;  // past the end: the nearest such plane's
@@ -113,8 +116,8 @@ double wall_face_end(const PointCloud& cloud, const SurfaceEnd& at, const std::v
   }
   if (std::isnan(face)) return NAN;
   // The top reaches it: its points within `band` of its height (whatever their normals: in a
-  // corner they tilt towards the wall) fill the gap to the face as densely as the strip as deep
-  // inside the end, by half at least (past a free end lie only the few that range noise spreads).
+  // corner they tilt towards the wall) fill the gap to the face by a quarter at least of the
+  // strip as deep inside the end (past a free end lie only the few that range noise spreads).
   const double gap = face - kOffFace;
   if (gap > kNearGap) {
     double in_gap = 0, inside = 0;

@@ -6,6 +6,7 @@
 
 #include "fixtures.hpp"
 #include "fronts.hpp"
+#include "outline_ends.hpp"
 #include "planes.hpp"
 #include "semap/common/geometry.hpp"
 #include "semap/common/kdtree.hpp"
@@ -551,6 +552,36 @@ TEST(Planes, ACounterTopReachesTheWallBehindItNotOneBesideItsFreeEnd) {
   EXPECT_NEAR(hi.y(), 0.6, 0.005);
   EXPECT_NEAR(lo.x(), 0.05, 0.01);
   EXPECT_NEAR(lo.x(), top_lo.x(), 1e-9);
+}
+
+// Beside a tall block (a refrigerator 1 cm off the counter's end) the top's last centimetres
+// are seen at grazing angles past the block's corner: on seeds 0, 5 and 7 of the generated
+// kitchens the strip between the top's end and the block's side held 0.49, 0.33 and 0.46 of the
+// laser points of the strip as deep inside the end, against 0.02 to 0.17 past the free ends 5 cm
+// off a wall. At 0.4 the top reaches the block's side; at 0.15 it is a free end.
+TEST(Planes, ACounterTopReachesATallBlocksSideWhereItsLastCentimetresThinOut) {
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  planes::Plane side;  // the block's side at x = 2.06, facing back along -x, 1.8 m tall
+  side.coefficients = Eigen::Vector4d(-1, 0, 0, 2.06);
+  side.axis = 0;
+  const PlaneFrame frame = side.frame(Z);
+  std::vector<Eigen::Vector2d> corners;
+  for (double y : {0.0, 0.6})
+    for (double z : {0.0, 1.8}) corners.push_back(frame.to_plane(Eigen::Vector3d(2.06, y, z)));
+  side.hull = convex_hull(corners);
+  planes::SurfaceEnd at;
+  at.up = Z, at.direction = X, at.other = Y, at.height = 0.85, at.end = 2.035, at.outward = 1, at.across = {0.0, 0.6};
+  auto reached = [&](double share) {
+    PointCloud top;  // 20 000 points per square metre up to the end, `share` of that beyond it
+    Rng rng(12);
+    for (int k = 0; k < 1920; ++k) {
+      const double x = rng.uniform(1.9, 2.06), y = rng.uniform(0, 0.6);
+      if (x < at.end || rng.uniform(0, 1) < share) top.points.emplace_back(float(x), float(y), 0.85f);
+    }
+    return planes::wall_face_end(top, at, {side}, 0.005);
+  };
+  EXPECT_NEAR(reached(0.4), 2.06, 0.001);
+  EXPECT_TRUE(std::isnan(reached(0.15)));
 }
 
 }  // namespace
