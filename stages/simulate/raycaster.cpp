@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "semap/common/error.hpp"
+#include "semap/common/log.hpp"
 
 namespace semap::simulate {
 
@@ -18,9 +19,17 @@ struct RayCaster::Impl {
   }
 };
 
-RayCaster::RayCaster(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+RayCaster::RayCaster(const Scene& scene, const std::string& kernels) : impl_(std::make_unique<Impl>()) {
   impl_->soup = tessellate(scene);
-  impl_->device = rtcNewDevice(nullptr);
+#if defined(__x86_64__)
+  static const bool said = [&] {
+    if (kernels == kRayKernels && !__builtin_cpu_supports("avx2"))
+      log().warn("this CPU has no AVX2: rays cast with narrower kernels, so datasets differ from AVX2 machines' in last digits");
+    return true;
+  }();
+  (void)said;
+#endif
+  impl_->device = rtcNewDevice(("isa=" + kernels).c_str());
   if (!impl_->device) throw InternalError("Embree device could not be created");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);  // watertight hits on shared box edges

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "scene.hpp"
 
@@ -16,9 +17,17 @@ struct Hit {
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit, facing the ray's origin
 };
 
+// Embree picks its kernels by the CPU's widest vectors, and an AVX-512 kernel's hit distances
+// differ from an AVX2 kernel's in their last bits, which the range noise and every later stage
+// carry on: a seed's dataset would differ from machine to machine. Casting with AVX2 kernels
+// everywhere makes it the same on any x86-64 machine with AVX2 (older CPUs fall back to their
+// widest, and the simulator says so); 5 % slower than AVX-512 on the default kitchen.
+inline const std::string kRayKernels = "avx2";
+
 class RayCaster {
  public:
-  explicit RayCaster(const Scene& scene);
+  // `kernels`: an Embree ISA name (sse4.2, avx2, avx512, ...); tests compare them.
+  explicit RayCaster(const Scene& scene, const std::string& kernels = kRayKernels);
   ~RayCaster();
   RayCaster(const RayCaster&) = delete;
   RayCaster& operator=(const RayCaster&) = delete;

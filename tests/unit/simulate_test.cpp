@@ -10,6 +10,7 @@
 #include "kitchen.hpp"
 #include "poses.hpp"
 #include "raycaster.hpp"
+#include "semap/common/random.hpp"
 #include "semap/common/threads.hpp"
 #include "sensors.hpp"
 #include "simulate.hpp"
@@ -52,6 +53,31 @@ TEST(RayCaster, ExactRangeToAKnownBox) {
   ASSERT_TRUE(caster.cast({0.5, -1, 1}, Eigen::Vector3f(0, 1, 1).normalized(), 0, 100, hit));
   EXPECT_NEAR(hit.distance, 1.5f * std::sqrt(2.0f), 1e-5f);  // hits the ceiling at z = 2.5
   EXPECT_FALSE(caster.cast({0, 0, 1}, {1, 0, 0}, 0, 1.5f, hit));  // beyond the far limit
+}
+
+// The hits a seed's dataset is made of must not depend on the machine's widest vectors: the
+// caster uses AVX2 kernels whatever the CPU has beyond them (on an AVX-512 machine, Embree's own
+// choice gives other last bits). Narrower kernels move hits by float rounding only.
+TEST(RayCaster, HitsAreTheAvx2KernelsBitForBitAndOtherKernelsOnlyRoundDifferently) {
+  const Scene kitchen = generate_kitchen({});
+  const RayCaster pinned(kitchen), avx2(kitchen, "avx2"), sse(kitchen, "sse4.2");
+  Rng rng(7);
+  auto unit = [&] { return float(rng.uniform(-1, 1)); };
+  int hits = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3f origin(3 + 0.5f * unit(), 2.5f + 0.5f * unit(), 1.2f + 0.3f * unit());  // mid-room
+    const Eigen::Vector3f direction = Eigen::Vector3f(unit(), unit(), unit()).normalized();
+    Hit a, b, c;
+    const bool found = pinned.cast(origin, direction, 0, 20, a);
+    ASSERT_EQ(found, avx2.cast(origin, direction, 0, 20, b));
+    if (!found) continue;
+    ++hits;
+    ASSERT_EQ(a.distance, b.distance) << i;
+    ASSERT_EQ(a.link, b.link) << i;
+    ASSERT_TRUE(a.normal == b.normal) << i;
+    if (sse.cast(origin, direction, 0, 20, c)) EXPECT_NEAR(c.distance, a.distance, 1e-5f * a.distance) << i;
+  }
+  EXPECT_GT(hits, 15000);
 }
 
 TEST(Laser, PointCountAndAngularLayoutMatchTheParameters) {
