@@ -26,6 +26,7 @@ std::pair<double, double> half_density_ends(std::vector<std::pair<double, double
   // smooth over scan lines and sampling, narrow beside the spread), looked at every 2.5 mm.
   constexpr double kWindow = 0.02, kStep = 0.0025, kPlateauFrom = 0.03, kPlateauTo = 0.13, kLongestTail = 0.025;
   constexpr double kMinPlateau = 16;  // points per window for the level to mean anything
+  constexpr double kNoiseFloor = 0.125;  // of the level: below it, stray points, not the step
   std::sort(along.begin(), along.end());
   std::vector<double> position(along.size()), weight_before(along.size() + 1, 0.0);
   for (std::size_t i = 0; i < along.size(); ++i) position[i] = along[i].first, weight_before[i + 1] = weight_before[i] + along[i].second;
@@ -43,9 +44,15 @@ std::pair<double, double> half_density_ends(std::vector<std::pair<double, double
     std::nth_element(plateau.begin(), plateau.begin() + std::ptrdiff_t(plateau.size() / 2), plateau.end());
     const double level = plateau[plateau.size() / 2];
     if (level < kMinPlateau) return 0.0;
+    // The blurred step starts where the density leaves the noise floor: a lone stray point a
+    // few centimetres out (seed 0's table: one of weight 1, 1.5 cm past the rest) must not use
+    // up the step's length.
+    double from = 0;
+    while (density(extreme + inward * from) < level * kNoiseFloor)
+      if ((from += kStep) >= kPlateauFrom) return 0.0;
     double before = density(extreme);
     if (before >= level / 2) return 0.0;
-    for (double d = kStep; d <= kLongestTail + 1e-9; d += kStep) {
+    for (double d = kStep; d <= from + kLongestTail + 1e-9; d += kStep) {
       const double now = density(extreme + inward * d);
       if (now >= level / 2) return d - kStep * (now - level / 2) / std::max(now - before, 1e-9);
       before = now;

@@ -430,6 +430,30 @@ TEST(Planes, AHorizontalSurfaceEndsWhereItsDensityHalvesNotWhereItsNoiseReaches)
   EXPECT_NEAR(extreme.y(), 0.8, 0.006);
 }
 
+// One stray point 2 cm past a blurred edge's last points (seed 0's table: 1.5 cm) is where the
+// density search starts from; the step it looks for is then further in than a blurred step is
+// long, unless the search starts where the density leaves the noise floor.
+TEST(Planes, AStrayPointPastABlurredEdgeDoesNotHoldTheEndOut) {
+  PointCloud c;
+  Rng rng(3);
+  testing::add_rectangle(c, {0, 0, 0.75}, {1.2, 0, 0}, {0, 0.8, 0}, {0, 0, 1}, 0.007, 0, rng, 0.001);
+  for (auto& p : c.points) p.x() += float(rng.normal(0, 0.006));
+  float last = -1e9f;
+  for (const auto& p : c.points) last = std::max(last, p.x());
+  c.points.emplace_back(last + 0.02f, 0.4f, 0.75f);
+  c.normals.emplace_back(0, 0, 1);
+  c.rgb.push_back(0);
+  planes::Params params;
+  planes::Report report;
+  const auto set = planes::find_planes(c, params, 1, report);
+  ASSERT_EQ(set.planes.size(), 1u);
+  double lo = 1e9, hi = -1e9;
+  const PlaneFrame frame = set.planes[0].frame(set.up());
+  for (const auto& q : set.planes[0].hull) lo = std::min(lo, frame.from_plane(q).x()), hi = std::max(hi, frame.from_plane(q).x());
+  EXPECT_NEAR(lo, 0.0, 0.006);
+  EXPECT_NEAR(hi, 1.2, 0.006);
+}
+
 // The normal sphere's axes follow every vertical face, the room's directions only the walls: with
 // a large front turned 1.2 degrees (more vertical points than the walls have) the axes are off,
 // and a 2.5 m table aligned with the walls, its long edges blurred by range noise, must be cut
