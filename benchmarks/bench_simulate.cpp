@@ -14,6 +14,7 @@
 #include "raycaster.hpp"
 #include "semap/common/threads.hpp"
 #include "sensors.hpp"
+#include "urdf_scene.hpp"
 
 namespace {
 
@@ -119,6 +120,46 @@ void open3d_raycast(benchmark::State& state) {
 }
 BENCHMARK(open3d_raycast)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 #endif
+
+// Typing a URDF scene of N links (issue 30: 100 000 links took 224 s): a flat grid of counter
+// blocks, each with a board on top and a drawer with its handle, under one root. Near-linear
+// scaling is the target: the time per link should stay about flat from 1 000 to 100 000.
+std::string grid_urdf(int blocks) {
+  std::string urdf = "<robot name=\"grid\"><link name=\"root\"/>";
+  auto link = [&](const std::string& name, const std::string& size) {
+    urdf += "<link name=\"" + name + "\"><visual><geometry><box size=\"" + size + "\"/></geometry></visual></link>";
+  };
+  auto joint = [&](const std::string& type, const std::string& parent, const std::string& child, double x, double y, double z) {
+    urdf += "<joint name=\"" + child + "_j\" type=\"" + type + "\"><parent link=\"" + parent + "\"/><child link=\"" + child +
+            "\"/><origin xyz=\"" + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(z) +
+            "\"/><axis xyz=\"1 0 0\"/><limit lower=\"0\" upper=\"0.4\" effort=\"1\" velocity=\"1\"/></joint>";
+  };
+  for (int b = 0; b < blocks; ++b) {
+    const double x = 0.7 * (b % 200), y = 1.5 * (b / 200);
+    const std::string n = std::to_string(b);
+    link("block" + n, "0.6 0.6 0.8");
+    joint("fixed", "root", "block" + n, x, y, 0.4);
+    link("top" + n, "0.62 0.62 0.03");
+    joint("fixed", "root", "top" + n, x, y, 0.815);
+    link("drawer" + n, "0.02 0.5 0.3");
+    joint("prismatic", "block" + n, "drawer" + n, 0.31, 0, 0.1);
+    link("handle" + n, "0.02 0.3 0.02");
+    joint("fixed", "drawer" + n, "handle" + n, 0.03, 0, 0);
+  }
+  return urdf + "</robot>";
+}
+
+void semap_classify_links(benchmark::State& state) {
+  const std::string urdf = grid_urdf(int(state.range(0)) / 4);
+  const semap::simulate::Scene parsed = semap::simulate::scene_from_urdf(urdf, "grid.urdf");
+  for (auto _ : state) {
+    semap::simulate::Scene scene = parsed;
+    semap::simulate::classify(scene);
+    benchmark::DoNotOptimize(scene.links.data());
+  }
+  state.SetItemsProcessed(std::int64_t(state.iterations()) * state.range(0));
+}
+BENCHMARK(semap_classify_links)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK(semap_raycast)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(semap_raycast_single)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -9,12 +9,14 @@ add_library(semap_common STATIC
   src/image.cpp
   src/log.cpp
   src/memory.cpp
+  src/output_target.cpp
   src/pcd_io.cpp
   src/plot.cpp
   src/pointcloud.cpp
   src/progress.cpp
   src/provenance.cpp
   src/raw_scan.cpp
+  src/signals.cpp
   src/stage.cpp
   src/subprocess.cpp
   src/threads.cpp

@@ -12,25 +12,32 @@ cd "$(dirname "$0")/.."
 seconds=${1:-600}
 parallel=${2:-2}
 CC=clang CXX=clang++ cmake -G Ninja -S . -B build-fuzz -DSEMAP_FUZZ=ON -DSEMAP_BUILD_TESTS=OFF -DSEMAP_BUILD_BENCHMARKS=OFF >/dev/null
-ninja -C build-fuzz fuzz_pcd fuzz_hdf5 fuzz_config fuzz_urdf >/dev/null
+ninja -C build-fuzz fuzz_pcd fuzz_pcd_header fuzz_hdf5 fuzz_config fuzz_urdf fuzz_bag >/dev/null
 bad=build/test-artifacts/bad_inputs
 [[ -d $bad ]] || { echo "run the e2e test BadInputCorpus first (it writes $bad)"; exit 2; }
 work=build-fuzz/corpus
-mkdir -p $work/{pcd,hdf5,config,urdf} build-fuzz/findings
+mkdir -p $work/{pcd,pcd_header,hdf5,config,urdf,bag} build-fuzz/findings
 cp $bad/*.pcd $work/pcd/; cp $bad/*.h5 $work/hdf5/; cp $bad/*.toml configs/*.toml tests/pipelines/*.toml $work/config/
 cp $bad/*.urdf* $work/urdf/
+cp $bad/*.bag $work/bag/
+# the size fields' harness reads numbers first: seeds of zeros and of the corpus's lies
+head -c 64 /dev/zero >$work/pcd_header/zeros
+printf '\x00\x00\x00\x80\x00\x00\x00\x00\x00\x00\x00\x80\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x40\x08\x00\x00\x00' >$work/pcd_header/wraps
 for d in fuzz/regressions/*/; do [[ -d $d ]] && cp "$d"* "$work/$(basename "$d")/" 2>/dev/null || true; done
 run() {
   # libhdf5 asks malloc for what a corrupt header claims (17 GB seen); a stage never touches it,
   # but ASan's shadow would. As under a memory limit, allocations over 1 GB return NULL and
   # libhdf5 reports the file corrupt (docs/hardening.md).
+  # The other harnesses must not allocate what a header claims: over 2 GB is a finding there.
+  local malloc_limit=2048
+  [[ $1 == hdf5 ]] && malloc_limit=65536
   LSAN_OPTIONS=suppressions=fuzz/lsan.supp ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=1024:suppressions=fuzz/asan.supp \
-    build-fuzz/bin/fuzz_$1 -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=65536 -timeout=25 -print_final_stats=1 \
+    build-fuzz/bin/fuzz_$1 -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=$malloc_limit -timeout=25 -print_final_stats=1 \
     -artifact_prefix=build-fuzz/findings/$1- $work/$1 >build-fuzz/$1.log 2>&1 || true
 }
 shift $(( $# < 2 ? $# : 2 ))
 harnesses=("$@")
-(( ${#harnesses[@]} )) || harnesses=(pcd hdf5 config urdf)
+(( ${#harnesses[@]} )) || harnesses=(pcd pcd_header hdf5 config urdf bag)
 for ((i = 0; i < ${#harnesses[@]}; i += parallel)); do
   for h in "${harnesses[@]:i:parallel}"; do run "$h" & done
   wait
@@ -44,7 +51,7 @@ done
   echo
   echo "| harness | seconds | executions | executions/s | coverage (edges) | corpus files | findings |"
   echo "|---|---|---|---|---|---|---|"
-  for h in pcd hdf5 config urdf; do
+  for h in pcd pcd_header hdf5 config urdf bag; do
     log=build-fuzz/$h.log
     [[ -f $log ]] || continue
     ran=$(grep -o 'Done [0-9]* runs in [0-9]* second' $log | grep -o 'in [0-9]*' | grep -o '[0-9]*' || echo "stopped")

@@ -45,24 +45,26 @@ ParamValue convert(const toml::node& node, const ParamSpec& spec, const std::str
   auto number = [&](double v) {
     return spec.type == ParamType::Integer ? format_value(ParamValue(std::int64_t(v))) : format_value(ParamValue(v));
   };
-  auto check_range = [&](double v) {
+  // `given` is the value as the user wrote it (an integer stays exact: 2^63-1 is no double).
+  auto check_range = [&](double v, const std::string& given) {
     if (!std::isfinite(v)) throw InputError(origin, prefix + " must be finite");
-    if (spec.min && v < *spec.min)
-      throw InputError(origin, prefix + " = " + number(v) + " is below the minimum " + number(*spec.min));
-    if (spec.max && v > *spec.max)
-      throw InputError(origin, prefix + " = " + number(v) + " is above the maximum " + number(*spec.max));
+    if (spec.min && v < *spec.min) throw InputError(origin, prefix + " = " + given + " is below the minimum " + number(*spec.min));
+    if (spec.max && v > *spec.max) throw InputError(origin, prefix + " = " + given + " is above the maximum " + number(*spec.max));
+    if (spec.smallest_on && v != 0 && v < *spec.smallest_on)
+      throw InputError(origin, prefix + " = " + given + ": 0 turns it off, any other value must be at least " + number(*spec.smallest_on) +
+                                   " (" + spec.bound_reason + ")");
   };
   switch (spec.type) {
     case ParamType::Integer: {
       if (!node.is_integer()) throw bad_type();
       const std::int64_t v = *node.value<std::int64_t>();
-      check_range(double(v));
+      check_range(double(v), std::to_string(v));
       return v;
     }
     case ParamType::Real: {
       if (!node.is_number()) throw bad_type();
       const double v = *node.value<double>();
-      check_range(v);
+      check_range(v, format_value(ParamValue(v)));
       return v;
     }
     case ParamType::Boolean:
@@ -91,6 +93,11 @@ ParamSpec integer_param(std::string name, std::int64_t def, std::string unit, st
 ParamSpec real_param(std::string name, double def, std::string unit, std::string description,
                      std::optional<double> min, std::optional<double> max) {
   return {std::move(name), ParamType::Real, def, std::move(unit), std::move(description), min, max, {}};
+}
+ParamSpec off_or_at_least(ParamSpec spec, double smallest, std::string reason) {
+  spec.smallest_on = smallest;
+  spec.bound_reason = std::move(reason);
+  return spec;
 }
 ParamSpec bool_param(std::string name, bool def, std::string description) {
   return {std::move(name), ParamType::Boolean, def, "", std::move(description), std::nullopt, std::nullopt, {}};

@@ -4,7 +4,9 @@ extern "C" {
 #include <lzf.h>
 }
 
+#include <algorithm>
 #include <charconv>
+#include <optional>
 #include <functional>
 #include <cmath>
 #include <cstring>
@@ -13,6 +15,7 @@ extern "C" {
 
 #include "semap/common/atomic_file.hpp"
 #include "semap/common/error.hpp"
+#include "semap/common/memory.hpp"
 
 namespace semap {
 namespace {
@@ -20,7 +23,9 @@ namespace {
 // Upper bounds that keep a lying header from making us allocate absurd amounts.
 constexpr std::uint64_t kMaxFields = 1024;
 constexpr std::uint64_t kMaxCount = 1 << 16;
-constexpr std::uint64_t kMaxLzfRatio = 128;  // LZF expands at most ~100x
+// The longest LZF back reference, 3 bytes, copies 264: no stream decodes to more than 88 times
+// its size (plus a literal byte or so).
+constexpr std::uint64_t kMaxLzfRatio = 88;
 
 struct Field {
   std::string name;
@@ -37,6 +42,40 @@ struct Header {
   float viewpoint[7] = {0, 0, 0, 1, 0, 0, 0};
   std::size_t data_offset = 0;
 };
+
+// a * b, or an InputError when it does not fit in 64 bits (a header's sizes multiplied).
+std::uint64_t checked_product(const std::string& file, std::uint64_t a, std::uint64_t b, const std::string& what) {
+  std::uint64_t product = 0;
+  if (__builtin_mul_overflow(a, b, &product)) throw InputError(file, "header " + what + " is too large (" + std::to_string(a) + " x " + std::to_string(b) + ")");
+  return product;
+}
+
+// The size an LZF stream decodes to, walking its control bytes without writing anything, or
+// nullopt when it is not a valid stream (a back reference before its start, cut short): a
+// header's claimed size is checked against this before anything is allocated.
+std::optional<std::uint64_t> lzf_decoded_size(const unsigned char* in, std::uint64_t size) {
+  std::uint64_t i = 0, out = 0;
+  while (i < size) {
+    const unsigned ctrl = in[i++];
+    if (ctrl < 32) {  // a literal run of ctrl + 1 bytes
+      if (size - i < ctrl + 1) return std::nullopt;
+      i += ctrl + 1;
+      out += ctrl + 1;
+      continue;
+    }
+    std::uint64_t length = ctrl >> 5;
+    std::uint64_t back = std::uint64_t(ctrl & 31) << 8;
+    if (length == 7) {
+      if (i >= size) return std::nullopt;
+      length += in[i++];
+    }
+    if (i >= size) return std::nullopt;
+    back += in[i++];
+    if (back + 1 > out) return std::nullopt;
+    out += length + 2;
+  }
+  return out;
+}
 
 std::vector<std::string> split_words(const std::string& line) {
   std::istringstream in(line);
@@ -76,7 +115,12 @@ Header parse_header(const std::string& file, const std::string& bytes) {
     if (key == "FIELDS" || key == "COLUMNS") {
       if (values.empty() || values.size() > kMaxFields) throw InputError(file, "header FIELDS has " + std::to_string(values.size()) + " entries");
       h.fields.clear();
-      for (const auto& v : values) h.fields.push_back(Field{v});
+      for (const auto& v : values) {
+        // PCL's "_" padding fields may repeat; a named field twice leaves which one is meant open
+        if (v != "_" && std::any_of(h.fields.begin(), h.fields.end(), [&](const Field& f) { return f.name == v; }))
+          throw InputError(file, "header FIELDS names " + v + " twice");
+        h.fields.push_back(Field{v});
+      }
     } else if (key == "SIZE") {
       for (const auto& v : values) sizes.push_back(parse_count(file, key, v));
     } else if (key == "TYPE") {
@@ -100,6 +144,12 @@ Header parse_header(const std::string& file, const std::string& bytes) {
         const auto r = std::from_chars(values[i].data(), values[i].data() + values[i].size(), h.viewpoint[i]);
         if (r.ec != std::errc() || !std::isfinite(h.viewpoint[i])) throw InputError(file, "header VIEWPOINT has a bad number '" + values[i] + "'");
       }
+      // the sensor's orientation: a rotation, so a unit quaternion (PCL writes 1 0 0 0)
+      const double norm = std::sqrt(double(h.viewpoint[3]) * h.viewpoint[3] + double(h.viewpoint[4]) * h.viewpoint[4] +
+                                    double(h.viewpoint[5]) * h.viewpoint[5] + double(h.viewpoint[6]) * h.viewpoint[6]);
+      if (std::abs(norm - 1.0) > 0.01)
+        throw InputError(file, "header VIEWPOINT's orientation " + values[3] + " " + values[4] + " " + values[5] + " " + values[6] +
+                                   " is not a unit quaternion (norm " + std::to_string(norm) + ")");
     } else if (key == "DATA") {
       if (values.size() != 1) throw InputError(file, "header DATA needs one value");
       h.data = values[0];
@@ -128,7 +178,7 @@ Header parse_header(const std::string& file, const std::string& bytes) {
     f.size = std::uint32_t(sizes[i]);
     f.count = std::uint32_t(counts[i]);
     f.offset = offset;
-    offset += std::uint64_t(f.size) * f.count;
+    offset += std::uint64_t(f.size) * f.count;  // at most 1024 fields of 8 x 65536 bytes: no overflow
   }
   h.point_step = offset;
   if (!have_width) throw InputError(file, "header has no WIDTH");
@@ -136,10 +186,11 @@ Header parse_header(const std::string& file, const std::string& bytes) {
   if (h.height == 0 && h.width != 0) throw InputError(file, "header HEIGHT is 0");
   if (h.width > std::numeric_limits<std::uint32_t>::max() || h.height > std::numeric_limits<std::uint32_t>::max())
     throw InputError(file, "header WIDTH or HEIGHT too large");
-  if (!have_points) h.points = h.width * h.height;
-  if (h.points != h.width * h.height)
-    throw InputError(file, "header POINTS " + std::to_string(h.points) + " differs from WIDTH x HEIGHT = " +
-                               std::to_string(h.width * h.height));
+  const std::uint64_t grid = checked_product(file, h.width, h.height, "WIDTH x HEIGHT");
+  if (!have_points) h.points = grid;
+  if (h.points != grid)
+    throw InputError(file, "header POINTS " + std::to_string(h.points) + " differs from WIDTH x HEIGHT = " + std::to_string(grid));
+  checked_product(file, h.points, h.point_step, "POINTS x the point's bytes");
   if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed")
     throw InputError(file, "unknown DATA format '" + h.data + "'");
   return h;
@@ -191,10 +242,11 @@ std::string ascii_to_binary(const std::string& file, const Header& h, const std:
   std::uint64_t values_per_point = 0;
   for (const auto& f : h.fields) values_per_point += f.count;
   const std::uint64_t available = bytes.size() - h.data_offset;
-  if (h.points > 0 && available < h.points * values_per_point)  // each value takes at least 1 byte and a separator
+  // each value takes at least 1 byte and a separator (the last one's may be the file's end)
+  if (h.points > 0 && available + 1 < checked_product(file, h.points, 2 * values_per_point, "POINTS x values"))
     throw InputError(file, "truncated: header declares " + std::to_string(h.points) + " points but the ASCII data is only " +
                                std::to_string(available) + " bytes");
-  std::string out(h.points * h.point_step, '\0');
+  std::string out(h.points * h.point_step, '\0');  // at most 4 times the text: 8-byte values from 2 characters
   const char* p = bytes.data() + h.data_offset;
   const char* end = bytes.data() + bytes.size();
   auto skip_space = [&] { while (p < end && (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r')) ++p; };
@@ -249,7 +301,7 @@ PointCloud read_pcd(const std::filesystem::path& path) {
     std::uint32_t compressed = 0, uncompressed = 0;
     std::memcpy(&compressed, bytes.data() + h.data_offset, 4);
     std::memcpy(&uncompressed, bytes.data() + h.data_offset + 4, 4);
-    if (uncompressed != data_size)
+    if (std::uint64_t(uncompressed) != data_size)
       throw InputError(file, "binary_compressed data holds " + std::to_string(uncompressed) + " bytes but the header declares " +
                                  std::to_string(h.points) + " points of " + std::to_string(h.point_step) + " bytes");
     if (compressed > available - 8)
@@ -257,6 +309,14 @@ PointCloud read_pcd(const std::filesystem::path& path) {
     if (data_size > std::uint64_t(compressed) * kMaxLzfRatio + 1024)
       throw InputError(file, "binary_compressed sizes are inconsistent (" + std::to_string(compressed) + " bytes cannot expand to " +
                                  std::to_string(data_size) + ")");
+    // What the stream really decodes to, before the buffer it claims is allocated.
+    const auto decodes_to = lzf_decoded_size(reinterpret_cast<const unsigned char*>(bytes.data() + h.data_offset + 8), compressed);
+    if (!decodes_to) throw InputError(file, "corrupt binary_compressed data (not an LZF stream)");
+    if (*decodes_to != data_size)
+      throw InputError(file, "corrupt binary_compressed data: it decodes to " + std::to_string(*decodes_to) + " bytes, the header declares " +
+                                 std::to_string(data_size));
+    require_memory(data_size + h.points * sizeof(float) * 8, file, "decoding " + std::to_string(h.points) + " points",
+                   "the file is larger than this machine can read");
     decoded.resize(data_size);
     if (data_size > 0) {
       const unsigned int got = lzf_decompress(bytes.data() + h.data_offset + 8, compressed, decoded.data(), unsigned(data_size));

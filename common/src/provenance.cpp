@@ -62,6 +62,11 @@ std::string encode_sidecar(const Provenance& p) {
   toml::array inputs;
   for (const auto& in : p.inputs) inputs.push_back(toml::table{{"name", in.name}, {"path", in.path}, {"sha256", in.sha256}});
   table.insert("inputs", std::move(inputs));
+  if (!p.files.empty()) {
+    toml::array files;
+    for (const auto& f : p.files) files.push_back(f);
+    table.insert("files", std::move(files));
+  }
   std::ostringstream out;
   out << "# semap provenance of " << p.artifact_type << "\n" << table << "\n";
   return out.str();
@@ -94,6 +99,9 @@ std::optional<Provenance> read_provenance(const fs::path& artifact) {
       p.seed = std::uint64_t(file.integer_attribute("/", "seed"));
       p.threads = file.integer_attribute("/", "threads");
       p.inputs = decode_inputs(file.string_attribute("/", "inputs"));
+      // The file's own hash cannot be inside it: its sidecar holds it, as for every other file.
+      if (const fs::path sidecar = sidecar_path(artifact); fs::is_regular_file(sidecar))
+        p.artifact_sha256 = toml::parse_file(sidecar.string())["artifact_sha256"].value_or(std::string());
       return p;
     }
     const fs::path sidecar = sidecar_path(artifact);
@@ -116,6 +124,9 @@ std::optional<Provenance> read_provenance(const fs::path& artifact) {
                             (*in)["sha256"].value_or(std::string())});
       }
     }
+    if (const auto* files = t["files"].as_array())
+      for (const auto& node : *files)
+        if (const auto* f = node.as_string()) p.files.push_back(f->get());
     return p;
   } catch (const std::exception&) {
     return std::nullopt;

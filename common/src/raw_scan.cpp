@@ -38,6 +38,9 @@ Eigen::Isometry3d rigid_from_row_major(const std::vector<double>& v, const std::
   if (!m.allFinite() || (rotation * rotation.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-4 ||
       std::abs(rotation.determinant() - 1) > 1e-4 || (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
     throw InputError(origin, "is not a rigid transform");
+  if (m.topRightCorner<3, 1>().cwiseAbs().maxCoeff() > kMaxCoordinate)
+    throw InputError(origin, "is a pose " + std::to_string(m.topRightCorner<3, 1>().norm()) + " m from the map's origin, beyond the " +
+                                 std::to_string(int(kMaxCoordinate)) + " m a map's float coordinates hold to a millimetre");
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.matrix() = m;
   return t;
@@ -78,6 +81,8 @@ RawScan read_raw_scan(const std::filesystem::path& path, bool with_images) {
   if (odometry.size() != 3) throw InputError(name, "dataset /odometry is not [3]");
   for (double v : odometry)
     if (!std::isfinite(v)) throw InputError(name, "odometry is not finite");
+  if (std::max(std::abs(odometry[0]), std::abs(odometry[1])) > kMaxCoordinate)
+    throw InputError(name, "odometry puts the scan beyond " + std::to_string(int(kMaxCoordinate)) + " m of the map's origin");
   scan.odometry_x = odometry[0];
   scan.odometry_y = odometry[1];
   scan.odometry_yaw = odometry[2];
@@ -94,6 +99,9 @@ RawScan read_raw_scan(const std::filesystem::path& path, bool with_images) {
     const auto origin = file.read<float>(g + "/sensor_origin").data;
     if (origin.size() != 3) throw InputError(name, "dataset " + g + "/sensor_origin is not [3]");
     sweep.sensor_origin = Eigen::Vector3f(origin[0], origin[1], origin[2]);
+    if (!sweep.sensor_origin.allFinite() || sweep.sensor_origin.cwiseAbs().maxCoeff() > kMaxCoordinate)
+      throw InputError(name, "dataset " + g + "/sensor_origin (the laser's centre) is not finite or not within " +
+                                 std::to_string(int(kMaxCoordinate)) + " m");
     sweep.base_from_sweep = rigid_from_row_major(file.read<double>(g + "/base_from_sweep").data, name + ": " + g + "/base_from_sweep");
     scan.sweeps.push_back(std::move(sweep));
   }
@@ -113,7 +121,10 @@ RawScan read_raw_scan(const std::filesystem::path& path, bool with_images) {
     image.width = int(file.integer_attribute(g, "width"));
     image.height = int(file.integer_attribute(g, "height"));
     if (image.sweep < 0 || image.sweep >= int(scan.sweeps.size())) throw InputError(name, g + "@sweep names no sweep");
-    if (image.fx <= 0 || image.fy <= 0) throw InputError(name, g + "/intrinsics has a non-positive focal length");
+    // under a pixel a whole field of view falls into one pixel: no camera has such a focal length
+    if (!(image.fx >= 1 && image.fy >= 1) || !std::isfinite(image.fx) || !std::isfinite(image.fy))
+      throw InputError(name, g + "/intrinsics has a focal length that is not a number of at least 1 pixel");
+    if (!std::isfinite(image.cx) || !std::isfinite(image.cy)) throw InputError(name, g + "/intrinsics has a principal point that is not finite");
     scan.images.push_back(std::move(image));
   }
   return scan;

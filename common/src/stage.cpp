@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -14,6 +15,7 @@
 #include "semap/common/hdf5.hpp"
 #include "semap/common/log.hpp"
 #include "semap/common/pcd_io.hpp"
+#include "semap/common/signals.hpp"
 #include "semap/common/threads.hpp"
 
 namespace semap {
@@ -57,9 +59,38 @@ std::string staleness(const fs::path& output, const StageSpec& spec, const Confi
   if (p->config_hash != config.hash()) return "config of " + output.string() + " differs";
   if (p->seed != seed) return "seed of " + output.string() + " differs";
   if (p->inputs != inputs) return "inputs of " + output.string() + " changed";
-  if (!is_hdf5_path(output) && p->artifact_sha256 != content_hash(output))
+  if (p->artifact_sha256 != content_hash(output))
     return output.string() + " does not match its provenance (modified or partly replaced)";
   return "";
+}
+
+// Every file below a folder the stage filled, relative, for its provenance's file list.
+std::vector<std::string> files_below(const fs::path& folder) {
+  std::vector<std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(folder))
+    if (!entry.is_directory()) files.push_back(entry.path().lexically_relative(folder).generic_string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// A library's write that failed (HDF5, PNG) is the user's to fix when the disk is full or the
+// folder read-only: then it is said so, naming the target; otherwise it stays what it was.
+template <typename Write>
+void writing(const fs::path& target, Write&& write) {
+  try {
+    write();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception&) {
+    if (!why_unwritable(target).empty()) throw_write_failure(target, 0);
+    throw;
+  }
+}
+
+std::vector<fs::path> all_inputs(const std::map<std::string, std::vector<fs::path>>& inputs) {
+  std::vector<fs::path> out;
+  for (const auto& [name, paths] : inputs) out.insert(out.end(), paths.begin(), paths.end());
+  return out;
 }
 
 std::string column(std::string text, std::size_t width) {
@@ -123,17 +154,9 @@ void StageContext::write_bytes(const std::string& output_name, const std::string
   Provenance p = provenance(artifact_type, schema_version);
   p.artifact_sha256 = sha256_hex(bytes);
   AtomicFile data(target);
-  {
-    std::ofstream out(data.temp_path(), std::ios::binary);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    if (!out.flush()) throw InternalError("cannot write " + data.temp_path().string());
-  }
+  write_temporary(data, bytes);
   AtomicFile sidecar(sidecar_path(target));
-  {
-    std::ofstream out(sidecar.temp_path(), std::ios::binary);
-    out << encode_sidecar(p);
-    if (!out.flush()) throw InternalError("cannot write " + sidecar.temp_path().string());
-  }
+  write_temporary(sidecar, encode_sidecar(p));
   // The artifact is renamed before its sidecar: a kill in between leaves a sidecar whose
   // hash does not match, which the runner treats as out of date.
   pending_.push_back(std::move(data));
@@ -142,23 +165,32 @@ void StageContext::write_bytes(const std::string& output_name, const std::string
 
 void StageContext::write_hdf5(const std::string& output_name, const std::string& artifact_type,
                               std::int64_t schema_version, const std::function<void(H5File&)>& fill) {
-  AtomicFile data(output(output_name));
-  H5File file = H5File::create(data.temp_path());
-  fill(file);
-  write_provenance(file, provenance(artifact_type, schema_version));
-  file.close();
+  const fs::path& target = output(output_name);
+  AtomicFile data(target);
+  Provenance p = provenance(artifact_type, schema_version);
+  writing(target, [&] {
+    H5File file = H5File::create(data.temp_path());
+    fill(file);
+    write_provenance(file, p);
+    file.close();
+  });
+  // Its hash in a sidecar, as for every file artifact, so an edited HDF5 file is out of date too.
+  p.artifact_sha256 = sha256_file(data.temp_path());
+  AtomicFile sidecar(fs::path(target.string() + ".provenance.toml"));
+  write_temporary(sidecar, encode_sidecar(p));
   pending_.push_back(std::move(data));
+  pending_.push_back(std::move(sidecar));
 }
 
 void StageContext::write_directory(const std::string& output_name, const std::string& artifact_type,
                                    std::int64_t schema_version, const std::function<void(const fs::path&)>& fill) {
-  auto folder = std::make_unique<AtomicDirectory>(output(output_name));
-  fill(folder->temp_path());
+  const fs::path& target = output(output_name);
+  auto folder = std::make_unique<AtomicDirectory>(target);
+  writing(target, [&] { fill(folder->temp_path()); });
   Provenance p = provenance(artifact_type, schema_version);
   p.artifact_sha256 = content_hash(folder->temp_path());
-  std::ofstream out(folder->temp_path() / "provenance.toml", std::ios::binary);
-  out << encode_sidecar(p);
-  if (!out.flush()) throw InternalError("cannot write " + (folder->temp_path() / "provenance.toml").string());
+  p.files = files_below(folder->temp_path());  // what the stage may replace next time (output_target.hpp)
+  write_whole_file(folder->temp_path() / "provenance.toml", encode_sidecar(p), target);
   pending_directories_.push_back(std::move(folder));
 }
 
@@ -217,6 +249,7 @@ std::string stage_help(const StageSpec& spec) {
       range = " [" + (p.min ? format_value(ParamValue(*p.min)) : std::string("-inf")) + ", " +
               (p.max ? format_value(ParamValue(*p.max)) : std::string("inf")) + "]";
     }
+    if (p.smallest_on) range += " (0: off; else at least " + format_value(ParamValue(*p.smallest_on)) + ": " + p.bound_reason + ")";
     if (!p.choices.empty()) {
       range = " [one of:";
       for (const auto& c : p.choices) range += " " + c;
@@ -237,7 +270,16 @@ std::string stage_help(const StageSpec& spec) {
   return out.str();
 }
 
+std::uint64_t parse_seed(const std::string& text) {
+  std::uint64_t seed = 0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), seed);
+  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size())
+    throw InputError("--seed", "'" + text + "' is not a whole number from 0 to 18446744073709551615");
+  return seed;
+}
+
 int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<void(StageContext&)>& body) {
+  clean_up_on_termination_signals();
   const std::string program = "semap-" + spec.name;
   auto fail = [&](int code, const std::string& message) {
     std::fprintf(stderr, "%s: %s\n", program.c_str(), one_line(message).c_str());
@@ -250,14 +292,14 @@ int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<
     std::string config_file;
     std::vector<std::string> sets, ins, outs;
     int threads = 0;
-    std::uint64_t seed = 0;
+    std::string seed_text = "0";
     app.add_flag("-h,--help", help);
     app.add_option("--config", config_file);
     app.add_option("--set", sets)->take_all();
     app.add_option("--in", ins)->take_all();
     app.add_option("--out", outs)->take_all();
     app.add_option("--threads", threads)->check(CLI::Range(0, 1024));
-    app.add_option("--seed", seed);
+    app.add_option("--seed", seed_text);
     app.add_flag("--status", status);
     app.add_flag("--verbose", verbose);
     try {
@@ -269,6 +311,7 @@ int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<
       std::cout << stage_help(spec);
       return kExitOk;
     }
+    const std::uint64_t seed = parse_seed(seed_text);
 
     std::map<std::string, std::vector<fs::path>> inputs;
     for (const auto& text : ins) {
@@ -295,6 +338,8 @@ int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<
     }
     for (const auto& port : spec.outputs)
       if (port.required && !outputs.count(port.name)) throw InputError("--out", "missing required output " + port.name + "=PATH");
+    // Before any work: an output that must not be written costs one line, not the user's files.
+    for (const auto& [name, path] : outputs) check_output_target(path, find_port(spec.outputs, name)->kind, all_inputs(inputs));
 
     Config config = load_config(config_file.empty() ? std::nullopt : std::optional<fs::path>(config_file), spec.section(),
                                 spec.params, sets);

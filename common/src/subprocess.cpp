@@ -10,7 +10,10 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
+#include <thread>
 
 #include "semap/common/error.hpp"
 
@@ -18,6 +21,21 @@ namespace semap {
 namespace fs = std::filesystem;
 
 namespace {
+
+// Children started and not yet reaped, for stop_live_children.
+std::mutex& children_mutex() {
+  static std::mutex* m = new std::mutex;  // never destroyed: a signal may come at exit
+  return *m;
+}
+std::set<pid_t>& live_children() {
+  static std::set<pid_t>* children = new std::set<pid_t>;
+  return *children;
+}
+void forget_child(pid_t pid) {
+  std::lock_guard lock(children_mutex());
+  live_children().erase(pid);
+}
+
 fs::path temp_capture(const char* what) {
   char pattern[] = "/tmp/semap-capture-XXXXXX";
   const int fd = ::mkstemp(pattern);
@@ -55,6 +73,9 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const ProcessOp
   if (pid_ < 0) throw InternalError(std::string("fork failed: ") + std::strerror(errno));
   if (pid_ == 0) {
     ::close(exec_error_pipe[0]);
+    sigset_t none;  // a parent that waits for its signals in a thread blocks them; the child must not
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
     if (die_with_parent) ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (capture_) {
       const int out = ::open(stdout_file_.c_str(), O_WRONLY | O_TRUNC);
@@ -72,6 +93,10 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const ProcessOp
     (void)!::write(exec_error_pipe[1], &e, sizeof e);
     ::_exit(127);
   }
+  {
+    std::lock_guard lock(children_mutex());
+    live_children().insert(pid_);
+  }
   ::close(exec_error_pipe[1]);
   int child_errno = 0;
   const ssize_t got = ::read(exec_error_pipe[0], &child_errno, sizeof child_errno);
@@ -79,6 +104,7 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const ProcessOp
   if (got == sizeof child_errno) {
     ::waitpid(pid_, nullptr, 0);
     reaped_ = true;
+    forget_child(pid_);
     throw InternalError("cannot start " + argv[0] + ": " + std::strerror(child_errno));
   }
 }
@@ -87,6 +113,7 @@ ChildProcess::~ChildProcess() {
   if (!reaped_ && pid_ > 0) {
     ::kill(pid_, SIGKILL);
     ::waitpid(pid_, nullptr, 0);
+    forget_child(pid_);
   }
   std::error_code ec;
   if (capture_ && !stdout_file_.empty()) {
@@ -116,6 +143,7 @@ ProcessResult ChildProcess::wait() {
     if (errno != EINTR) throw InternalError(std::string("wait failed: ") + std::strerror(errno));
   }
   reaped_ = true;
+  forget_child(pid_);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   result.cpu_seconds = double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
                        double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
@@ -127,6 +155,25 @@ ProcessResult ChildProcess::wait() {
     result.stderr_text = slurp_and_remove(stderr_file_);
   }
   return result;
+}
+
+void stop_live_children(int signal_number, std::chrono::seconds grace) {
+  std::set<pid_t> children;
+  {
+    std::lock_guard lock(children_mutex());
+    children = live_children();
+  }
+  for (pid_t pid : children) ::kill(pid, signal_number);
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  auto exited = [](pid_t pid) {
+    siginfo_t info{};
+    // WNOWAIT: the thread that waits for the child still reaps it
+    return ::waitid(P_PID, id_t(pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0 || info.si_pid != 0;
+  };
+  for (pid_t pid : children) {
+    while (!exited(pid) && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (!exited(pid)) ::kill(pid, SIGKILL);
+  }
 }
 
 ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options) {

@@ -3,10 +3,17 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <iostream>
+#include <optional>
 #include <set>
 
 #include "pipeline.hpp"
@@ -14,6 +21,8 @@
 #include "semap/common/atomic_file.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hash.hpp"
+#include "semap/common/signals.hpp"
+#include "semap/common/stage.hpp"
 #include "semap/common/subprocess.hpp"
 #include "semap/common/threads.hpp"
 
@@ -62,14 +71,48 @@ std::vector<std::string> command_for(const Step& step, const fs::path& exe, cons
   return argv;
 }
 
+// A command line a POSIX shell runs as it is: words with anything but [A-Za-z0-9_./=:,+-@%]
+// in single quotes, a quote inside as '\'' (the manifest's commands are replayed by hand).
 std::string shell_join(const std::vector<std::string>& argv) {
   std::string out;
   for (const auto& a : argv) {
-    const bool plain = a.find_first_of(" \t\"'$\\") == std::string::npos && !a.empty();
-    out += (out.empty() ? "" : " ") + (plain ? a : "'" + a + "'");
+    const bool plain = !a.empty() && a.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./=:,+-@%") == std::string::npos;
+    std::string quoted = "'";
+    for (const char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    out += (out.empty() ? "" : " ") + (plain ? a : quoted + "'");
   }
   return out;
 }
+
+// One runner at a time in a run folder: the second says who holds it. flock is released by
+// the kernel when its holder dies, however it dies, so a killed runner never leaves it held.
+class RunFolderLock {
+ public:
+  RunFolderLock(const fs::path& folder, const std::string& pipeline) {
+    const fs::path file = folder / ".semap-run.lock";
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw semap::InputError(folder.string(), std::string("cannot lock the run folder: ") + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      std::string holder(256, '\0');
+      const ssize_t n = ::pread(fd_, holder.data(), holder.size(), 0);
+      holder.resize(n > 0 ? std::size_t(n) : 0);
+      while (!holder.empty() && holder.back() == '\n') holder.pop_back();
+      ::close(fd_);
+      throw semap::InputError(folder.string(), "is in use by another semap-run (" + (holder.empty() ? std::string("pid unknown") : holder) +
+                                                   "); wait for it to end or choose another --out");
+    }
+    const std::string me = "pid " + std::to_string(::getpid()) + ", pipeline " + pipeline + "\n";
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, me.data(), me.size(), 0) != ssize_t(me.size())) {
+      // the lock holds all the same; only the message a second runner shows is poorer
+    }
+  }
+  ~RunFolderLock() { ::close(fd_); }
+  RunFolderLock(const RunFolderLock&) = delete;
+  RunFolderLock& operator=(const RunFolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 // Asks the stage itself whether its outputs still match this invocation.
 std::pair<bool, std::string> stage_status(const std::vector<std::string>& argv, const fs::path& out_dir) {
@@ -134,7 +177,15 @@ int run(const Options& options) {
         if (!produced.count(p) && !fs::exists(fs::path(p).is_absolute() ? fs::path(p) : out_dir / p))
           throw semap::InputError(p, "input " + name + " of step " + pipeline.steps[i].name + " not found (relative paths are taken from " + out_dir.string() + ")");
   }
-  fs::create_directories(out_dir);
+  std::error_code made;
+  fs::create_directories(out_dir, made);
+  if (made) throw semap::InputError(out_dir.string(), "cannot create the run folder: " + made.message());
+  std::optional<RunFolderLock> lock;
+  if (!options.dry_run) {
+    lock.emplace(out_dir, pipeline.name);
+    // Temporaries of stages that died by SIGKILL, where no step will write again.
+    semap::remove_dead_temporaries(out_dir);
+  }
 
   nlohmann::json manifest = {{"pipeline", pipeline.name}, {"pipeline_file", pipeline.file.string()},
                              {"out", fs::absolute(out_dir).string()}, {"threads", options.threads}, {"seed", options.seed},
@@ -143,16 +194,28 @@ int run(const Options& options) {
   // Steps that are up to date keep the timings of their last run (the report shows them).
   std::map<std::string, nlohmann::json> last_run;
   if (std::ifstream previous{manifest_path}) {
+    // A manifest that is not the runner's (edited, cut) only loses the earlier timings.
     const auto old = nlohmann::json::parse(previous, nullptr, false);
-    if (old.is_object() && old.contains("steps") && old.at("steps").is_array())
-      for (const auto& s : old.at("steps")) {
-        if (!s.is_object() || !s.contains("name") || !s.at("name").is_string()) continue;
-        if (s.contains("wall_seconds") && s.value("status", "") == "ran")
-          last_run[s.at("name").get<std::string>()] = {{"wall_seconds", s.at("wall_seconds")}, {"cpu_seconds", s.value("cpu_seconds", 0.0)},
-                                                       {"peak_rss_mb", s.value("peak_rss_mb", 0.0)}};
-        else if (s.contains("last_run") && s.at("last_run").is_object())
-          last_run[s.at("name").get<std::string>()] = s.at("last_run");
-      }
+    if (!old.is_object() && !old.is_discarded())
+      std::fprintf(stderr, "semap-run: %s is not a manifest; the timings of earlier runs are dropped\n", manifest_path.string().c_str());
+    if (old.is_discarded())
+      std::fprintf(stderr, "semap-run: %s is not valid JSON; the timings of earlier runs are dropped\n", manifest_path.string().c_str());
+    try {
+      if (old.is_object() && old.contains("steps") && old.at("steps").is_array())
+        for (const auto& s : old.at("steps")) {
+          if (!s.is_object() || !s.contains("name") || !s.at("name").is_string()) continue;
+          if (s.contains("wall_seconds") && s.value("status", "") == "ran")
+            last_run[s.at("name").get<std::string>()] = {{"wall_seconds", s.at("wall_seconds").get<double>()},
+                                                         {"cpu_seconds", s.value("cpu_seconds", 0.0)},
+                                                         {"peak_rss_mb", s.value("peak_rss_mb", 0.0)}};
+          else if (s.contains("last_run") && s.at("last_run").is_object())
+            last_run[s.at("name").get<std::string>()] = s.at("last_run");
+        }
+    } catch (const nlohmann::json::exception&) {
+      std::fprintf(stderr, "semap-run: %s holds values of the wrong kind; the timings of earlier runs are dropped\n",
+                   manifest_path.string().c_str());
+      last_run.clear();
+    }
   }
   auto save_manifest = [&] {
     if (!options.dry_run) semap::write_file_atomically(manifest_path, manifest.dump(2) + "\n");
@@ -216,7 +279,10 @@ int run(const Options& options) {
     manifest["steps"].push_back(entry);
     save_manifest();
   }
-  if (!options.dry_run) std::fprintf(stderr, "semap-run: done; outputs and manifest.json in %s\n", out_dir.string().c_str());
+  if (!options.dry_run) {
+    semap::remove_dead_temporaries(out_dir);
+    std::fprintf(stderr, "semap-run: done; outputs and manifest.json in %s\n", out_dir.string().c_str());
+  }
   // The report of the whole run, from the manifest just written: cheap, so made every time.
   if (!options.dry_run && !pipeline.report.empty()) {
     const fs::path evaluate = find_stage("evaluate");
@@ -244,6 +310,7 @@ int run(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  semap::clean_up_on_termination_signals();
   CLI::App app("semap-run: run a semap pipeline file (see pipelines/)", "semap-run");
   Options options;
   std::string pipeline_file, dataset, out;
@@ -254,7 +321,8 @@ int main(int argc, char** argv) {
   app.add_option("--force", options.force, "run this step even if up to date (repeatable)")->take_all();
   app.add_option("--until", options.until, "run only this step and the steps it depends on");
   app.add_option("--threads", options.threads, "threads per stage (default: all cores)")->check(CLI::Range(0, 1024));
-  app.add_option("--seed", options.seed, "seed for steps that do not set their own (default 0)");
+  std::string seed_text = "0";
+  app.add_option("--seed", seed_text, "seed for steps that do not set their own (default 0)");
   std::string snakefile;
   app.add_option("--export-snakemake", snakefile,
                  "write the pipeline as a Snakefile over many runs (config: runs = {name: dataset}, out = folder) instead of running it");
@@ -272,6 +340,7 @@ int main(int argc, char** argv) {
   options.export_snakemake = snakefile;
   if (options.threads <= 0) options.threads = semap::hardware_threads();
   try {
+    options.seed = semap::parse_seed(seed_text);
     return run(options);
   } catch (const semap::InputError& e) {
     std::fprintf(stderr, "semap-run: error: %s\n", semap::one_line(e.what()).c_str());

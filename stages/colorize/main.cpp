@@ -23,7 +23,7 @@ const semap::StageSpec& spec() {
       {{"scan", "raw_scan", "one raw scan (HDF5); or give dataset", false},
        {"dataset", "dataset", "a dataset folder: every scans/scan_*.h5 in it", false}},
       {{"cloud", "colourised_scan", "with --in scan: XYZRGB + flags PCD in the scan frame", false},
-       {"clouds", "colourised_scans", "with --in dataset: folder of scan_NNN.pcd, one per raw scan", false}},
+       {"clouds", "colourised_scans", "with --in dataset: folder of scan_NNN.pcd, one per raw scan", false, false, OutputKind::Folder}},
       {real_param("occlusion_tolerance", 0.05, "m", "a point this far behind the nearest laser point on its pixel still counts as seen", 0.0, 10.0),
        integer_param("splat_radius", 2, "px", "neighbourhood each laser point covers in the depth buffer", 0, 50),
        real_param("min_depth", 0.1, "m", "nearest distance in front of the camera that is coloured", 0.0, 10.0),

@@ -67,8 +67,16 @@ int main(int argc, char** argv) {
       return;
     }
     if (ctx.has_input("manifest")) {
-      const auto summary = semap::evaluate::run_summary(ctx.input("manifest"));
-      ctx.write_bytes("report", semap::evaluate::run_report_html(ctx.input("manifest"), summary), "run_report", 1);
+      nlohmann::json summary;
+      std::string html;
+      try {
+        summary = semap::evaluate::run_summary(ctx.input("manifest"));
+        html = semap::evaluate::run_report_html(ctx.input("manifest"), summary);
+      } catch (const nlohmann::json::exception& e) {
+        // an edited or foreign manifest (or a step's metrics) with values of the wrong kind
+        throw semap::InputError(ctx.input("manifest").string(), std::string("is not a semap-run manifest as this build writes it: ") + e.what());
+      }
+      ctx.write_bytes("report", html, "run_report", 1);
       ctx.write_bytes("metrics", summary.dump(1) + "\n", "evaluation_metrics", 1);
       return;
     }

@@ -44,7 +44,7 @@ const semap::StageSpec& spec() {
       {{"stages_config", "config", "config file of the loop's stages ([colorize], [preprocess], [register], [octree], [nbv]; [simulate] too unless simulate_config)"},
        {"simulate_config", "config", "config file with the [simulate] section (the kitchen and the sensors), if apart", false},
        {"scene", "urdf", "URDF or xacro scene; absent: the generated kitchen", false}},
-      {{"work", "exploration_work", "folder: <strategy>/run_<r>/scan_<k>/, each a semap-run output (kept: a run is inspected and resumed there)"},
+      {{"work", "exploration_work", "folder: <strategy>/run_<r>/scan_<k>/, each a semap-run output (kept: a run is inspected and resumed there)", true, false, OutputKind::WorkFolder},
        {"summary", "exploration", "JSON: per strategy and run, every scan's pose, coverage, fringe, distance and registration error; scans to the target"},
        {"picture", "coverage_picture", "PNG: coverage against scans and against distance driven, per strategy", false}},
       {{"strategies", ParamType::String, std::string("nbv,nearest_frontier,random,most_fringe"), "",

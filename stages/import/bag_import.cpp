@@ -23,6 +23,8 @@
 #include <sstream>
 
 #include "ros_convert.hpp"
+#include <console_bridge/console.h>
+
 #include "semap/common/error.hpp"
 #include "semap/common/image.hpp"
 #include "semap/common/log.hpp"
@@ -44,6 +46,8 @@ struct ImageRecord {
 class BagReader {
  public:
   BagReader(const std::filesystem::path& path, const BagImportOptions& options) : path_(path), options_(options) {
+    // rosbag's own complaints (console_bridge, on stderr) would come before our one line
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
     try {
       bag_.open(path.string(), rosbag::bagmode::Read);
     } catch (const rosbag::BagException& e) {
@@ -356,7 +360,27 @@ std::vector<std::pair<double, double>> parse_windows(const std::string& text, co
   return windows;
 }
 
+namespace {
+std::vector<RawScan> read_bag(const std::filesystem::path& path, const BagImportOptions& options);
+}
+
 std::vector<RawScan> import_bag(const std::filesystem::path& path, const BagImportOptions& options) {
+  // rosbag reports a cut or bit-flipped bag by whatever it meets (ROSLZ4_DATA_ERROR, "Time is
+  // out of dual 32-bit range", a BagFormatException), a lying size by a failed allocation: all
+  // of them are this file's fault, said in one line that names it.
+  try {
+    return read_bag(path, options);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw InputError(path.string(), "is corrupt: a record claims more memory than the machine has");
+  } catch (const std::exception& e) {
+    throw InputError(path.string(), std::string("is corrupt or cut short: ") + one_line(e.what()));
+  }
+}
+
+namespace {
+std::vector<RawScan> read_bag(const std::filesystem::path& path, const BagImportOptions& options) {
   BagReader reader(path, options);
   // Every topic the options need is there and of a type read, before anything is read.
   const auto& l = options.layout;
@@ -438,5 +462,6 @@ std::vector<RawScan> import_bag(const std::filesystem::path& path, const BagImpo
   if (images_used < images.size()) log().warn("{}: {} of {} images taken while no sweep was recorded: left out", reader.name(), images.size() - images_used, images.size());
   return scans;
 }
+}  // namespace
 
 }  // namespace semap::bag

@@ -22,7 +22,7 @@ const semap::StageSpec& spec() {
       {{"bag", "ros_bag", "a ROS 1 bag: PointCloud2 or LaserScan sweeps, tf, images with CameraInfo, odometry", false},
        {"clouds", "pcd_folder", "a folder of PCD scans (one scan pose each, in file-name order; <stem>.png beside one is its image), or one PCD file", false},
        {"poses", "poses_file", "with clouds: TUM lines 't x y z qx qy qz qw' or a 4x4 per scan (world from cloud); absent: every scan at the origin", false}},
-      {{"dataset", "dataset", "folder: scans/scan_NNN.h5 (raw scans)"}},
+      {{"dataset", "dataset", "folder: scans/scan_NNN.h5 (raw scans)", true, false, OutputKind::Folder}},
       {choice_param("points", "clouds", {"clouds", "laser_scans"},
                     "bags: assembled sweeps from PointCloud2 messages, or LaserScan lines assembled through the tilt joint's tf"),
        bool_param("images", true, "bags: import the colour images (an image topic and its CameraInfo are then required)"),
@@ -39,7 +39,8 @@ const semap::StageSpec& spec() {
        real_param("sweep_gap", 1.0, "s", "bags: a pause this long between LaserScan lines ends a sweep", 0.001, 3600.0),
        real_param("max_stamp_offset", 0.1, "s", "bags: an image and its CameraInfo, a pose message and its sweep, this close in time", 0.0, 3600.0),
        bool_param("projection_matrix", false, "bags: intrinsics from CameraInfo's P (rectified images) instead of K"),
-       real_param("camera_fx", 0.0, "px", "clouds: focal length of the images beside the clouds (0: none given)", 0.0, 1e6),
+       off_or_at_least(real_param("camera_fx", 0.0, "px", "clouds: focal length of the images beside the clouds (0: none given)", 0.0, 1e6), 1.0,
+                       "a focal length under a pixel puts a whole field of view into one pixel"),
        real_param("camera_fy", 0.0, "px", "clouds: focal length, vertical", 0.0, 1e6),
        real_param("camera_cx", 0.0, "px", "clouds: principal point", -1e6, 1e6),
        real_param("camera_cy", 0.0, "px", "clouds: principal point, vertical", -1e6, 1e6),
@@ -79,7 +80,10 @@ int main(int argc, char** argv) {
       options.max_stamp_offset = c.real("max_stamp_offset");
       options.projection_matrix = c.boolean("projection_matrix");
       options.windows = semap::bag::parse_windows(c.string("scan_windows"), "import.scan_windows");
+      // Held until the bag is read: a corrupt one is one line naming it, not its progress first.
+      semap::hold_log();
       scans = semap::bag::import_bag(ctx.input("bag"), options);
+      semap::release_log();
     } else {
       // One PCD file is a single-scan dataset; a folder, one scan per file.
       const auto files = std::filesystem::is_regular_file(ctx.input("clouds")) ? std::vector<std::filesystem::path>{ctx.input("clouds")}

@@ -36,9 +36,9 @@ const semap::StageSpec& spec() {
        {"hypotheses", "hypotheses", "its front hypotheses (semap-fronts), resolved by the openings", false}},
       {{"articulation", "articulation", "HDF5: per interaction the joint type, axis, origin, radius, range, residual, BIC of each model; the front's "
                                         "width, height and depth from the scans before and after (dataset episodes)"},
-       {"diffs", "interaction_diffs", "folder: per episode the points only the scan after opening has (PCD; label 1: the front that moved, 2: its face, measured)", false},
+       {"diffs", "interaction_diffs", "folder: per episode the points only the scan after opening has (PCD; label 1: the front that moved, 2: its face, measured)", false, false, OutputKind::Folder},
        {"fronts", "hypotheses", "with cloud, planes, fixtures, hypotheses: the hypotheses with every opened front measured, not ambiguous", false},
-       {"pictures", "interaction_pictures", "folder: per interaction a PNG of the trajectory with both fitted models and of the front that moved", false}},
+       {"pictures", "interaction_pictures", "folder: per interaction a PNG of the trajectory with both fitted models and of the front that moved", false, false, OutputKind::Folder}},
       {real_param("sigma", 0.01, "m", "position noise of the gripper (Sturm et al.: about 1 cm)", 1e-5, 1.0),
        real_param("outlier_sigmas", 3.0, "sigma", "residuals beyond this many sigma are outliers (a slipping grasp)", 0.5, 100.0),
        integer_param("iterations", 500, "samples", "RANSAC samples per model", 1, 1000000),

@@ -60,6 +60,13 @@ int main(int argc, char** argv) {
         const Eigen::Isometry3d map_from_sweep = map_from_scan * sweep.base_from_sweep;
         oc::SweepRays rays;
         rays.origin = map_from_sweep * sweep.sensor_origin.cast<double>();
+        // OctoMap's 16-bit keys reach 2^15 voxels each way: a scan beyond is no part of this map
+        octomap::OcTreeKey key;
+        if (!tree.coordToKeyChecked(octomap::point3d(float(rays.origin.x()), float(rays.origin.y()), float(rays.origin.z())), key))
+          throw semap::InputError(poses_path.string(), fmt::format("{}'s laser centre ({:.1f}, {:.1f}, {:.1f}) m lies beyond the octree's reach of "
+                                                                   "{:.0f} m from the origin at {} m resolution",
+                                                                   names[i], rays.origin.x(), rays.origin.y(), rays.origin.z(),
+                                                                   32768 * tree.getResolution(), tree.getResolution()));
         rays.points.reserve(sweep.points.size());
         for (const auto& p : sweep.points) rays.points.push_back((map_from_sweep * p.cast<double>()).cast<float>());
         points += rays.points.size();

@@ -18,8 +18,9 @@ const semap::StageSpec& spec() {
       {{"cloud", "scan_cloud", "point cloud (PCD, any PCL field layout with x y z); or give clouds", false},
        {"clouds", "colourised_scans", "a folder of PCD clouds (semap-colorize's clouds), each preprocessed", false}},
       {{"cloud", "preprocessed_scan", "with --in cloud: PointXYZRGBNormal PCD with curvature", false},
-       {"clouds", "preprocessed_scans", "with --in clouds: folder of preprocessed PCDs, named as their inputs", false}},
-      {real_param("voxel_size", 0.0, "m", "voxel grid leaf size applied first; 0 keeps every point", 0.0, 10.0),
+       {"clouds", "preprocessed_scans", "with --in clouds: folder of preprocessed PCDs, named as their inputs", false, false, OutputKind::Folder}},
+      {off_or_at_least(real_param("voxel_size", 0.0, "m", "voxel grid leaf size applied first; 0 keeps every point", 0.0, 10.0), 0.001,
+                       "a laser's range noise is millimetres: a finer grid keeps every point, only slower"),
        bool_param("remove_outliers", true, "statistical outlier removal on or off"),
        integer_param("outlier_mean_k", 20, "points", "neighbours whose mean distance is compared", 1, 1000),
        real_param("outlier_stddev_mul", 1.0, "sigma", "keep points whose mean distance <= mean + this x stddev", 0.0, 100.0),
@@ -53,6 +54,14 @@ int main(int argc, char** argv) {
       if (input.empty()) throw semap::InputError(path.string(), "has no points");
       semap::PointCloud output = pp::run(input, params, report);
       if (report.non_finite == report.input_points) throw semap::InputError(path.string(), "has no finite point (every coordinate NaN or infinite)");
+      // A normal is the plane through a point's neighbours: fewer than 3 points span none.
+      const std::size_t finite = report.input_points - report.non_finite;
+      if (finite < 3)
+        throw semap::InputError(path.string(), "has " + std::to_string(finite) + " finite point" + (finite == 1 ? "" : "s") +
+                                                   ", too few to preprocess (a normal needs 3 points)");
+      if (output.empty())
+        throw semap::InputError(path.string(), "none of its " + std::to_string(finite) + " finite points is left (" + std::to_string(report.outliers) +
+                                                   " outliers, " + std::to_string(report.without_normal) + " without a normal): too few points to preprocess");
       semap::log().info("{}: {} points in, {} non-finite, {} after voxel grid, {} outliers (mean distance > {:.4f} m), "
                         "{} without normal, {} out",
                         path.filename().string(), report.input_points, report.non_finite, report.after_voxel, report.outliers,

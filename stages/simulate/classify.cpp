@@ -1,6 +1,7 @@
 // Object types of a URDF scene from its structure and shapes (see urdf_scene.hpp).
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "semap/common/pointcloud.hpp"
 #include "urdf_scene.hpp"
@@ -18,18 +19,83 @@ Eigen::AlignedBox3d own_box(const Scene& scene, const std::vector<Eigen::Isometr
   return box;
 }
 
-// The moving front a link hangs from through fixed joints only, or -1.
-int front_above(const Scene& scene, int link) {
-  for (int l = link; l >= 0;) {
-    const ObjectType t = scene.links[l].type;
-    if (l != link && (t == ObjectType::Drawer || t == ObjectType::Door)) return l;
-    const int j = scene.links[l].parent_joint;
-    if (j < 0) return -1;
-    if (scene.joints[j].type != JointType::Fixed) return -1;
-    l = scene.joints[j].parent;
+// For every link, the moving front it hangs from through fixed joints only (not itself), or -1;
+// each chain is walked once, so a deep one costs its length, not its length squared.
+std::vector<int> fronts_above(const Scene& scene) {
+  constexpr int kUnknown = -2;
+  std::vector<int> above(scene.links.size(), kUnknown);
+  std::vector<int> path;
+  for (std::size_t start = 0; start < scene.links.size(); ++start) {
+    int l = int(start), answer = -1;
+    while (above[l] == kUnknown) {
+      const int j = scene.links[l].parent_joint;
+      if (j < 0 || scene.joints[j].type != JointType::Fixed) break;  // answer -1 for l
+      path.push_back(l);
+      const int parent = scene.joints[j].parent;
+      const ObjectType t = scene.links[parent].type;
+      if (t == ObjectType::Drawer || t == ObjectType::Door) {
+        answer = parent;
+        path.pop_back();
+        above[l] = parent;
+        break;
+      }
+      l = parent;
+    }
+    if (above[l] != kUnknown) answer = above[l];
+    else above[l] = answer;
+    for (int k : path) above[k] = answer;
+    path.clear();
   }
-  return -1;
+  return above;
 }
+
+// Boxes by the 0.25 m xy cells they cover, so a link's neighbours are found without a pass over
+// every link (a URDF of 100 000 links took 224 s in classify); boxes over 16 cells across
+// (floors, walls) are in one list every query reads.
+class BoxGrid {
+ public:
+  explicit BoxGrid(const std::vector<Eigen::AlignedBox3d>& boxes) : boxes_(boxes) {
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      if (boxes[i].isEmpty()) continue;
+      const auto [x0, y0] = cell(boxes[i].min().head<2>());
+      const auto [x1, y1] = cell(boxes[i].max().head<2>());
+      if (std::int64_t(x1) - x0 > 16 || std::int64_t(y1) - y0 > 16) {
+        large_.push_back(i);
+        continue;
+      }
+      for (int x = x0; x <= x1; ++x)
+        for (int y = y0; y <= y1; ++y) cells_[key(x, y)].push_back(i);
+    }
+  }
+  // The boxes whose xy extent may come within `margin` of [lo, hi], ascending (so sums over
+  // them add in the same order as a pass over all links).
+  std::vector<std::size_t> near(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double margin) const {
+    const auto [x0, y0] = cell(lo - Eigen::Vector2d::Constant(margin));
+    const auto [x1, y1] = cell(hi + Eigen::Vector2d::Constant(margin));
+    std::vector<std::size_t> out = large_;
+    if ((double(x1) - x0 + 1) * (double(y1) - y0 + 1) > double(boxes_.size())) {  // a wide query: every box is cheaper
+      out.clear();
+      for (std::size_t i = 0; i < boxes_.size(); ++i) out.push_back(i);
+      return out;
+    }
+    for (int x = x0; x <= x1; ++x)
+      for (int y = y0; y <= y1; ++y)
+        if (const auto it = cells_.find(key(x, y)); it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+ private:
+  static std::pair<int, int> cell(const Eigen::Vector2d& p) {
+    auto index = [](double v) { return std::isfinite(v) ? int(std::clamp(std::floor(v / 0.25), -1e9, 1e9)) : 0; };
+    return {index(p.x()), index(p.y())};
+  }
+  static std::int64_t key(int x, int y) { return (std::int64_t(x) << 32) ^ std::uint32_t(y); }
+  const std::vector<Eigen::AlignedBox3d>& boxes_;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;
+  std::vector<std::size_t> large_;
+};
 
 bool is_handle_shape(const Link& link) {
   if (link.visuals.size() != 1 || link.visuals[0].shape != Shape::Box) return false;
@@ -47,10 +113,11 @@ bool is_knob_shape(const Link& link) {
 // A horizontal board is a counter top when fronts (a storage construct) stand below it, a table
 // when it is at table height with open space around, and a shelf when side boards rise beside
 // it or it is too small or too high for a table.
-ObjectType board_type(const Scene& scene, const std::vector<Eigen::AlignedBox3d>& boxes, std::size_t board) {
+ObjectType board_type(const Scene& scene, const std::vector<Eigen::AlignedBox3d>& boxes, const BoxGrid& grid, std::size_t board) {
   const auto& box = boxes[board];
   const Eigen::Vector2d lo = box.min().head<2>(), hi = box.max().head<2>();
-  for (std::size_t o = 0; o < scene.links.size(); ++o) {
+  const auto nearby = grid.near(lo, hi, 0.05);
+  for (std::size_t o : nearby) {
     const ObjectType t = scene.links[o].type;
     if ((t != ObjectType::Drawer && t != ObjectType::Door) || boxes[o].isEmpty()) continue;
     const Eigen::Vector2d c = boxes[o].center().head<2>();
@@ -58,7 +125,8 @@ ObjectType board_type(const Scene& scene, const std::vector<Eigen::AlignedBox3d>
     if (under && boxes[o].max().z() <= box.min().z() + 0.02) return ObjectType::CounterTop;
   }
   bool enclosed = false;
-  for (std::size_t o = 0; o < scene.links.size() && !enclosed; ++o) {
+  for (std::size_t k = 0; k < nearby.size() && !enclosed; ++k) {
+    const std::size_t o = nearby[k];
     if (o == board || boxes[o].isEmpty()) continue;
     const auto& b = boxes[o];
     const double gap_x = std::max({0.0, b.min().x() - hi.x(), lo.x() - b.max().x()});
@@ -82,9 +150,10 @@ void classify(Scene& scene) {
   const auto poses = scene.world_from_link();
   // 2. Bars and small cylinders fixed to a front are its handles and knobs.
   std::vector<bool> on_front(scene.links.size(), false);
+  const std::vector<int> above = fronts_above(scene);
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
     if (scene.links[l].type != ObjectType::None) continue;
-    if (front_above(scene, int(l)) < 0) continue;
+    if (above[l] < 0) continue;
     on_front[l] = true;
     if (is_handle_shape(scene.links[l])) scene.links[l].type = ObjectType::Handle;
     else if (is_knob_shape(scene.links[l])) scene.links[l].type = ObjectType::Knob;
@@ -92,6 +161,7 @@ void classify(Scene& scene) {
   // 3. Room and furniture boards by their world boxes.
   std::vector<Eigen::AlignedBox3d> boxes(scene.links.size());
   for (std::size_t l = 0; l < scene.links.size(); ++l) boxes[l] = own_box(scene, poses, int(l));
+  const BoxGrid grid(boxes);
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
     Link& link = scene.links[l];
     if (link.type != ObjectType::None || on_front[l] || link.visuals.empty() || boxes[l].isEmpty()) continue;
@@ -105,7 +175,7 @@ void classify(Scene& scene) {
     } else if (size.z() <= 0.2 && thin >= 1.5 && low >= 2.0) {
       link.type = ObjectType::Ceiling;
     } else if (size.z() <= 0.06 && size.z() >= 0.01 && thin >= 0.15) {  // thinner plates are decals (a sink, a stove)
-      link.type = board_type(scene, boxes, l);
+      link.type = board_type(scene, boxes, grid, l);
     }
   }
   // 4. A solid block's free top is a support surface too (the IAS model's 0.555 m "cuboid"):
@@ -117,7 +187,7 @@ void classify(Scene& scene) {
     const Eigen::Vector3d size = box.sizes();
     if (size.z() <= 0.06 || std::min(size.x(), size.y()) < 0.15 || size.x() * size.y() < 0.05 || box.max().z() < 0.3 || box.max().z() > 2.2) continue;
     double covered = 0;
-    for (std::size_t o = 0; o < scene.links.size(); ++o) {
+    for (std::size_t o : grid.near(box.min().head<2>(), box.max().head<2>(), 0.0)) {
       if (o == l || boxes[o].isEmpty() || std::abs(boxes[o].min().z() - box.max().z()) > 0.03) continue;
       const Eigen::Vector2d lo = box.min().head<2>().cwiseMax(boxes[o].min().head<2>()), hi = box.max().head<2>().cwiseMin(boxes[o].max().head<2>());
       if ((hi.array() > lo.array()).all()) covered += (hi - lo).prod();

@@ -18,6 +18,7 @@
 #include "urdf_scene.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/log.hpp"
+#include "semap/common/memory.hpp"
 #include "semap/common/progress.hpp"
 #include "semap/common/stage.hpp"
 
@@ -30,7 +31,7 @@ const semap::StageSpec& spec() {
       "generated kitchen (from the seed) scanned by a simulated PR2: tilting laser, colour camera, odometry; exact truth",
       {{"scene", "urdf", "URDF or xacro scene (the IAS kitchen's ias_kitchen.urdf.xml); absent: a generated kitchen", false},
        {"poses", "scan_poses", "text: one scan pose per line, 'x y yaw_deg' in the world (# comments); absent: scan_poses chosen over the free floor", false}},
-      {{"dataset", "dataset", "folder: scans/*.h5 (raw scans), truth.json, truth/*.h5 (labels), topdown.png[, scene.urdf]"},
+      {{"dataset", "dataset", "folder: scans/*.h5 (raw scans), truth.json, truth/*.h5 (labels), topdown.png[, scene.urdf]", true, false, OutputKind::Folder},
        {"bag", "ros_bag", "the scan poses as a ROS 1 bag, the topics a PR2 publishes (docs/import.md): tf, odometry, PointCloud2 sweeps, LaserScan lines, images", false}},
       semap::simulate::simulate_params()};
   return s;
@@ -173,6 +174,24 @@ void write_bag(semap::StageContext& ctx, const std::vector<semap::simulate::Simu
 
 }  // namespace
 
+// Every scan is held until the dataset is written: refuse a job that cannot fit before casting a
+// ray. Per laser beam 48 bytes at most (point, truth link and line: 18, twice for the vectors'
+// growth, and the raw scan's copy as it is written), per image pixel 3 bytes and the same
+// again while it is encoded; every front's episode holds two one-sweep scans of its own.
+void require_dataset_memory(const semap::simulate::ScanParams& params, std::size_t poses, const semap::simulate::Scene& scene,
+                            const semap::Config& c) {
+  const double beams = double(params.laser.beams) * params.laser.tilt_lines;
+  const double images = params.images ? double(params.camera.pans_deg.size() * params.camera.tilts_deg.size()) : 0.0;
+  const double per_pose = std::max(1, params.laser.sweeps) * (beams * 48 + images * params.camera.width * params.camera.height * 6);
+  const double fronts = c.integer("interactions") < 0 ? double(scene.joints.size()) : double(c.integer("interactions"));
+  const double episodes = 2 * fronts * double(params.laser.beams) * double(c.integer("episode_laser_lines")) * 48;
+  const double bytes = double(poses) * per_pose + episodes;
+  semap::require_memory(std::uint64_t(std::min(bytes, 1.8e19)), "config",
+                        fmt::format("simulating {} scan poses of {} sweeps of {} x {} beams", poses, params.laser.sweeps, params.laser.tilt_lines,
+                                    params.laser.beams),
+                        "fewer poses, lines or beams need proportionally less");
+}
+
 int main(int argc, char** argv) {
   return semap::run_stage(argc, argv, spec(), [](semap::StageContext& ctx) {
     namespace sim = semap::simulate;
@@ -189,6 +208,7 @@ int main(int argc, char** argv) {
                                               : sim::choose_scan_poses(scene, int(c.integer("scan_poses")), c.real("clearance"),
                                                                        semap::simulate::stream_seed(ctx.seed(), 0x9053));
     if (poses.empty()) throw semap::InputError("config", "no free floor for a scan pose (room too small or clearance too large)");
+    require_dataset_memory(params, poses.size(), scene, c);
     semap::log().info("scene {}: {} links, {} joints, {} triangles; {} scan poses", scene.name, scene.links.size(), scene.joints.size(),
                       caster.triangle_count(), poses.size());
     const auto calibration = sim::calibration_error(params.camera.calibration_error_px, params.camera.fx, ctx.seed());

@@ -67,6 +67,21 @@ void load_mesh(Visual& visual, const urdf::Mesh& mesh, const fs::path& file) {
   if (visual.triangles.empty()) throw InputError(path.string(), "mesh has no triangles");
 }
 
+// A shape's lengths must be positive and finite: a NaN, zero or negative box is no part of a
+// kitchen, and left in it would leave the part out of the truth or turn it inside out.
+void check_lengths(const fs::path& file, const std::string& link, const std::string& what, std::initializer_list<double> lengths) {
+  for (double v : lengths)
+    if (!(std::isfinite(v) && v > 0)) {
+      std::string given;
+      for (double w : lengths) given += (given.empty() ? "" : " ") + std::to_string(w);
+      throw InputError(file.string(), "link " + link + ": " + what + " (" + given + ") must be positive finite lengths");
+    }
+}
+
+void check_finite(const fs::path& file, const std::string& what, const Eigen::Isometry3d& pose) {
+  if (!pose.matrix().allFinite()) throw InputError(file.string(), what + ": its origin (xyz, rpy) is not finite");
+}
+
 bool looks_like_xacro(const std::string& text) {
   return text.find("<macro") != std::string::npos || text.find("<xacro:") != std::string::npos ||
          text.find("<include") != std::string::npos || text.find("${") != std::string::npos;
@@ -75,11 +90,21 @@ bool looks_like_xacro(const std::string& text) {
 }  // namespace
 
 Scene scene_from_urdf(const std::string& text, const fs::path& file) {
-  urdf::ModelInterfaceSharedPtr model;
-  // urdfdom reports its parse errors on stderr through console_bridge; our one line says it.
+  // urdfdom reports its parse errors through console_bridge, and drops a <visual> it cannot
+  // read (a size of "nan") with an error but no failure: any error it reports is the scene's.
+  struct FirstError : console_bridge::OutputHandler {
+    std::string text;
+    void log(const std::string& message, console_bridge::LogLevel level, const char*, int) override {
+      if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && text.empty()) text = message;
+    }
+  } first_error;
+  console_bridge::useOutputHandler(&first_error);
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
+  console_bridge::restorePreviousOutputHandler();
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
-  model = urdf::parseURDF(text);
   if (!model) throw InputError(file.string(), "not a valid URDF (urdfdom could not parse it: a cycle, a missing link or bad XML)");
+  if (!first_error.text.empty()) throw InputError(file.string(), "urdfdom: " + one_line(first_error.text));
   Scene scene;
   scene.name = model->getName();
   std::map<std::string, int> index;
@@ -93,6 +118,7 @@ Scene scene_from_urdf(const std::string& text, const fs::path& file) {
       if (!v || !v->geometry) continue;
       Visual visual;
       visual.link_from_visual = to_isometry(v->origin);
+      check_finite(file, "link " + name + "'s visual", visual.link_from_visual);
       if (v->material) visual.rgb = to_rgb(v->material->color);
       else if (const auto m = model->getMaterial(v->material_name)) visual.rgb = to_rgb(m->color);
       switch (v->geometry->type) {
@@ -100,17 +126,20 @@ Scene scene_from_urdf(const std::string& text, const fs::path& file) {
           const auto& box = dynamic_cast<const urdf::Box&>(*v->geometry);
           visual.shape = Shape::Box;
           visual.size = Eigen::Vector3d(box.dim.x, box.dim.y, box.dim.z);
+          check_lengths(file, name, "box size", {box.dim.x, box.dim.y, box.dim.z});
           break;
         }
         case urdf::Geometry::CYLINDER: {
           const auto& c = dynamic_cast<const urdf::Cylinder&>(*v->geometry);
           visual.shape = Shape::Cylinder;
           visual.size = Eigen::Vector3d(c.radius, c.length, 0);
+          check_lengths(file, name, "cylinder radius and length", {c.radius, c.length});
           break;
         }
         case urdf::Geometry::SPHERE:
           visual.shape = Shape::Sphere;
           visual.size = Eigen::Vector3d(dynamic_cast<const urdf::Sphere&>(*v->geometry).radius, 0, 0);
+          check_lengths(file, name, "sphere radius", {visual.size.x()});
           break;
         case urdf::Geometry::MESH:
           visual.shape = Shape::Mesh;
@@ -140,10 +169,18 @@ Scene scene_from_urdf(const std::string& text, const fs::path& file) {
     joint.child = index[j.child_link_name];
     joint.parent_from_joint = to_isometry(j.parent_to_joint_origin_transform);
     joint.axis = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z);
+    check_finite(file, "joint " + name, joint.parent_from_joint);
+    if (!joint.axis.allFinite()) throw InputError(file.string(), "joint " + name + " has an axis that is not finite");
     if (joint.type != JointType::Fixed && joint.axis.norm() < 1e-9) throw InputError(file.string(), "joint " + name + " has a zero axis");
     if (j.limits) {
       joint.lower = j.limits->lower;
       joint.upper = j.limits->upper;
+      const bool limited = joint.type == JointType::Prismatic || joint.type == JointType::Revolute;
+      if (limited && !(std::isfinite(joint.lower) && std::isfinite(joint.upper)))
+        throw InputError(file.string(), "joint " + name + ": its limits are not finite");
+      if (limited && joint.lower > joint.upper)
+        throw InputError(file.string(), "joint " + name + ": its lower limit " + std::to_string(joint.lower) + " is above its upper limit " +
+                                            std::to_string(joint.upper));
     }
     if (joint.type == JointType::Continuous) {
       joint.lower = 0;

@@ -121,7 +121,21 @@ std::string strip_namespace(const char* name) {
 struct Macro {
   std::vector<std::string> params;
   const tinyxml2::XMLElement* body = nullptr;
+  std::size_t elements = 0;  // in its body: what one call adds
 };
+
+// The expansion's budget: macros or includes that call each other twice per level double the
+// tree at every level (and properties holding two copies of the one before, the text), so a
+// few lines would fill the machine. The IAS kitchen expands to about 2 000 elements; a whole
+// building's model stays well under a million.
+constexpr std::size_t kMaxElements = 1000000;
+constexpr std::size_t kMaxText = std::size_t(1) << 20;  // one attribute or property value
+
+std::size_t count_elements(const tinyxml2::XMLNode* node) {
+  std::size_t n = node->ToElement() ? 1 : 0;
+  for (const tinyxml2::XMLNode* c = node->FirstChild(); c; c = c->NextSibling()) n += count_elements(c);
+  return n;
+}
 
 class Expander {
  public:
@@ -130,6 +144,7 @@ class Expander {
   XacroResult run(const fs::path& file) {
     root_doc_ = load(file);
     tinyxml2::XMLElement* robot = root_doc_->RootElement();
+    produced_ = count_elements(robot);
     inline_includes(robot, file, 0);
     collect(robot, file);
     expand_children(robot, global_, file, 0);
@@ -142,6 +157,13 @@ class Expander {
   }
 
  private:
+  void produce(std::size_t elements, const fs::path& file) {
+    produced_ += elements;
+    if (produced_ > kMaxElements)
+      throw InputError(file.string(), "expands to more than " + std::to_string(kMaxElements) +
+                                          " elements (macros or includes that multiply each other); refused before it fills the memory");
+  }
+
   std::unique_ptr<tinyxml2::XMLDocument> load(const fs::path& file) {
     auto doc = std::make_unique<tinyxml2::XMLDocument>();
     if (!fs::is_regular_file(file)) throw InputError(file.string(), "file not found");
@@ -186,6 +208,7 @@ class Expander {
         auto doc = load(included);
         tinyxml2::XMLElement* root = doc->RootElement();
         inline_includes(root, included, depth + 1);
+        produce(count_elements(root), file);
         tinyxml2::XMLNode* after = e;
         for (const tinyxml2::XMLNode* child = root->FirstChild(); child; child = child->NextSibling())
           after = parent->InsertAfterChild(after, child->DeepClone(parent->GetDocument()));  // same document as the parent
@@ -224,6 +247,7 @@ class Expander {
         auto holder = std::make_unique<tinyxml2::XMLDocument>();
         holder->InsertEndChild(e->DeepClone(holder.get()));
         m.body = holder->RootElement();
+        m.elements = count_elements(m.body);
         macro_docs_.push_back(std::move(holder));
         macros_[name] = m;
         parent->DeleteChild(e);
@@ -241,6 +265,7 @@ class Expander {
         break;
       }
       out += text.substr(pos, at - pos);
+      if (out.size() > kMaxText) throw InputError(file.string(), "a property or attribute grows past 1 MiB of text (properties that repeat each other)");
       // The closing brace is the first '}' (expressions hold no braces).
       const auto end = text.find('}', at);
       if (end == std::string::npos) throw InputError(file.string(), "unterminated ${ in '" + text + "'");
@@ -257,6 +282,7 @@ class Expander {
       }
       pos = end + 1;
     }
+    if (out.size() > kMaxText) throw InputError(file.string(), "a property or attribute grows past 1 MiB of text (properties that repeat each other)");
     return resolve_finds(out, file);
   }
 
@@ -288,6 +314,7 @@ class Expander {
         inner[param] = substitute(value, scope, file);
       }
       // The body's children replace the call, expanded in the macro's own scope.
+      produce(macro->second.elements, file);
       tinyxml2::XMLElement* holder = root_doc_->NewElement("expansion");
       for (const tinyxml2::XMLNode* child = macro->second.body->FirstChild(); child; child = child->NextSibling())
         if (child->ToElement()) holder->InsertEndChild(child->DeepClone(root_doc_.get()));
@@ -306,6 +333,7 @@ class Expander {
   std::map<std::string, Macro> macros_;
   Scope global_;
   std::vector<std::string> warnings_;
+  std::size_t produced_ = 0;  // elements in the tree and added by expansion so far
 };
 
 }  // namespace

@@ -34,7 +34,7 @@ const semap::StageSpec& spec() {
        {"poses", "poses", "the scans' map-from-scan (semap-register's poses)", false},
        {"cloud", "cloud", "or one cloud, surfaces in its own frame", false}},
       {{"surfaces", "surfaces", "HDF5: per surface height, normal, hull, areas, the scans it was seen in (and its points' indices in a single cloud)"},
-       {"surface_clouds", "surface_clouds", "folder: surface_NNN.pcd, each surface's points in the map frame", false},
+       {"surface_clouds", "surface_clouds", "folder: surface_NNN.pcd, each surface's points in the map frame", false, false, OutputKind::Folder},
        {"picture", "surfaces_picture", "PNG: top-down, one colour per surface over the scans' points", false}},
       {real_param("distance", 0.02, "m", "RANSAC inlier distance", 0.001, 1.0),
        bool_param("noise_band", true, "the final inliers within five robust sigmas of the plane's own noise, at most distance"),
@@ -54,7 +54,8 @@ const semap::StageSpec& spec() {
        bool_param("join_fragments", true, "clusters below min_points (from fragment_min_points) join a surface of their height they touch, never stand alone"),
        integer_param("fragment_min_points", 50, "points", "a fragment has this many points", 3, 100000000),
        real_param("fragment_height", 0.02, "m", "a fragment joins a surface this close to its height", 0.0, 1.0),
-       real_param("thin_voxel", 0.01, "m", "a merged surface keeps one point per voxel this size (0: all)", 0.0, 1.0),
+       off_or_at_least(real_param("thin_voxel", 0.01, "m", "a merged surface keeps one point per voxel this size (0: all)", 0.0, 1.0), 0.001,
+                       "a laser's range noise is millimetres: a finer grid keeps every point, only slower"),
        choice_param("up", "z", {"z", "estimate"},
                     "z: the map's z axis, heights above its floor; estimate: the normal of the cloud's largest plane towards the sensor "
                     "(camera-frame clouds; no height band)")}};

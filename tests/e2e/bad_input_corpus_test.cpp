@@ -131,6 +131,23 @@ std::vector<Case> write_corpus(const fs::path& d) {
   pcd_case("negative_width.pcd", pcd_header("x y z", "4 4 4", "F F F", 1, 1, 1, "ascii").replace(
                                      pcd_header("x y z", "4 4 4", "F F F", 1, 1, 1, "ascii").find("WIDTH 1"), 7, "WIDTH -1") + "1 2 3\n");
 
+  // Headers whose sizes wrap in 64 bits (2^31 x 2^31 points of 12 bytes), duplicate fields, a
+  // zero orientation, one finite point among NaNs; the size bombs also through semap-import.
+  for (const auto format : {"ascii", "binary", "binary_compressed"}) {
+    const std::string name = std::string("size_product_wraps_") + format + ".pcd";
+    pcd_case(name, pcd_header("x y z", "4 4 4", "F F F", 2147483648ull, 2147483648ull, 4611686018427387904ull, format) + std::string(64, '\0'), true);
+    cases.push_back({name, "semap-import", "clouds", {}, "dataset", true});
+  }
+  pcd_case("duplicate_fields.pcd", pcd_header("x y z x", "4 4 4 4", "F F F F", 1, 1, 1, "ascii") + "1 2 3 4\n");
+  {
+    std::string zero = pcd_header("x y z", "4 4 4", "F F F", 1, 1, 1, "ascii") + "1 2 3\n";
+    zero.replace(zero.find("VIEWPOINT 0 0 0 1 0 0 0"), 23, "VIEWPOINT 0 0 0 0 0 0 0");
+    pcd_case("zero_viewpoint_quaternion.pcd", zero);
+    std::string lone = pcd_header("x y z", "4 4 4", "F F F", 21, 1, 21, "ascii");
+    for (int i = 0; i < 20; ++i) lone += "nan nan nan\n";
+    pcd_case("one_finite_point.pcd", lone + "1 2 3\n");
+  }
+
   // HDF5 raw scans (read by colorize): not HDF5, cut, datasets missing, misshapen, mistyped,
   // a newer schema, another artifact, NaN odometry, an image unlike its header, a broken PNG.
   auto scan_case = [&](const std::string& name, bool limit = false) { cases.push_back({name, "semap-colorize", "scan", {}, "cloud", limit}); };
@@ -190,6 +207,38 @@ std::vector<Case> write_corpus(const fs::path& d) {
     scan_case("sweep_not_rigid.h5");
   }
 
+  // A laser centre that is not a number, focal lengths of NaN and 1e-300, odometry 1e30 away.
+  {
+    RawScan s = small_scan();
+    s.sweeps[0].sensor_origin.x() = std::nanf("");
+    write_scan(d / "nan_laser_origin.h5", s);
+    scan_case("nan_laser_origin.h5");
+    for (const auto& [name, fx] : {std::pair{"focal_length_nan.h5", std::nan("")}, {"focal_length_tiny.h5", 1e-300}}) {
+      RawScan t = small_scan();
+      t.images[0].fx = fx;
+      write_scan(d / name, t);
+      scan_case(name);
+    }
+    RawScan far = small_scan();
+    far.odometry_x = 1e30;
+    write_scan(d / "odometry_far_away.h5", far);
+    scan_case("odometry_far_away.h5");
+  }
+  // Registered poses (read by octree): 2 km away (beyond a 5 cm octree's 1638 m) and 1e30 m.
+  fs::create_directories(d / "octree_dataset/scans");
+  write_scan(d / "octree_dataset/scans/scan_000.h5", small_scan());
+  for (const auto& [name, x] : {std::pair{"poses_2km_away.h5", 2000.0}, {"poses_1e30_away.h5", 1e30}}) {
+    H5File file = H5File::create(d / name);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation().x() = x;
+    file.write<double>("/map_from_scan", matrix_row_major(pose), {1, 4, 4});
+    file.set_attribute("/map_from_scan", "scans", std::string("scan_000"));
+    file.write<std::int32_t>("/registered", {1}, {1});
+    write_provenance(file, provenance("poses"));
+    file.close();
+    cases.push_back({name, "semap-octree", "poses", {"--in", "dataset=" + (d / "octree_dataset").string()}, "octree"});
+  }
+
   // Configs (read by preprocess and octree): unknown keys and sections, wrong types, negative
   // sizes, absurd resolutions, broken TOML, a key given twice.
   auto config_case = [&](const std::string& name, const std::string& body, const std::string& stage = "semap-preprocess") {
@@ -222,6 +271,45 @@ std::vector<Case> write_corpus(const fs::path& d) {
   scene_case("not_xml.urdf", "<robot name=\"r\"><link name=\"a\">");
   scene_case("missing_include.urdf.xacro",
              "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:include filename=\"no_such_file.xacro\"/><link name=\"a\"/></robot>");
+
+  // Shapes that are NaN, zero or negative; limits upside down; xacro that doubles at every level.
+  const std::string two_links = "</link><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>";
+  for (const auto& [name, size] : {std::pair{"nan_box.urdf", "nan 1 1"}, {"zero_box.urdf", "0 1 1"}, {"negative_box.urdf", "1 -0.5 1"}})
+    scene_case(name, "<robot name=\"r\"><link name=\"a\">" + box + "</link><link name=\"b\"><visual><geometry><box size=\"" + size +
+                         "\"/></geometry></visual>" + two_links);
+  scene_case("inverted_limits.urdf", "<robot name=\"r\"><link name=\"a\">" + box + "</link><link name=\"b\">" + box +
+                                         "</link><joint name=\"drawer\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"1 0 0\"/>"
+                                         "<limit lower=\"0.5\" upper=\"0.1\" effort=\"1\" velocity=\"1\"/></joint></robot>");
+  {
+    std::string properties = "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:property name=\"p0\" value=\"ab\"/>";
+    std::string macros = "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:macro name=\"m0\" params=\"\"><link name=\"l\"/></xacro:macro>";
+    for (int level = 1; level <= 40; ++level) {
+      const std::string prev = std::to_string(level - 1), here = std::to_string(level);
+      properties += "<xacro:property name=\"p" + here + "\" value=\"${p" + prev + "}${p" + prev + "}\"/>";
+      macros += "<xacro:macro name=\"m" + here + "\" params=\"\"><xacro:m" + prev + "/><xacro:m" + prev + "/></xacro:macro>";
+    }
+    scene_case("xacro_property_doubling.urdf.xacro", properties + "<link name=\"${p40}\"/></robot>");
+    scene_case("xacro_macro_doubling.urdf.xacro", macros + "<xacro:m40/></robot>");
+    cases[cases.size() - 2].limit_memory = cases.back().limit_memory = true;
+  }
+
+  // ROS bags (read by import): not a bag, cut short, bit-flipped (plain and LZ4 chunks).
+  text("not_a_bag.bag", "#ROSBAG V2.0\nthis is no bag\n");
+  cases.push_back({"not_a_bag.bag", "semap-import", "bag", {}, "dataset"});
+  for (const std::string kind : {"wall", "wall_lz4"}) {
+    const fs::path whole = d / (kind + "_whole.bag");
+    const auto made = testing::run({"/usr/bin/python3", (testing::source_dir() / "tests/support/make_bags.py").string(), kind, whole.string()});
+    if (made.exit_code != 0) ADD_FAILURE() << "make_bags.py " << kind << ": " << made.stderr_text;
+    const std::string bytes = testing::read_text(whole);
+    text(kind + "_cut.bag", bytes.substr(0, bytes.size() * 3 / 5));
+    std::string flipped = bytes;
+    for (std::size_t i = 4096; i < flipped.size(); i += 97) flipped[i] = char(flipped[i] ^ 0x5a);
+    text(kind + "_bit_flipped.bag", flipped);
+    for (const std::string bad : {kind + "_cut.bag", kind + "_bit_flipped.bag"})
+      cases.push_back({bad, "semap-import", "bag",
+                       {"--set", "import.points=laser_scans", "--set", "import.image_topic=/prosilica/image_rect_color", "--set", "import.pose_topic=/amcl_pose"},
+                       "dataset", true});
+  }
 
   // Text inputs: a poses file with NaN (simulate), a trajectory with NaN (slam's drive).
   text("poses_with_nan.txt", "1.0 1.0 0\nnan 2.0 90\n");
@@ -259,16 +347,24 @@ TEST(BadInputCorpus, EveryCaseExitsTwoWithOneLineNamingTheFileAndWritesNothing) 
   fs::remove_all(d);
   fs::create_directories(d);
   const auto cases = write_corpus(d);
-  EXPECT_GE(cases.size(), 40u);
+  EXPECT_GE(cases.size(), 70u);
   const fs::path out_dir = fs::path(SEMAP_TEST_TMP) / "bad_input_outputs";
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     if (c.limit_memory && testing::kAddressSanitizer) continue;  // run under ulimit -v: left to the normal build
     fs::remove_all(out_dir);
     fs::create_directories(out_dir);
-    // An earlier output in place: it must survive the failed run byte for byte.
+    // An earlier output in place: it must survive the failed run byte for byte. A dataset is a
+    // folder output: the earlier one is a folder semap wrote (its provenance lists its file).
     const fs::path output = out_dir / ("earlier_" + c.output);
-    testing::write_text(output, "earlier output");
+    const bool folder = c.output == "dataset";
+    const fs::path earlier = folder ? output / "earlier.txt" : output;
+    testing::write_text(earlier, "earlier output");
+    if (folder) {
+      Provenance p = provenance("dataset");
+      p.files = {"earlier.txt"};
+      testing::write_text(output / "provenance.toml", encode_sidecar(p));
+    }
     const fs::path file = d / c.name;
     std::vector<std::string> argv = {bin(c.stage).string()};
     argv.insert(argv.end(), c.extra.begin(), c.extra.end());
@@ -291,7 +387,7 @@ TEST(BadInputCorpus, EveryCaseExitsTwoWithOneLineNamingTheFileAndWritesNothing) 
     EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
     EXPECT_EQ(testing::count_lines(r.stderr_text), 1u) << r.stderr_text;
     EXPECT_NE(r.stderr_text.find(fs::path(c.name).filename().string()), std::string::npos) << r.stderr_text;
-    EXPECT_EQ(testing::read_text(output), "earlier output");
+    EXPECT_EQ(testing::read_text(earlier), "earlier output");
     std::size_t files = 0;
     for (const auto& entry : fs::directory_iterator(out_dir)) files += entry.path() != output;
     EXPECT_EQ(files, 0u) << "something was written beside the output";

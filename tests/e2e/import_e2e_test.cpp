@@ -210,8 +210,10 @@ TEST_F(ImportE2E, PcdScansLandWhereTheirTumOr4x4PosesPutThem) {
 
 // Every bad input: exit 2, one line naming the file and the problem, the earlier output intact.
 TEST_F(ImportE2E, BadBagsCloudsAndPosesFilesAreRefusedWithOneLine) {
-  fs::create_directories(dir / "out/scans");
-  testing::write_text(dir / "out/scans/keep.txt", "earlier output");
+  // An earlier output semap wrote (a folder output holding anything else is refused as such).
+  ASSERT_EQ(run({bin("semap-generate-cloud"), "--set", "generate_cloud.points=500", "--out", "cloud=" + (dir / "earlier.pcd").string()}).exit_code, 0);
+  ASSERT_EQ(run({bin("semap-import"), "--in", "clouds=" + (dir / "earlier.pcd").string(), "--out", "dataset=" + (dir / "out").string()}).exit_code, 0);
+  const std::string earlier = testing::read_text(dir / "out/scans/scan_000.h5");
   auto refuse = [&](const std::vector<std::string>& args, const std::string& file, const std::string& says) {
     std::vector<std::string> argv = {bin("semap-import").string()};
     argv.insert(argv.end(), args.begin(), args.end());
@@ -221,7 +223,7 @@ TEST_F(ImportE2E, BadBagsCloudsAndPosesFilesAreRefusedWithOneLine) {
     EXPECT_EQ(testing::count_lines(r.stderr_text), 1u) << r.stderr_text;
     EXPECT_NE(r.stderr_text.find(file), std::string::npos) << r.stderr_text;
     EXPECT_NE(r.stderr_text.find(says), std::string::npos) << r.stderr_text;
-    EXPECT_EQ(testing::read_text(dir / "out/scans/keep.txt"), "earlier output");
+    EXPECT_EQ(testing::read_text(dir / "out/scans/scan_000.h5"), earlier);
   };
   for (const char* kind : {"cloud_without_x", "no_tf", "no_mount_frame", "string_on_cloud", "bad_quaternion", "wrong_size_image"})
     ASSERT_EQ(run({"/usr/bin/python3", make_bags().string(), kind, (dir / (std::string(kind) + ".bag")).string()}).exit_code, 0) << kind;

@@ -121,8 +121,10 @@ def wall(bag, info_size=(4, 3)):
 
 def main():
     kind, out = sys.argv[1], sys.argv[2]
-    with rosbag.Bag(out, "w") as bag:
-        if kind == "wall":
+    # wall_lz4, wall_bz2: the same bag with its chunks compressed (the hostile tests corrupt them)
+    compression = kind[5:] if kind in ("wall_lz4", "wall_bz2") else "none"
+    with rosbag.Bag(out, "w", compression=compression) as bag:
+        if kind in ("wall", "wall_lz4", "wall_bz2"):
             wall(bag)
         elif kind == "wrong_size_image":
             wall(bag, info_size=(640, 480))

@@ -139,7 +139,7 @@ TEST_F(PcdTest, RejectsMalformedHeadersAndData) {
   EXPECT_NE(error_reading("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA lzma\n").find("unknown DATA format"), std::string::npos);
   std::string bytes = encode_pcd(sample_cloud(), PcdFormat::BinaryCompressed);
   for (std::size_t i = bytes.size() - 400; i < bytes.size() - 300; ++i) bytes[i] = char(0xFF);
-  EXPECT_NE(error_reading(bytes).find("LZF decoding failed"), std::string::npos);
+  EXPECT_NE(error_reading(bytes).find("corrupt binary_compressed data"), std::string::npos);
 }
 
 TEST_F(PcdTest, ReadsPclsRealRoomScanAndColourScene) {

@@ -44,6 +44,18 @@ class AtomicDirectory {
   bool committed_ = false;
 };
 
+// Writes `bytes` to the file's temporary and syncs it; a failure (a full disk, a read-only
+// folder) is an InputError naming the target, never the temporary.
+void write_temporary(const AtomicFile& file, const std::string& bytes);
+// The same for a file inside a temporary folder: `target` is the output a failure names.
+void write_whole_file(const std::filesystem::path& path, const std::string& bytes, const std::filesystem::path& target);
+// Removes every temporary this process has open and lets no new one start: for a termination
+// signal's handler (signals.hpp), just before the process ends.
+void remove_live_temporaries();
+// Removes the temporaries below `folder` (at any depth) whose writing process is dead; returns
+// how many. The runner calls it on its run folder, which it holds locked.
+std::size_t remove_dead_temporaries(const std::filesystem::path& folder);
+
 // Whole-file helpers built on AtomicFile.
 void write_file_atomically(const std::filesystem::path& target, const std::string& bytes);
 // Throws InputError naming the file when it cannot be read.

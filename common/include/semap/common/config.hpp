@@ -24,7 +24,15 @@ struct ParamSpec {
   std::optional<double> min = std::nullopt;  // inclusive bounds for numbers
   std::optional<double> max = std::nullopt;
   std::vector<std::string> choices = {};     // allowed values for strings (empty: any)
+  // A number that 0 turns off: any other value must be at least this (a voxel of 1e-30 m is
+  // no setting anyone means: it keeps nothing), for the physical reason `bound_reason` gives.
+  std::optional<double> smallest_on = std::nullopt;
+  std::string bound_reason = {};
 };
+
+// `spec` where 0 turns the setting off and any other value is at least `smallest`, because
+// `reason` ("below the laser's millimetre resolution"): shown in errors and --help.
+ParamSpec off_or_at_least(ParamSpec spec, double smallest, std::string reason);
 
 // Shorthands so stage definitions read as a table.
 ParamSpec integer_param(std::string name, std::int64_t def, std::string unit, std::string description,

@@ -1,9 +1,10 @@
 #pragma once
 // Provenance carried by every artifact: what it is, which stage and code made it, from which
 // config and inputs (with content hashes), with which seed and thread count. No wall-clock
-// times, so equal runs give equal files. Stored as root attributes in HDF5 artifacts and in a
-// sidecar `<file>.provenance.toml` beside any other artifact (PCD, .ot, PNG), and in
-// `<folder>/provenance.toml` for a folder artifact (a dataset).
+// times, so equal runs give equal files. Stored in a sidecar `<file>.provenance.toml` beside
+// every file artifact (PCD, .ot, PNG, and HDF5, which also carries it as root attributes; the
+// sidecar alone can hold the file's hash), and in `<folder>/provenance.toml` for a folder
+// artifact (a dataset), with the list of the files the stage wrote in it.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -32,6 +33,7 @@ struct Provenance {
   std::uint64_t seed = 0;
   std::int64_t threads = 1;
   std::string artifact_sha256;  // sidecars only: hash of the artifact they describe
+  std::vector<std::string> files;  // folder artifacts: every file the stage wrote in it (relative)
 };
 
 std::string code_version();  // semap's version and commit, fixed at configure time

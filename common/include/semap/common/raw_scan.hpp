@@ -9,6 +9,11 @@
 
 namespace semap {
 
+// A map's coordinates are floats: beyond 10 km from its origin they no longer hold a millimetre
+// (float's 24-bit mantissa), and no building needs more. Poses, odometry and laser centres
+// farther away are refused as bad input.
+inline constexpr double kMaxCoordinate = 10000.0;
+
 class H5File;
 
 struct RawSweep {

@@ -14,6 +14,7 @@
 
 #include "semap/common/atomic_file.hpp"
 #include "semap/common/config.hpp"
+#include "semap/common/output_target.hpp"
 #include "semap/common/provenance.hpp"
 
 namespace semap {
@@ -27,6 +28,7 @@ struct PortSpec {
   std::string description;
   bool required = true;
   bool multiple = false;  // may be given several times (--in scan=a --in scan=b)
+  OutputKind kind = OutputKind::File;  // outputs: what the path must be before the stage writes it
 };
 
 struct StageSpec {
@@ -96,6 +98,10 @@ class StageContext {
   std::vector<AtomicFile> pending_;
   std::vector<std::unique_ptr<AtomicDirectory>> pending_directories_;
 };
+
+// A --seed as the user typed it: a whole number from 0 to 2^64-1, else an InputError (CLI11
+// would wrap "-1" to 2^64-1). The runner reads its --seed the same way.
+std::uint64_t parse_seed(const std::string& text);
 
 // Entry point for a stage's main(): returns the process exit code.
 int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<void(StageContext&)>& body);

@@ -46,6 +46,10 @@ class ChildProcess {
   bool capture_ = false;
 };
 
+// Sends `signal_number` to every child this process started and has not reaped, then waits up
+// to `grace` for them to end and kills the rest: a terminated runner stops its stage cleanly.
+void stop_live_children(int signal_number, std::chrono::seconds grace);
+
 // Starts and waits. Throws InternalError when the program cannot be started.
 ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options = {});
 
