@@ -213,10 +213,22 @@ void write_file_atomically(const fs::path& target, const std::string& bytes) {
 std::string read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), "cannot open for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
+  // Read straight into a buffer of the file's size: one copy of the file in memory, not two
+  // (a stream's buffer and its string), before a reader checks what the file claims.
+  std::error_code ec;
+  const auto size = fs::is_regular_file(path, ec) ? fs::file_size(path, ec) : 0;
+  std::string bytes;
+  if (!ec && size > 0) {
+    bytes.resize(std::size_t(size));
+    in.read(bytes.data(), std::streamsize(size));
+    bytes.resize(std::size_t(in.gcount()));
+  }
+  // What is left (a file that grew, or one with no size: a pipe) the ordinary way.
+  std::ostringstream rest;
+  if (in) rest << in.rdbuf();
   if (in.bad()) throw InputError(path.string(), "read error");
-  return buffer.str();
+  if (rest.tellp() > 0) bytes += rest.str();
+  return bytes;
 }
 
 }  // namespace semap
