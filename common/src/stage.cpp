@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -280,6 +281,9 @@ std::uint64_t parse_seed(const std::string& text) {
 
 int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<void(StageContext&)>& body) {
   clean_up_on_termination_signals();
+  // OpenCV allocates what an image's header claims before decoding it: no image a robot's camera
+  // takes is larger than 16384 x 16384 (OpenCV reads this once, at its first decode).
+  ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS", "268435456", 0);
   const std::string program = "semap-" + spec.name;
   auto fail = [&](int code, const std::string& message) {
     std::fprintf(stderr, "%s: %s\n", program.c_str(), one_line(message).c_str());
@@ -319,7 +323,9 @@ int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<
       const PortSpec* port = find_port(spec.inputs, name);
       if (!port) throw InputError("--in", "stage " + spec.name + " has no input '" + name + "' (see --help)");
       if (!inputs[name].empty() && !port->multiple) throw InputError("--in", "input '" + name + "' given twice");
-      if (!fs::is_regular_file(path) && !fs::is_directory(path)) throw InputError(path, "input file not found");
+      if (!fs::is_regular_file(path) && !fs::is_directory(path))
+        throw InputError(path, fs::exists(path) ? "is neither a file nor a folder (a device or FIFO is not read: it could block for ever)"
+                                                : "input file not found");
       inputs[name].push_back(path);
     }
     for (const auto& port : spec.inputs)

@@ -201,6 +201,15 @@ std::vector<Case> write_corpus(const fs::path& d) {
     scan_case("broken_png.h5");
   }
   {
+    // A PNG whose header claims 30000 x 30000 pixels (2.7 GB decoded) in 33 bytes.
+    RawScan s = small_scan();
+    std::vector<std::uint8_t> png = encode_png(blank_image(8, 6, 0x808080));
+    for (int at : {16, 20}) png[at] = 0, png[at + 1] = 0, png[at + 2] = 0x75, png[at + 3] = 0x30;
+    s.images[0].png = png;
+    write_scan(d / "png_claims_30000_pixels.h5", s);
+    scan_case("png_claims_30000_pixels.h5", true);
+  }
+  {
     RawScan s = small_scan();
     s.sweeps[0].base_from_sweep.matrix()(0, 0) = 3;  // not a rotation
     write_scan(d / "sweep_not_rigid.h5", s);

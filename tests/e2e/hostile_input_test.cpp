@@ -90,6 +90,8 @@ TEST_F(HostileInput, AnOutputThatIsADeviceAFifoOrAFolderIsRefusedAndNoSidecarApp
   expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + fifo.string()}), fifo.string());
   EXPECT_TRUE(fs::is_fifo(fifo));
   EXPECT_FALSE(fs::exists(fifo.string() + ".provenance.toml"));
+  // ... and as an input it is not read (it would block for ever).
+  expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + fifo.string(), "--out", "cloud=" + (dir / "o.pcd").string()}), "FIFO");
   // A link to a device is the device (as /dev/full would be).
   fs::create_symlink("/dev/null", dir / "null_link");
   expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + (dir / "null_link").string()}), "null_link");
