@@ -8,7 +8,7 @@ find_library(ROSCPP_SERIALIZATION roscpp_serialization REQUIRED)
 find_library(TF2 tf2 REQUIRED)
 find_library(CONSOLE_BRIDGE console_bridge REQUIRED)
 find_package(Boost REQUIRED COMPONENTS filesystem)
-semap_add_stage(import bag_writer.cpp bag_import.cpp pcd_import.cpp)
+semap_add_stage(import bag_writer.cpp bag_import.cpp bag_check.cpp pcd_import.cpp)
 target_include_directories(semap_import SYSTEM PRIVATE /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils
   /usr/include/rcutils /usr/include/ament_index_cpp)
 target_link_libraries(semap_import PRIVATE ${ROSBAG_STORAGE} ${ROSLZ4} ${TF2} ${ROSCPP_SERIALIZATION} ${ROSTIME} ${ROS_CPP_COMMON}

@@ -48,6 +48,7 @@ class BagReader {
   BagReader(const std::filesystem::path& path, const BagImportOptions& options) : path_(path), options_(options) {
     // rosbag's own complaints (console_bridge, on stderr) would come before our one line
     console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+    check_bag_structure(path);
     try {
       bag_.open(path.string(), rosbag::bagmode::Read);
     } catch (const rosbag::BagException& e) {

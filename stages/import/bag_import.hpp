@@ -31,6 +31,10 @@ struct BagImportOptions {
 
 std::vector<RawScan> import_bag(const std::filesystem::path& path, const BagImportOptions& options);
 
+// Every record, length and offset of a ROS 1 bag checked against the file (InputError naming
+// it): ROS's header parser reads past its buffer on a corrupt bag, so nothing reaches it unchecked.
+void check_bag_structure(const std::filesystem::path& path);
+
 // "t0:t1, t2:t3" (seconds of bag time) as windows; InputError naming `origin` otherwise.
 std::vector<std::pair<double, double>> parse_windows(const std::string& text, const std::string& origin);
 

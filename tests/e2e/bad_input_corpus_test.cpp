@@ -339,11 +339,13 @@ std::vector<Case> write_corpus(const fs::path& d) {
     cases.push_back({"drive_with_nan/path.h5", "semap-slam", "dataset", {}, "poses"});
   }
   // What the fuzzers found (fuzz/regressions/): kept as cases of the stage that reads them.
-  for (const auto& [kind, stage, port, output] : {std::tuple{"hdf5", "semap-colorize", "scan", "cloud"}, {"urdf", "semap-simulate", "scene", "dataset"}}) {
+  for (const auto& [kind, stage, port, output] : {std::tuple{"hdf5", "semap-colorize", "scan", "cloud"}, {"urdf", "semap-simulate", "scene", "dataset"},
+                                                  {"bag", "semap-import", "bag", "dataset"}}) {
     const fs::path folder = testing::source_dir() / "fuzz/regressions" / kind;
     if (!fs::exists(folder)) continue;
     for (const auto& entry : fs::directory_iterator(folder)) {
-      const std::string name = "fuzz_" + entry.path().filename().string() + (std::string(kind) == "hdf5" ? ".h5" : ".urdf");
+      const std::string extension = std::string(kind) == "hdf5" ? "h5" : kind;
+      const std::string name = "fuzz_" + entry.path().filename().string() + "." + extension;
       fs::copy_file(entry.path(), d / name, fs::copy_options::overwrite_existing);
       cases.push_back({name, stage, port, {}, output, true});
     }
