@@ -29,6 +29,12 @@ std::vector<double> matrix_row_major(const Eigen::Isometry3d& t) {
   return out;
 }
 
+void check_position(const Eigen::Vector3d& position, const std::string& file, const std::string& what) {
+  if (!position.allFinite() || position.cwiseAbs().maxCoeff() > kMaxCoordinate)
+    throw InputError(file, what + " is not finite or lies beyond the " + std::to_string(int(kMaxCoordinate)) +
+                               " m a map's float coordinates hold to a millimetre");
+}
+
 Eigen::Isometry3d rigid_from_row_major(const std::vector<double>& v, const std::string& origin) {
   if (v.size() != 16) throw InputError(origin, "a transform needs 16 values");
   Eigen::Matrix4d m;
@@ -38,9 +44,7 @@ Eigen::Isometry3d rigid_from_row_major(const std::vector<double>& v, const std::
   if (!m.allFinite() || (rotation * rotation.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-4 ||
       std::abs(rotation.determinant() - 1) > 1e-4 || (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
     throw InputError(origin, "is not a rigid transform");
-  if (m.topRightCorner<3, 1>().cwiseAbs().maxCoeff() > kMaxCoordinate)
-    throw InputError(origin, "is a pose " + std::to_string(m.topRightCorner<3, 1>().norm()) + " m from the map's origin, beyond the " +
-                                 std::to_string(int(kMaxCoordinate)) + " m a map's float coordinates hold to a millimetre");
+  check_position(m.topRightCorner<3, 1>(), origin, "its translation");
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.matrix() = m;
   return t;
@@ -81,8 +85,7 @@ RawScan read_raw_scan(const std::filesystem::path& path, bool with_images) {
   if (odometry.size() != 3) throw InputError(name, "dataset /odometry is not [3]");
   for (double v : odometry)
     if (!std::isfinite(v)) throw InputError(name, "odometry is not finite");
-  if (std::max(std::abs(odometry[0]), std::abs(odometry[1])) > kMaxCoordinate)
-    throw InputError(name, "odometry puts the scan beyond " + std::to_string(int(kMaxCoordinate)) + " m of the map's origin");
+  check_position(Eigen::Vector3d(odometry[0], odometry[1], 0), name, "the odometry");
   scan.odometry_x = odometry[0];
   scan.odometry_y = odometry[1];
   scan.odometry_yaw = odometry[2];
@@ -99,9 +102,7 @@ RawScan read_raw_scan(const std::filesystem::path& path, bool with_images) {
     const auto origin = file.read<float>(g + "/sensor_origin").data;
     if (origin.size() != 3) throw InputError(name, "dataset " + g + "/sensor_origin is not [3]");
     sweep.sensor_origin = Eigen::Vector3f(origin[0], origin[1], origin[2]);
-    if (!sweep.sensor_origin.allFinite() || sweep.sensor_origin.cwiseAbs().maxCoeff() > kMaxCoordinate)
-      throw InputError(name, "dataset " + g + "/sensor_origin (the laser's centre) is not finite or not within " +
-                                 std::to_string(int(kMaxCoordinate)) + " m");
+    check_position(sweep.sensor_origin.cast<double>(), name, "dataset " + g + "/sensor_origin (the laser's centre)");
     sweep.base_from_sweep = rigid_from_row_major(file.read<double>(g + "/base_from_sweep").data, name + ": " + g + "/base_from_sweep");
     scan.sweeps.push_back(std::move(sweep));
   }

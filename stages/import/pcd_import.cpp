@@ -90,6 +90,7 @@ std::vector<Eigen::Isometry3d> read_poses_file(const std::filesystem::path& path
                                   " numbers: a poses file has 8 per line (TUM: t x y z qx qy qz qw), 16 (a 4x4) or 4 (rows of a 4x4), the same on every line");
     if (width == 8) {
       poses.push_back(tum_pose(values, where));
+      check_position(poses.back().translation(), where, "the pose");
     } else if (width == 16) {
       poses.push_back(rigid_from_row_major(values, where));
     } else {

@@ -89,6 +89,7 @@ std::map<std::string, Eigen::Isometry3d> read_initial_guesses(const fs::path& fi
       if (field.str() != "translation" && field.str() != "rotation") throw semap::InputError(file.string(), "unknown key " + name + "." + std::string(field.str()));
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     if (const auto t = numbers("translation", 3); !t.empty()) pose.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+    semap::check_position(pose.translation(), file.string(), name + ".translation");
     if (const auto r = numbers("rotation", 4); !r.empty()) {
       const Eigen::Vector3d axis(r[0], r[1], r[2]);
       if (axis.norm() < 1e-9) throw semap::InputError(file.string(), name + ".rotation has a zero axis");

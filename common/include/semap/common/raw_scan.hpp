@@ -13,6 +13,8 @@ namespace semap {
 // (float's 24-bit mantissa), and no building needs more. Poses, odometry and laser centres
 // farther away are refused as bad input.
 inline constexpr double kMaxCoordinate = 10000.0;
+// InputError(file, "<what> ... beyond 10000 m") when `position` is not finite or too far out.
+void check_position(const Eigen::Vector3d& position, const std::string& file, const std::string& what);
 
 class H5File;
 
