@@ -1,4 +1,5 @@
 include(GoogleTest)
+find_package(tinyxml2 REQUIRED)  # the unit tests read a real URDF as XML
 find_package(GTest REQUIRED)
 
 add_library(semap_test_support STATIC support/test_support.cpp)
@@ -46,7 +47,7 @@ semap_add_test(unit_tests
   unit/slam_test.cpp
   unit/report_test.cpp
   LIBS semap_preprocess semap_generate_cloud semap_runner semap_simulate semap_colorize semap_register semap_fronts semap_interact semap_export semap_query
-       semap_octree semap_nbv semap_explore semap_surfaces semap_slam semap_evaluate)
+       semap_octree semap_nbv semap_explore semap_surfaces semap_slam semap_evaluate tinyxml2::tinyxml2)
 
 # PCL reads what semap writes and semap reads what PCL writes (PCL only in this file).
 semap_find_pcl()

@@ -68,13 +68,14 @@ bool png_rgb8_size(const std::vector<std::uint8_t>& png, int& width, int& height
 
 Image decode_png(const std::vector<std::uint8_t>& png, const std::string& origin) {
   // A PNG of a few bytes can claim 30000 x 30000 pixels, which OpenCV allocates before it finds
-  // the data missing: the size its header claims is checked first. 16384 px a side is past every
-  // camera a robot carries (and OpenCV's own limit is a gigapixel).
+  // the data missing: the size its header claims is checked first. 2^28 pixels (268 MP) is past
+  // every camera a robot carries (OpenCV's own limit is a gigapixel); a tall screenshot is not.
   static const std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (png.size() >= 24 && std::equal(signature, signature + 8, png.begin())) {
     auto be32 = [&](std::size_t at) { return std::uint32_t(png[at]) << 24 | std::uint32_t(png[at + 1]) << 16 | std::uint32_t(png[at + 2]) << 8 | png[at + 3]; };
     const std::uint64_t w = be32(16), h = be32(20);
-    if (w > 16384 || h > 16384) throw InputError(origin, "a PNG image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels (16384 a side at most)");
+    if (w * h > (std::uint64_t(1) << 28))
+      throw InputError(origin, "a PNG image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels (268 million at most)");
     require_memory(w * h * 6, origin, "decoding a PNG image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels", "the image is too large");
   }
   cv::Mat bgr;

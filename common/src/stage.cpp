@@ -282,7 +282,7 @@ std::uint64_t parse_seed(const std::string& text) {
 int run_stage(int argc, char** argv, const StageSpec& spec, const std::function<void(StageContext&)>& body) {
   clean_up_on_termination_signals();
   // OpenCV allocates what an image's header claims before decoding it: no image a robot's camera
-  // takes is larger than 16384 x 16384 (OpenCV reads this once, at its first decode).
+  // takes has more than 2^28 pixels (OpenCV reads this once, at its first decode).
   ::setenv("OPENCV_IO_MAX_IMAGE_PIXELS", "268435456", 0);
   const std::string program = "semap-" + spec.name;
   auto fail = [&](int code, const std::string& message) {

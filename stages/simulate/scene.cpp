@@ -168,6 +168,7 @@ TriangleSoup tessellate(const Scene& scene, int cylinder_segments) {
           const auto base = int(soup.vertices.size());
           for (const auto& p : v.vertices) soup.vertices.push_back((world_from_visual * p.cast<double>()).cast<float>());
           for (const auto& t : v.triangles) soup.triangles.emplace_back(t + Eigen::Vector3i::Constant(base));
+          if (v.triangle_rgb.size() == v.triangles.size()) soup.triangle_rgb.insert(soup.triangle_rgb.end(), v.triangle_rgb.begin(), v.triangle_rgb.end());
           break;
         }
       }

@@ -19,6 +19,8 @@ struct Visual {
   std::vector<Eigen::Vector3i> triangles;
   Eigen::Isometry3d link_from_visual = Eigen::Isometry3d::Identity();
   std::uint32_t rgb = 0x808080;
+  // mesh: a colour per triangle from the mesh file's materials (empty: `rgb` for all)
+  std::vector<std::uint32_t> triangle_rgb;
 };
 
 enum class JointType { Fixed, Prismatic, Revolute, Continuous };

@@ -6,7 +6,14 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <assimp/Importer.hpp>
+#include <assimp/config.h>
+#include <assimp/material.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -46,25 +53,68 @@ fs::path resolve_mesh(const std::string& name, const fs::path& file) {
   return fs::path(path).is_absolute() ? fs::path(path) : file.parent_path() / path;
 }
 
-void load_mesh(Visual& visual, const urdf::Mesh& mesh, const fs::path& file) {
+// The colour a mesh part's material gives it: its diffuse colour, times its diffuse texture's
+// mean colour when it has one (a laser scan's camera sees a surface's average, not its grain).
+std::optional<std::uint32_t> material_colour(const aiMaterial& material, const fs::path& mesh_file) {
+  aiString material_name;
+  // assimp's stand-in for a file without materials (an STL, an OBJ without .mtl): no colour given
+  if (material.Get(AI_MATKEY_NAME, material_name) == AI_SUCCESS && std::string(material_name.C_Str()) == AI_DEFAULT_MATERIAL_NAME)
+    return std::nullopt;
+  aiColor4D diffuse(1, 1, 1, 1);
+  const bool has_colour = material.Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS;
+  cv::Scalar texture(255, 255, 255);
+  bool has_texture = false;
+  aiString name;
+  if (material.GetTexture(aiTextureType_DIFFUSE, 0, &name) == AI_SUCCESS && name.length > 0) {
+    std::string texture_path = name.C_Str();
+    if (texture_path.rfind("file://", 0) == 0) texture_path = texture_path.substr(7);
+    const fs::path path = fs::path(texture_path).is_absolute() ? fs::path(texture_path) : mesh_file.parent_path() / texture_path;
+    const cv::Mat image = fs::is_regular_file(path) ? cv::imread(path.string(), cv::IMREAD_COLOR) : cv::Mat();
+    if (!image.empty()) texture = cv::mean(image), has_texture = true;  // BGR
+  }
+  if (!has_colour && !has_texture) return std::nullopt;
+  auto channel = [](double v) { return std::uint8_t(std::lround(std::clamp(v, 0.0, 255.0))); };
+  return pack_rgb(channel(diffuse.r * texture[2]), channel(diffuse.g * texture[1]), channel(diffuse.b * texture[0]));
+}
+
+// A mesh as ROS tools read it (geometric_shapes, RViz): Collada stays as authored, Z up, whatever
+// its <up_axis> says (assimp would turn a Z_UP file 90 degrees about x to its own Y up); its
+// <unit> is honoured; each part keeps its material's colour unless the URDF gives one.
+void load_mesh(Visual& visual, const urdf::Mesh& mesh, const fs::path& file, bool urdf_colour) {
   const fs::path path = resolve_mesh(mesh.filename, file);
   if (!fs::is_regular_file(path)) throw InputError(file.string(), "mesh " + mesh.filename + " not found (" + path.string() + ")");
   Assimp::Importer importer;
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
   if (!scene || !scene->mRootNode) throw InputError(path.string(), std::string("cannot read mesh: ") + importer.GetErrorString());
   const Eigen::Vector3f scale(float(mesh.scale.x), float(mesh.scale.y), float(mesh.scale.z));
+  std::vector<std::optional<std::uint32_t>> colours(scene->mNumMaterials);
+  for (unsigned m = 0; m < scene->mNumMaterials; ++m) colours[m] = material_colour(*scene->mMaterials[m], path);
+  bool coloured = false;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* part = scene->mMeshes[m];
     const int base = int(visual.vertices.size());
     for (unsigned v = 0; v < part->mNumVertices; ++v)
       visual.vertices.emplace_back(part->mVertices[v].x * scale.x(), part->mVertices[v].y * scale.y(), part->mVertices[v].z * scale.z());
+    const auto colour = part->mMaterialIndex < colours.size() ? colours[part->mMaterialIndex] : std::nullopt;
+    coloured = coloured || colour.has_value();
     for (unsigned f = 0; f < part->mNumFaces; ++f) {
       if (part->mFaces[f].mNumIndices != 3) continue;
       const unsigned* i = part->mFaces[f].mIndices;
       visual.triangles.emplace_back(base + int(i[0]), base + int(i[1]), base + int(i[2]));
+      visual.triangle_rgb.push_back(colour.value_or(visual.rgb));
     }
   }
   if (visual.triangles.empty()) throw InputError(path.string(), "mesh has no triangles");
+  if (urdf_colour || !coloured) {
+    visual.triangle_rgb.clear();
+    return;
+  }
+  // One colour for whatever reads a visual's colour alone: its triangles' mean.
+  double sum[3] = {0, 0, 0};
+  for (const std::uint32_t c : visual.triangle_rgb) sum[0] += (c >> 16) & 255, sum[1] += (c >> 8) & 255, sum[2] += c & 255;
+  const double n = double(visual.triangle_rgb.size());
+  visual.rgb = pack_rgb(std::uint8_t(std::lround(sum[0] / n)), std::uint8_t(std::lround(sum[1] / n)), std::uint8_t(std::lround(sum[2] / n)));
 }
 
 // A shape's lengths must be positive and finite: a NaN, zero or negative box is no part of a
@@ -119,8 +169,10 @@ Scene scene_from_urdf(const std::string& text, const fs::path& file) {
       Visual visual;
       visual.link_from_visual = to_isometry(v->origin);
       check_finite(file, "link " + name + "'s visual", visual.link_from_visual);
+      bool urdf_colour = true;
       if (v->material) visual.rgb = to_rgb(v->material->color);
       else if (const auto m = model->getMaterial(v->material_name)) visual.rgb = to_rgb(m->color);
+      else urdf_colour = false;
       switch (v->geometry->type) {
         case urdf::Geometry::BOX: {
           const auto& box = dynamic_cast<const urdf::Box&>(*v->geometry);
@@ -143,7 +195,7 @@ Scene scene_from_urdf(const std::string& text, const fs::path& file) {
           break;
         case urdf::Geometry::MESH:
           visual.shape = Shape::Mesh;
-          load_mesh(visual, dynamic_cast<const urdf::Mesh&>(*v->geometry), file);
+          load_mesh(visual, dynamic_cast<const urdf::Mesh&>(*v->geometry), file, urdf_colour);
           break;
       }
       link.visuals.push_back(std::move(visual));

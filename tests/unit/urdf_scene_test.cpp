@@ -4,6 +4,8 @@
 
 #include <map>
 
+#include <tinyxml2.h>
+
 #include "raycaster.hpp"
 #include "semap/common/error.hpp"
 #include "test_support.hpp"
@@ -13,6 +15,7 @@
 
 namespace semap::simulate {
 namespace {
+namespace fs = std::filesystem;
 
 const char* kIasModel =
     "christian-rauch/tum-ros-pkg-code/f38da8990102358c709aa39ea735f1e86236d4d4/kitchen_model/ias_kitchen_defs/kitchen/ias_kitchen.urdf.xml";
@@ -82,6 +85,112 @@ TEST_F(UrdfTest, EveryGeometryAndJointTypeAndColour) {
   const RayCaster caster(scene);
   Hit hit;
   EXPECT_TRUE(caster.cast({0.2f, 1.2f, 5.f}, {0, 0, -1}, 0, 10, hit));
+}
+
+// A box 0.4 x 0.2 x 0.1 m standing on z = 0, as Collada (with its up axis and one material) and
+// as OBJ: the same vertices in every file.
+struct MeshBox {
+  std::vector<Eigen::Vector3d> corners;
+  std::vector<Eigen::Vector3i> faces;
+  MeshBox() {
+    for (int i = 0; i < 8; ++i) corners.emplace_back(i & 1 ? 0.2 : -0.2, i & 2 ? 0.1 : -0.1, i & 4 ? 0.1 : 0.0);
+    faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  }
+  std::string collada(const std::string& up_axis, const std::string& rgba) const {
+    std::string positions, indices;
+    for (const auto& c : corners) positions += std::to_string(c.x()) + " " + std::to_string(c.y()) + " " + std::to_string(c.z()) + " ";
+    for (const auto& f : faces) indices += std::to_string(f.x()) + " " + std::to_string(f.y()) + " " + std::to_string(f.z()) + " ";
+    return "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">"
+           "<asset><unit name=\"meter\" meter=\"1\"/><up_axis>" + up_axis + "</up_axis></asset>"
+           "<library_effects><effect id=\"fx\"><profile_COMMON><technique sid=\"common\"><lambert><diffuse><color>" + rgba +
+           "</color></diffuse></lambert></technique></profile_COMMON></effect></library_effects>"
+           "<library_materials><material id=\"paint\" name=\"paint\"><instance_effect url=\"#fx\"/></material></library_materials>"
+           "<library_geometries><geometry id=\"box\"><mesh><source id=\"pos\"><float_array id=\"pos-a\" count=\"24\">" + positions +
+           "</float_array><technique_common><accessor source=\"#pos-a\" count=\"8\" stride=\"3\"><param name=\"X\" type=\"float\"/>"
+           "<param name=\"Y\" type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor></technique_common></source>"
+           "<vertices id=\"vtx\"><input semantic=\"POSITION\" source=\"#pos\"/></vertices><triangles material=\"paint\" count=\"12\">"
+           "<input semantic=\"VERTEX\" source=\"#vtx\" offset=\"0\"/><p>" + indices + "</p></triangles></mesh></geometry></library_geometries>"
+           "<library_visual_scenes><visual_scene id=\"scene\"><node id=\"n\"><instance_geometry url=\"#box\"><bind_material><technique_common>"
+           "<instance_material symbol=\"paint\" target=\"#paint\"/></technique_common></bind_material></instance_geometry></node></visual_scene>"
+           "</library_visual_scenes><scene><instance_visual_scene url=\"#scene\"/></scene></COLLADA>\n";
+  }
+  std::string obj() const {
+    std::string out;
+    for (const auto& c : corners) out += "v " + std::to_string(c.x()) + " " + std::to_string(c.y()) + " " + std::to_string(c.z()) + "\n";
+    for (const auto& f : faces) out += "f " + std::to_string(f.x() + 1) + " " + std::to_string(f.y() + 1) + " " + std::to_string(f.z() + 1) + "\n";
+    return out;
+  }
+};
+
+TEST_F(UrdfTest, ColladaStaysAsAuthoredWhateverItsUpAxisAndKeepsItsMaterialsColour) {
+  const MeshBox box;
+  testing::write_text(dir / "z_up.dae", box.collada("Z_UP", "1 0 0 1"));
+  testing::write_text(dir / "y_up.dae", box.collada("Y_UP", "1 0 0 1"));
+  testing::write_text(dir / "box.obj", box.obj());
+  auto load = [&](const std::string& mesh, const std::string& material) {
+    testing::write_text(dir / "m.urdf", "<robot name=\"m\"><material name=\"blue\"><color rgba=\"0 0 1 1\"/></material><link name=\"part\"><visual>"
+                                        "<geometry><mesh filename=\"" + mesh + "\"/></geometry>" + material + "</visual></link></robot>");
+    return load_urdf_scene(dir / "m.urdf").scene.links.at(0).visuals.at(0);
+  };
+  for (const char* mesh : {"z_up.dae", "y_up.dae", "box.obj"}) {
+    SCOPED_TRACE(mesh);
+    const Eigen::AlignedBox3d bounds = visual_bounds(load(mesh, ""));
+    EXPECT_TRUE(bounds.min().isApprox(Eigen::Vector3d(-0.2, -0.1, 0.0), 1e-6)) << bounds.min().transpose();
+    EXPECT_TRUE(bounds.max().isApprox(Eigen::Vector3d(0.2, 0.1, 0.1), 1e-6)) << bounds.max().transpose();
+  }
+  // The mesh's own colour when the URDF gives none, for every triangle the camera sees; the URDF's wins.
+  const Visual red = load("z_up.dae", "");
+  EXPECT_EQ(red.rgb, 0xFF0000u);
+  ASSERT_EQ(red.triangle_rgb.size(), red.triangles.size());
+  for (const auto c : red.triangle_rgb) EXPECT_EQ(c, 0xFF0000u);
+  const Visual blue = load("z_up.dae", "<material name=\"blue\"/>");
+  EXPECT_EQ(blue.rgb, 0x0000FFu);
+  EXPECT_TRUE(blue.triangle_rgb.empty());
+  EXPECT_EQ(load("box.obj", "").rgb, 0x808080u) << "an OBJ without materials stays the default grey";
+}
+
+// The IAI apartment (another lab's model) gives most links a Collada visual (Z_UP) and an OBJ
+// collision copy, with the copy's own origin where it was exported otherwise (the tap's OBJ is
+// Y up: rpy 1.5708 0 0). Each visual must lie where its collision copy does, in the link's frame.
+TEST_F(UrdfTest, TheApartmentsColladaVisualsLieWhereTheirObjCollisionCopiesDo) {
+  const fs::path urdf = testing::mirror_file("code-iai/iai_maps/4d00cf3adcb89767d5992039af4b3a1afaf808f2/iai_apartment/urdf/apartment.urdf");
+  if (urdf.empty()) GTEST_SKIP() << "real-data mirror not found";
+  const fs::path package = urdf.parent_path().parent_path();
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.LoadFile(urdf.c_str()), tinyxml2::XML_SUCCESS);
+  // The part's bounds in its link's frame: `element` (visual or collision) with its origin.
+  auto bounds = [&](const tinyxml2::XMLElement* element) {
+    const auto* mesh = element->FirstChildElement("geometry")->FirstChildElement("mesh");
+    std::string file = mesh->Attribute("filename");
+    file = (package / file.substr(file.find('/', 10) + 1)).string();  // package://iai_apartment/...
+    std::string origin;
+    if (const auto* o = element->FirstChildElement("origin"))
+      origin = std::string("<origin xyz=\"") + (o->Attribute("xyz") ? o->Attribute("xyz") : "0 0 0") + "\" rpy=\"" +
+               (o->Attribute("rpy") ? o->Attribute("rpy") : "0 0 0") + "\"/>";
+    testing::write_text(dir / "m.urdf", "<robot name=\"m\"><link name=\"part\"><visual>" + origin + "<geometry><mesh filename=\"" + file +
+                                        "\"/></geometry></visual></link></robot>");
+    return visual_bounds(load_urdf_scene(dir / "m.urdf").scene.links.at(0).visuals.at(0));
+  };
+  auto mesh_of = [](const tinyxml2::XMLElement* element) -> std::string {
+    const auto* g = element ? element->FirstChildElement("geometry") : nullptr;
+    const auto* m = g ? g->FirstChildElement("mesh") : nullptr;
+    return m && m->Attribute("filename") ? m->Attribute("filename") : "";
+  };
+  std::size_t pairs = 0;
+  for (const auto* link = doc.RootElement()->FirstChildElement("link"); link; link = link->NextSiblingElement("link")) {
+    const auto* visual = link->FirstChildElement("visual");
+    const auto* collision = link->FirstChildElement("collision");
+    const std::string dae = mesh_of(visual), obj = mesh_of(collision);
+    if (dae.size() < 4 || obj.size() < 4 || dae.substr(dae.size() - 4) != ".dae" || obj != dae.substr(0, dae.size() - 4) + ".obj") continue;
+    if (!fs::exists(package / dae.substr(dae.find('/', 10) + 1))) continue;  // the two meshes the snapshot lacks
+    SCOPED_TRACE(link->Attribute("name"));
+    const auto seen = bounds(visual), copy = bounds(collision);
+    // 1 cm: the two exports differ by a few millimetres; a turn by 90 degrees moves decimetres
+    EXPECT_LT((seen.min() - copy.min()).norm(), 0.01) << seen.min().transpose() << " / " << copy.min().transpose();
+    EXPECT_LT((seen.max() - copy.max()).norm(), 0.01) << seen.max().transpose() << " / " << copy.max().transpose();
+    ++pairs;
+  }
+  EXPECT_GE(pairs, 20u);
 }
 
 TEST_F(UrdfTest, BadScenesAreInputErrorsNamingTheFile) {
