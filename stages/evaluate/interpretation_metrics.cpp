@@ -107,7 +107,9 @@ json match_fixtures(const std::vector<Detection>& found, const std::vector<const
     if (!used_d[d]) false_found.push_back({found[d].centre.x(), found[d].centre.y(), found[d].centre.z()});
   const double matched = double(in_plane_cm.size());
   return {{"truth", truth.size()}, {"found", found.size()}, {"matched", in_plane_cm.size()},
-          {"precision", found.empty() ? 1.0 : matched / double(found.size())}, {"recall", truth.empty() ? 1.0 : matched / double(truth.size())},
+          // undefined where nothing was found (precision) or nothing is there (recall): null, not 1
+          {"precision", found.empty() ? json() : json(matched / double(found.size()))},
+          {"recall", truth.empty() ? json() : json(matched / double(truth.size()))},
           {"centre_error_cm", {{"median", median(in_plane_cm)}, {"worst", worst(in_plane_cm)}}},
           {"centre_error_3d_cm", {{"median", median(full_cm)}, {"worst", worst(full_cm)}}}, {"missed", missed}, {"false", false_found},
           {"matches", matches}, {"detections_world", detections}};
@@ -251,10 +253,12 @@ std::string interpretation_report(const json& m) {
   for (const char* kind : {"handles", "knobs"}) {
     if (!m.contains(kind)) continue;
     const auto& f = m.at(kind);
-    out += fmt::format("\n## {}\n\n{} in the truth, {} found, {} matched: precision {:.2f}, recall {:.2f}; centre error in the front plane "
+    auto ratio = [](const json& v, const char* undefined) { return v.is_null() ? std::string(undefined) : fmt::format("{:.2f}", v.get<double>()); };
+    out += fmt::format("\n## {}\n\n{} in the truth, {} found, {} matched: precision {}, recall {}; centre error in the front plane "
                        "{:.2f} cm median, {:.2f} cm worst ({:.2f} / {:.2f} cm in 3D).\n",
                        std::string(kind) == "handles" ? "Handles" : "Knobs", f.at("truth").get<int>(), f.at("found").get<int>(),
-                       f.at("matched").get<int>(), f.at("precision").get<double>(), f.at("recall").get<double>(),
+                       f.at("matched").get<int>(), ratio(f.at("precision"), "undefined (none found)"),
+                       ratio(f.at("recall"), "undefined (none in the truth)"),
                        f.at("centre_error_cm").at("median").get<double>(), f.at("centre_error_cm").at("worst").get<double>(),
                        f.at("centre_error_3d_cm").at("median").get<double>(), f.at("centre_error_3d_cm").at("worst").get<double>());
     if (!f.at("missed").empty()) out += "Missed: " + f.at("missed").dump() + ".\n";

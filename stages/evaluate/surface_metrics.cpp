@@ -214,8 +214,8 @@ json surface_metrics(const fs::path& surfaces, const fs::path& poses, const fs::
   }
   return {{"kind", "surfaces"}, {"truth_surfaces", rows.size()}, {"found", found_count}, {"one_piece", one_piece},
           {"observable", observable}, {"observable_one_piece_within_1cm", observable_met},
-          {"surfaces", found.size()}, {"false_surfaces", false_surfaces}, {"precision", found.empty() ? 1.0 : 1.0 - double(false_surfaces) / double(found.size())},
-          {"recall", rows.empty() ? 1.0 : double(found_count) / double(rows.size())}, {"per_truth_surface", rows}};
+          {"surfaces", found.size()}, {"false_surfaces", false_surfaces}, {"precision", found.empty() ? json() : json(1.0 - double(false_surfaces) / double(found.size()))},
+          {"recall", rows.empty() ? json() : json(double(found_count) / double(rows.size()))}, {"per_truth_surface", rows}};
 }
 
 json labelled_surface_metrics(const fs::path& surfaces, const fs::path& cloud_path) {
