@@ -114,6 +114,13 @@ class RunFolderLock {
   int fd_ = -1;
 };
 
+// A step's outputs as the manifest lists them, before (or without) their hashes.
+nlohmann::json declared_outputs(const Step& step) {
+  nlohmann::json outputs = nlohmann::json::object();
+  for (const auto& [name, p] : step.outputs) outputs[name] = {{"path", p}, {"sha256", ""}};
+  return outputs;
+}
+
 // Asks the stage itself whether its outputs still match this invocation.
 std::pair<bool, std::string> stage_status(const std::vector<std::string>& argv, const fs::path& out_dir) {
   std::vector<std::string> status = argv;
@@ -221,6 +228,18 @@ int run(const Options& options) {
     if (!options.dry_run) semap::write_file_atomically(manifest_path, manifest.dump(2) + "\n");
   };
 
+  // After step i failed: it and every selected step after it, marked as not run and why, so the
+  // report says what failed and lists what is missing.
+  auto stop_after = [&](std::size_t i, nlohmann::json entry) {
+    entry["outputs"] = declared_outputs(pipeline.steps[i]);
+    manifest["steps"].push_back(entry);
+    for (std::size_t j = i + 1; j < pipeline.steps.size(); ++j)
+      if (selected[j])
+        manifest["steps"].push_back({{"name", pipeline.steps[j].name}, {"stage", pipeline.steps[j].stage}, {"status", "not_run"},
+                                     {"reason", "step " + pipeline.steps[i].name + " failed"}, {"outputs", declared_outputs(pipeline.steps[j])}});
+    save_manifest();
+    std::fprintf(stderr, "semap-run: stopped: step %s failed (exit code %d)\n", pipeline.steps[i].name.c_str(), entry.value("exit_code", -1));
+  };
   const auto deps = semap::runner::dependencies(pipeline);
   std::vector<bool> will_run(pipeline.steps.size(), false);
   int exit_code = semap::kExitOk;
@@ -233,9 +252,29 @@ int run(const Options& options) {
     for (auto d : deps[i])
       if (will_run[d] && options.dry_run) reason = "upstream step " + pipeline.steps[d].name + " runs";
     if (forced.count(step.name)) reason = "forced";
+    // A stage that refuses its command line (a bad config, a bad input) is a failed step: the run
+    // stops there, and the report says so.
+    std::optional<std::pair<int, std::string>> refused;
     if (reason.empty()) {
-      const auto [fresh, why] = stage_status(argv, out_dir);
-      reason = fresh ? "" : why;
+      try {
+        const auto [fresh, why] = stage_status(argv, out_dir);
+        reason = fresh ? "" : why;
+      } catch (const semap::InputError& e) {
+        if (options.dry_run) throw;
+        refused.emplace(semap::kExitBadInput, e.what());
+      } catch (const semap::InternalError& e) {
+        if (options.dry_run) throw;
+        refused.emplace(semap::kExitInternal, e.what());
+      }
+    }
+    if (refused) {
+      std::fprintf(stderr, "semap-run: error: %s\n", refused->second.c_str());
+      exit_code = refused->first;
+      entry["status"] = "failed";
+      entry["exit_code"] = refused->first;
+      entry["error"] = refused->second;
+      stop_after(i, entry);
+      break;
     }
     will_run[i] = !reason.empty();
     if (!will_run[i]) {
@@ -262,10 +301,8 @@ int run(const Options& options) {
                    result.exit_code == 0 ? "done" : "FAILED", result.wall_seconds, result.cpu_seconds, result.peak_rss_mb);
       if (result.exit_code != 0) {
         exit_code = result.exit_code == semap::kExitBadInput ? semap::kExitBadInput : semap::kExitInternal;
-        manifest["steps"].push_back(entry);
-        save_manifest();
-        std::fprintf(stderr, "semap-run: stopped: step %s failed (exit code %d)\n", step.name.c_str(), result.exit_code);
-        return exit_code;
+        stop_after(i, entry);
+        break;
       }
     }
     if (!options.dry_run) {
@@ -281,9 +318,10 @@ int run(const Options& options) {
   }
   if (!options.dry_run) {
     semap::remove_dead_temporaries(out_dir);
-    std::fprintf(stderr, "semap-run: done; outputs and manifest.json in %s\n", out_dir.string().c_str());
+    if (exit_code == semap::kExitOk) std::fprintf(stderr, "semap-run: done; outputs and manifest.json in %s\n", out_dir.string().c_str());
   }
-  // The report of the whole run, from the manifest just written: cheap, so made every time.
+  // The report of the whole run, from the manifest just written: cheap, so made every time, after
+  // a failed step too (it says which failed and what did not run).
   if (!options.dry_run && !pipeline.report.empty()) {
     const fs::path evaluate = find_stage("evaluate");
     if (evaluate.empty()) throw semap::InputError(pipeline.file.string(), "a report needs semap-evaluate beside semap-run or on PATH");
@@ -300,6 +338,7 @@ int run(const Options& options) {
       std::string last = result.stderr_text;  // the stage's own one-line error comes last
       while (!last.empty() && last.back() == '\n') last.pop_back();
       std::fprintf(stderr, "semap-run: the report failed: %s\n", last.substr(last.rfind('\n') + 1).c_str());
+      if (exit_code != semap::kExitOk) return exit_code;  // the step's failure is the one to report
       return result.exit_code == semap::kExitBadInput ? semap::kExitBadInput : semap::kExitInternal;
     }
     std::fprintf(stderr, "semap-run: report: %s\n", report.string().c_str());

@@ -146,7 +146,25 @@ TEST_F(RunnerTest, StageFailureMidPipelineIsRecordedInTheManifest) {
              "in = { cloud = \"scan/cloud.pcd\" }\nout = { cloud = \"pre/cloud.pcd\" }\n");
   const auto r = run(runner());
   EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
-  EXPECT_EQ(statuses(), (Statuses{{"generate", "ran"}}));
+  EXPECT_EQ(statuses(), (Statuses{{"generate", "ran"}, {"preprocess", "failed"}}));
+}
+
+// A failed step still ends in the run's report (issue 31): which step failed and why, what did
+// not run, and the outputs that are missing.
+TEST_F(RunnerTest, AFailedStepStillEndsInTheReportWithWhatFailedAndWhatDidNotRun) {
+  write_text(dir / "p.toml",
+             "[pipeline]\nname = \"t\"\nreport = \"report.html\"\n"
+             "[[steps]]\nname = \"generate\"\nstage = \"generate-cloud\"\nset = [\"points=2000\"]\nout = { cloud = \"scan/cloud.pcd\" }\n"
+             "[[steps]]\nname = \"preprocess\"\nstage = \"preprocess\"\nset = [\"preprocess.normal_k=1\"]\n"
+             "in = { cloud = \"scan/cloud.pcd\" }\nout = { cloud = \"pre/cloud.pcd\" }\n"
+             "[[steps]]\nname = \"again\"\nstage = \"preprocess\"\nin = { cloud = \"pre/cloud.pcd\" }\nout = { cloud = \"pre/again.pcd\" }\n");
+  const auto r = run(runner());
+  EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
+  EXPECT_EQ(statuses(), (Statuses{{"generate", "ran"}, {"preprocess", "failed"}, {"again", "not_run"}}));
+  ASSERT_TRUE(std::filesystem::exists(dir / "out" / "report.html")) << r.stderr_text;
+  const auto summary = nlohmann::json::parse(read_text(dir / "out" / "report.json"));
+  EXPECT_EQ(summary.at("missing"), (nlohmann::json{"pre/cloud.pcd", "pre/again.pcd"})) << summary.dump(1);
+  EXPECT_NE(read_text(dir / "out" / "report.html").find("not_run"), std::string::npos);
 }
 
 }  // namespace
