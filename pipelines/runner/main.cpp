@@ -42,6 +42,7 @@ struct Options {
   fs::path export_snakemake;
   int threads = 0;
   std::uint64_t seed = 0;
+  std::vector<std::string> sets;  // --set section.key=value for every step of that stage
 };
 
 fs::path find_stage(const std::string& stage) {
@@ -140,7 +141,8 @@ std::pair<bool, std::string> stage_status(const std::vector<std::string>& argv, 
 
 // The pipeline as a Snakefile over many runs (datasets), instead of running it.
 int export_snakemake(const Options& options) {
-  const Pipeline pipeline = semap::runner::load_pipeline(options.pipeline_file, {fs::path(semap::runner::kDatasetToken)});
+  Pipeline pipeline = semap::runner::load_pipeline(options.pipeline_file, {fs::path(semap::runner::kDatasetToken)});
+  semap::runner::apply_overrides(pipeline, options.sets);
   semap::runner::SnakemakeOptions snake;
   for (const auto& step : pipeline.steps) {
     snake.executables.push_back(fs::absolute(find_stage(step.stage)));
@@ -158,7 +160,8 @@ int export_snakemake(const Options& options) {
 
 int run(const Options& options) {
   if (!options.export_snakemake.empty()) return export_snakemake(options);
-  const Pipeline pipeline = semap::runner::load_pipeline(options.pipeline_file, {options.dataset.empty() ? fs::path() : fs::absolute(options.dataset)});
+  Pipeline pipeline = semap::runner::load_pipeline(options.pipeline_file, {options.dataset.empty() ? fs::path() : fs::absolute(options.dataset)});
+  semap::runner::apply_overrides(pipeline, options.sets);
   const fs::path out_dir = options.out.empty() ? fs::path("runs") / pipeline.name : options.out;
   std::vector<bool> selected(pipeline.steps.size(), true);
   if (!options.until.empty()) selected = semap::runner::upstream_of(pipeline, options.until);
@@ -357,6 +360,7 @@ int main(int argc, char** argv) {
   app.add_option("--dataset", dataset, "dataset folder, substituted for {dataset} in the pipeline's paths");
   app.add_option("--out", out, "output folder (default runs/<pipeline name>); relative paths in the pipeline are taken from it");
   app.add_flag("--dry-run", options.dry_run, "say which steps would run and why, run none");
+  app.add_option("--set", options.sets, "section.key=value for every step of that section's stage, after the steps' own (repeatable)")->take_all();
   app.add_option("--force", options.force, "run this step even if up to date (repeatable)")->take_all();
   app.add_option("--until", options.until, "run only this step and the steps it depends on");
   app.add_option("--threads", options.threads, "threads per stage (default: all cores)")->check(CLI::Range(0, 1024));

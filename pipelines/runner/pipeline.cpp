@@ -176,4 +176,20 @@ std::vector<bool> upstream_of(const Pipeline& pipeline, const std::string& targe
   return needed;
 }
 
+void apply_overrides(Pipeline& pipeline, const std::vector<std::string>& sets) {
+  for (const auto& set : sets) {
+    const auto dot = set.find('.'), eq = set.find('=');
+    if (dot == std::string::npos || eq == std::string::npos || dot > eq || dot == 0)
+      throw InputError("--set", "'" + set + "' is not section.key=value (the section names the stage it is for)");
+    const std::string section = set.substr(0, dot);
+    bool used = false;
+    for (auto& step : pipeline.steps) {
+      std::string own = step.stage;
+      std::replace(own.begin(), own.end(), '-', '_');
+      if (own == section) step.sets.push_back(set), used = true;
+    }
+    if (!used) throw InputError("--set", "no step of " + pipeline.file.string() + " runs a stage with section [" + section + "]");
+  }
+}
+
 }  // namespace semap::runner

@@ -42,4 +42,8 @@ std::vector<std::vector<std::size_t>> dependencies(const Pipeline& pipeline);
 // The steps needed for `target` (it and everything upstream of it).
 std::vector<bool> upstream_of(const Pipeline& pipeline, const std::string& target);
 
+// The runner's --set section.key=value, appended to every step of that section's stage (after
+// the step's own, so it wins): InputError for a setting without a section, or one no step reads.
+void apply_overrides(Pipeline& pipeline, const std::vector<std::string>& sets);
+
 }  // namespace semap::runner

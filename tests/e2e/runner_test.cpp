@@ -149,6 +149,22 @@ TEST_F(RunnerTest, StageFailureMidPipelineIsRecordedInTheManifest) {
   EXPECT_EQ(statuses(), (Statuses{{"generate", "ran"}, {"preprocess", "failed"}}));
 }
 
+// `semap-run --set section.key=value` reaches every step of that stage and only those, after the
+// steps' own settings, so exactly those steps rerun (issue 31).
+TEST_F(RunnerTest, ASetOnTheRunnerReachesEveryStepOfItsStageAndOnlyThose) {
+  ASSERT_EQ(run(runner()).exit_code, 0);
+  const auto r = run(runner({"--set", "preprocess.normal_k=15"}));
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_EQ(statuses(), (Statuses{{"generate", "skipped"}, {"preprocess", "ran"}}));
+  const auto manifest = nlohmann::json::parse(read_text(dir / "out" / "manifest.json"));
+  EXPECT_NE(manifest.at("steps").at(1).at("command").get<std::string>().find("--set preprocess.normal_k=15"), std::string::npos);
+  EXPECT_NE(read_text(dir / "out" / "pre" / "cloud.pcd.provenance.toml").find("normal_k = 15"), std::string::npos);
+  const auto unknown = run(runner({"--set", "octree.resolution=0.1"}));
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.stderr_text.find("section [octree]"), std::string::npos) << unknown.stderr_text;
+  EXPECT_EQ(run(runner({"--set", "normal_k=15"})).exit_code, 2) << "a setting must name its section";
+}
+
 // A failed step still ends in the run's report (issue 31): which step failed and why, what did
 // not run, and the outputs that are missing.
 TEST_F(RunnerTest, AFailedStepStillEndsInTheReportWithWhatFailedAndWhatDidNotRun) {
