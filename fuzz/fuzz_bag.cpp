@@ -1,7 +1,7 @@
 // The ROS bag importer on arbitrary bytes: InputError or scans, nothing else (a corrupt chunk,
 // a bit-flipped record, a lying length). The last byte's lowest bit chooses PointCloud2 sweeps
-// or LaserScan lines, so both readers are reached and a finding replays as the bag it is. Seeds: the corpus's bags (make_bags.py's, cut
-// and bit-flipped) and the simulator's.
+// or LaserScan lines, so both readers are reached and a finding replays as the bag it is. Seeds: the corpus's bags
+// (make_bags.py's, cut and bit-flipped) and the simulator's.
 #include "bag_import.hpp"
 #include "fuzz_support.hpp"
 #include "semap/common/error.hpp"

@@ -28,14 +28,15 @@ fs::path nearest_existing_parent(const fs::path& target) {
 std::string unwritable_reason(const fs::path& folder) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) return folder.string() + " is not a folder";
-  struct statvfs info{};
+  struct statvfs info {};
   if (::statvfs(folder.c_str(), &info) == 0) {
     if (info.f_flag & ST_RDONLY) return folder.string() + " is on a read-only file system";
     // root may write into the blocks a file system keeps back; others may not
     const auto blocks = ::geteuid() == 0 ? info.f_bfree : info.f_bavail;
     if (double(blocks) * double(info.f_frsize) < 4096.0) return "no space left on the device of " + folder.string();
   }
-  if (::access(folder.c_str(), W_OK | X_OK) != 0) return "the folder " + folder.string() + " is read-only (no write permission)";
+  if (::access(folder.c_str(), W_OK | X_OK) != 0)
+    return "the folder " + folder.string() + " is read-only (no write permission)";
   return "";
 }
 
@@ -43,8 +44,10 @@ bool inside(const fs::path& path, const fs::path& folder) {
   const fs::path p = fs::weakly_canonical(path), f = fs::weakly_canonical(folder);
   auto pi = p.begin();
   for (auto fi = f.begin(); fi != f.end(); ++fi, ++pi)
-    if (fi->empty() && std::next(fi) == f.end()) return true;  // a trailing "/" in the folder's name
-    else if (pi == p.end() || *pi != *fi) return false;
+    if (fi->empty() && std::next(fi) == f.end())
+      return true;  // a trailing "/" in the folder's name
+    else if (pi == p.end() || *pi != *fi)
+      return false;
   return true;
 }
 
@@ -93,15 +96,18 @@ void check_output_target(const fs::path& target, OutputKind kind, const std::vec
     if (fs::exists(sidecar, ec) && !fs::is_regular_file(sidecar, ec))
       throw InputError(name, "its provenance sidecar " + sidecar.string() + " exists and is not a regular file");
   } else {
-    if (exists && !fs::is_directory(status)) throw InputError(name, "exists and is not a folder; this output is a folder");
+    if (exists && !fs::is_directory(status))
+      throw InputError(name, "exists and is not a folder; this output is a folder");
     for (const auto& input : inputs)
       if (exists && inside(input, target))
-        throw InputError(name, "holds the input " + input.string() + "; an output folder is replaced, so it must not hold an input");
+        throw InputError(
+            name, "holds the input " + input.string() + "; an output folder is replaced, so it must not hold an input");
     if (kind == OutputKind::Folder && exists) {
       const std::string foreign = foreign_file(target);
       if (!foreign.empty())
-        throw InputError(name, "holds " + foreign + ", which semap did not write there; a folder output replaces all it holds: "
-                               "move what you keep, or choose another folder");
+        throw InputError(name, "holds " + foreign +
+                                   ", which semap did not write there; a folder output replaces all it holds: "
+                                   "move what you keep, or choose another folder");
     }
   }
   const std::string reason = unwritable_reason(nearest_existing_parent(target));
@@ -113,11 +119,19 @@ void throw_write_failure(const fs::path& target, int error_number) {
   std::string reason;
   switch (error_number) {
     case ENOSPC:
-    case EDQUOT: reason = "no space left on the device of " + folder.string(); break;
-    case EROFS: reason = folder.string() + " is on a read-only file system"; break;
+    case EDQUOT:
+      reason = "no space left on the device of " + folder.string();
+      break;
+    case EROFS:
+      reason = folder.string() + " is on a read-only file system";
+      break;
     case EACCES:
-    case EPERM: reason = "the folder " + folder.string() + " is read-only (no write permission)"; break;
-    case ENOTDIR: reason = folder.string() + " is not a folder"; break;
+    case EPERM:
+      reason = "the folder " + folder.string() + " is read-only (no write permission)";
+      break;
+    case ENOTDIR:
+      reason = folder.string() + " is not a folder";
+      break;
     default: {
       reason = unwritable_reason(folder);
       if (reason.empty()) reason = error_number ? std::strerror(error_number) : "the write failed";

@@ -42,7 +42,8 @@ Fields parse_fields(const char* header, std::uint64_t length, std::string& why) 
     if (length - at < 4) return why = "a header field's length is cut off", fields;
     const std::uint32_t field = u32(header + at);
     at += 4;
-    if (field > length - at) return why = "a header field of " + std::to_string(field) + " bytes runs past its header", fields;
+    if (field > length - at)
+      return why = "a header field of " + std::to_string(field) + " bytes runs past its header", fields;
     const std::string text(header + at, field);
     const auto eq = text.find('=');
     if (eq == std::string::npos) return why = "a header field without '='", fields;
@@ -62,14 +63,16 @@ struct Record {
 bool read_record(const char* bytes, std::uint64_t size, std::uint64_t at, Record& record, std::string& why) {
   if (size - at < 4) return why = "a record's header length is cut off", false;
   const std::uint32_t header = u32(bytes + at);
-  if (header > size - at - 4) return why = "a record header of " + std::to_string(header) + " bytes runs past the end", false;
+  if (header > size - at - 4)
+    return why = "a record header of " + std::to_string(header) + " bytes runs past the end", false;
   record.fields = parse_fields(bytes + at + 4, header, why);
   if (!why.empty()) return false;
   const std::uint64_t data_at = at + 4 + header;
   if (size - data_at < 4) return why = "a record's data length is cut off", false;
   record.data_length = u32(bytes + data_at);
   record.data = data_at + 4;
-  if (record.data_length > size - record.data) return why = "a record's data of " + std::to_string(record.data_length) + " bytes runs past the end", false;
+  if (record.data_length > size - record.data)
+    return why = "a record's data of " + std::to_string(record.data_length) + " bytes runs past the end", false;
   record.end = record.data + record.data_length;
   const auto op = record.fields.find("op");
   if (op == record.fields.end() || op->second.size() != 1) return why = "a record without a one-byte op", false;
@@ -104,16 +107,18 @@ void check_bag_structure(const std::filesystem::path& path) {
   if (!in) throw InputError(name, "cannot open for reading");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string magic = "#ROSBAG V2.0\n";
-  if (bytes.compare(0, magic.size(), magic) != 0) throw InputError(name, "not a readable ROS 1 bag (no '#ROSBAG V2.0' line: only format 2.0 is read)");
+  if (bytes.compare(0, magic.size(), magic) != 0)
+    throw InputError(name, "not a readable ROS 1 bag (no '#ROSBAG V2.0' line: only format 2.0 is read)");
   std::string why;
   std::set<std::uint64_t> starts, chunks;
   std::map<std::uint64_t, std::set<std::uint64_t>> chunk_starts;  // uncompressed chunks' inner records
-  std::map<std::uint64_t, std::uint64_t> chunk_sizes;               // every chunk's uncompressed size
+  std::map<std::uint64_t, std::uint64_t> chunk_sizes;             // every chunk's uncompressed size
   std::uint64_t index_pos = 0, last_chunk = 0;
   std::vector<std::pair<std::uint64_t, Record>> indexes, infos;
   for (std::uint64_t at = magic.size(); at < bytes.size();) {
     Record r;
-    if (!read_record(bytes.data(), bytes.size(), at, r, why)) throw InputError(name, "is corrupt or cut short at byte " + std::to_string(at) + ": " + why);
+    if (!read_record(bytes.data(), bytes.size(), at, r, why))
+      throw InputError(name, "is corrupt or cut short at byte " + std::to_string(at) + ": " + why);
     starts.insert(at);
     if (r.op == 0x03) index_pos = field_u64(r.fields, "index_pos", why);
     if (r.op == 0x07) parse_fields(bytes.data() + r.data, r.data_length, why);
@@ -121,11 +126,16 @@ void check_bag_structure(const std::filesystem::path& path) {
       chunks.insert(at);
       last_chunk = at;
       const auto size = r.fields.find("size");
-      if (size == r.fields.end() || size->second.size() != 4) why = "a chunk without its 4-byte size";
-      else chunk_sizes[at] = u32(size->second.data());
+      if (size == r.fields.end() || size->second.size() != 4)
+        why = "a chunk without its 4-byte size";
+      else
+        chunk_sizes[at] = u32(size->second.data());
       // rosbag allocates what a chunk says it decompresses to: no more than the memory there is
-      if (why.empty() && r.fields["compression"] == "none" && chunk_sizes[at] != r.data_length) why = "an uncompressed chunk unlike its size";
-      if (why.empty()) require_memory(chunk_sizes[at], name, "a chunk of " + std::to_string(chunk_sizes[at]) + " bytes", "the bag is corrupt or too large");
+      if (why.empty() && r.fields["compression"] == "none" && chunk_sizes[at] != r.data_length)
+        why = "an uncompressed chunk unlike its size";
+      if (why.empty())
+        require_memory(chunk_sizes[at], name, "a chunk of " + std::to_string(chunk_sizes[at]) + " bytes",
+                       "the bag is corrupt or too large");
       if (why.empty() && r.fields["compression"] == "none")
         chunk_starts[at] = chunk_records(bytes.data() + r.data, r.data_length, why);
     }
@@ -136,7 +146,8 @@ void check_bag_structure(const std::filesystem::path& path) {
   }
   // Every offset rosbag follows lands on a record of the right kind.
   if (index_pos != 0 && index_pos != bytes.size() && !starts.count(index_pos))
-    throw InputError(name, "is corrupt: its index position " + std::to_string(index_pos) + " is not the start of a record");
+    throw InputError(name,
+                     "is corrupt: its index position " + std::to_string(index_pos) + " is not the start of a record");
   for (const auto& [at, info] : infos)
     if (const std::uint64_t chunk = field_u64(info.fields, "chunk_pos", why); !why.empty() || !chunks.count(chunk))
       throw InputError(name, "is corrupt at byte " + std::to_string(at) + ": a chunk info points at no chunk");
@@ -146,7 +157,8 @@ void check_bag_structure(const std::filesystem::path& path) {
     for (std::uint64_t e = index.data; e + 12 <= index.end; e += 12) {  // (time u64, offset u32)
       const std::uint32_t offset = u32(bytes.data() + e + 8);
       if (offset >= size || (inner != chunk_starts.end() && !inner->second.count(offset)))
-        throw InputError(name, "is corrupt: an index entry points at byte " + std::to_string(offset) + " of a chunk, where no record starts");
+        throw InputError(name, "is corrupt: an index entry points at byte " + std::to_string(offset) +
+                                   " of a chunk, where no record starts");
     }
   }
 }

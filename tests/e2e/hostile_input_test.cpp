@@ -3,8 +3,8 @@
 // artifacts, disks that are full or read-only, signals, quotes in paths, corrupt manifests
 // (docs/hardening.md). Each case is a user's mistake: exit code 2, one line naming the user's
 // path, nothing of the user's changed.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -32,7 +32,8 @@ class HostileInput : public testing::TempDirTest {
   // A small valid cloud, written by semap-generate-cloud.
   fs::path cloud(const fs::path& path) {
     fs::create_directories(path.parent_path());
-    const auto r = run({bin("semap-generate-cloud"), "--set", "generate_cloud.points=2000", "--out", "cloud=" + path.string()});
+    const auto r =
+        run({bin("semap-generate-cloud"), "--set", "generate_cloud.points=2000", "--out", "cloud=" + path.string()});
     EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
     return path;
   }
@@ -49,11 +50,13 @@ class HostileInput : public testing::TempDirTest {
     EXPECT_NE(r.stderr_text.find(named), std::string::npos) << r.stderr_text;
   }
   void write_pipeline(const fs::path& file) {
-    write_text(file, "[pipeline]\nname = \"t\"\n"
-                     "[[steps]]\nname = \"generate\"\nstage = \"generate-cloud\"\nseed = 1\nset = [\"generate_cloud.points=3000\"]\n"
-                     "out = { cloud = \"scan/cloud.pcd\", truth = \"scan/truth.h5\" }\n"
-                     "[[steps]]\nname = \"preprocess\"\nstage = \"preprocess\"\nin = { cloud = \"scan/cloud.pcd\" }\n"
-                     "out = { cloud = \"pre/cloud.pcd\" }\n");
+    write_text(
+        file,
+        "[pipeline]\nname = \"t\"\n"
+        "[[steps]]\nname = \"generate\"\nstage = \"generate-cloud\"\nseed = 1\nset = [\"generate_cloud.points=3000\"]\n"
+        "out = { cloud = \"scan/cloud.pcd\", truth = \"scan/truth.h5\" }\n"
+        "[[steps]]\nname = \"preprocess\"\nstage = \"preprocess\"\nin = { cloud = \"scan/cloud.pcd\" }\n"
+        "out = { cloud = \"pre/cloud.pcd\" }\n");
   }
 };
 
@@ -62,18 +65,23 @@ TEST_F(HostileInput, AnOutputFolderThatHoldsAnInputOrFilesSemapDidNotWriteIsRefu
   cloud(x / "in" / "scan_000.pcd");
   write_text(x / "notes.txt", "the user's own notes");
   const auto before = snapshot(x);
-  expect_refused(run({bin("semap-preprocess"), "--in", "clouds=" + (x / "in").string(), "--out", "clouds=" + x.string()}), x.string());
+  expect_refused(
+      run({bin("semap-preprocess"), "--in", "clouds=" + (x / "in").string(), "--out", "clouds=" + x.string()}),
+      x.string());
   EXPECT_EQ(snapshot(x), before);
 
   // No input inside, but a file of the user's: refused too.
   const fs::path y = dir / "y";
   write_text(y / ".hidden_notes", "kept");
-  expect_refused(run({bin("semap-preprocess"), "--in", "clouds=" + (x / "in").string(), "--out", "clouds=" + y.string()}), ".hidden_notes");
+  expect_refused(
+      run({bin("semap-preprocess"), "--in", "clouds=" + (x / "in").string(), "--out", "clouds=" + y.string()}),
+      ".hidden_notes");
   EXPECT_EQ(read_text(y / ".hidden_notes"), "kept");
 
   // A folder semap wrote is replaced; once a stray file is put in it, it is not.
   const fs::path z = dir / "z";
-  const std::vector<std::string> preprocess = {bin("semap-preprocess"), "--in", "clouds=" + (x / "in").string(), "--out", "clouds=" + z.string()};
+  const std::vector<std::string> preprocess = {bin("semap-preprocess"), "--in", "clouds=" + (x / "in").string(),
+                                               "--out", "clouds=" + z.string()};
   ASSERT_EQ(run(preprocess).exit_code, 0);
   auto again = preprocess;
   again.insert(again.end(), {"--set", "preprocess.normal_k=12"});
@@ -87,23 +95,33 @@ TEST_F(HostileInput, AnOutputThatIsADeviceAFifoOrAFolderIsRefusedAndNoSidecarApp
   const fs::path in = cloud(dir / "in.pcd");
   const fs::path fifo = dir / "fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
-  expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + fifo.string()}), fifo.string());
+  expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + fifo.string()}),
+                 fifo.string());
   EXPECT_TRUE(fs::is_fifo(fifo));
   EXPECT_FALSE(fs::exists(fifo.string() + ".provenance.toml"));
   // ... and as an input it is not read (it would block for ever).
-  expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + fifo.string(), "--out", "cloud=" + (dir / "o.pcd").string()}), "FIFO");
+  expect_refused(
+      run({bin("semap-preprocess"), "--in", "cloud=" + fifo.string(), "--out", "cloud=" + (dir / "o.pcd").string()}),
+      "FIFO");
   // A link to a device is the device (as /dev/full would be).
   fs::create_symlink("/dev/null", dir / "null_link");
-  expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + (dir / "null_link").string()}), "null_link");
+  expect_refused(
+      run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + (dir / "null_link").string()}),
+      "null_link");
   EXPECT_TRUE(fs::is_symlink(dir / "null_link"));
   fs::create_directories(dir / "a_folder");
-  expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + (dir / "a_folder").string()}), "a_folder");
+  expect_refused(
+      run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + (dir / "a_folder").string()}),
+      "a_folder");
   // A folder output where a file stands.
   write_text(dir / "a_file", "x");
-  expect_refused(run({bin("semap-preprocess"), "--in", "clouds=" + dir.string(), "--out", "clouds=" + (dir / "a_file").string()}), "a_file");
+  expect_refused(
+      run({bin("semap-preprocess"), "--in", "clouds=" + dir.string(), "--out", "clouds=" + (dir / "a_file").string()}),
+      "a_file");
   EXPECT_EQ(read_text(dir / "a_file"), "x");
   // An output whose parent is a file.
-  expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + (dir / "a_file" / "out.pcd").string()}),
+  expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out",
+                      "cloud=" + (dir / "a_file" / "out.pcd").string()}),
                  "not a folder");
 }
 
@@ -116,7 +134,8 @@ TEST_F(HostileInput, ASecondRunnerInALockedRunFolderSaysWhoHoldsItAndStops) {
   ASSERT_EQ(::flock(fd, LOCK_EX), 0);
   const std::string holder = "pid 4242, pipeline other\n";
   ASSERT_EQ(::write(fd, holder.data(), holder.size()), ssize_t(holder.size()));
-  const std::vector<std::string> runner = {bin("semap-run"), (dir / "p.toml").string(), "--out", (dir / "out").string(), "--threads", "2"};
+  const std::vector<std::string> runner = {
+      bin("semap-run"), (dir / "p.toml").string(), "--out", (dir / "out").string(), "--threads", "2"};
   const auto refused = run(runner);
   expect_refused(refused, "pid 4242");
   EXPECT_FALSE(fs::exists(dir / "out" / "manifest.json"));
@@ -126,8 +145,9 @@ TEST_F(HostileInput, ASecondRunnerInALockedRunFolderSaysWhoHoldsItAndStops) {
 }
 
 TEST_F(HostileInput, AnEditedHdf5OutputIsOutOfDateAsAnEditedPcdIs) {
-  const std::vector<std::string> stage = {bin("semap-generate-cloud"), "--set", "generate_cloud.points=2000", "--out",
-                                          "cloud=" + (dir / "c.pcd").string(), "--out", "truth=" + (dir / "t.h5").string()};
+  const std::vector<std::string> stage = {
+      bin("semap-generate-cloud"),         "--set", "generate_cloud.points=2000",      "--out",
+      "cloud=" + (dir / "c.pcd").string(), "--out", "truth=" + (dir / "t.h5").string()};
   ASSERT_EQ(run(stage).exit_code, 0);
   auto status = stage;
   status.push_back("--status");
@@ -147,22 +167,26 @@ TEST_F(HostileInput, SeedsOutsideZeroToTwoToTheSixtyFourAreRefusedOnEveryCommand
   write_pipeline(dir / "p.toml");
   for (const std::string seed : {"-1", "18446744073709551616", "1e3"}) {
     SCOPED_TRACE(seed);
-    expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + (dir / "o.pcd").string(), "--seed", seed}),
+    expect_refused(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out",
+                        "cloud=" + (dir / "o.pcd").string(), "--seed", seed}),
                    "--seed");
-    expect_refused(run({bin("semap-run"), (dir / "p.toml").string(), "--out", (dir / "run").string(), "--seed", seed}), "--seed");
+    expect_refused(run({bin("semap-run"), (dir / "p.toml").string(), "--out", (dir / "run").string(), "--seed", seed}),
+                   "--seed");
   }
   EXPECT_FALSE(fs::exists(dir / "o.pcd"));
-  EXPECT_EQ(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + (dir / "o.pcd").string(), "--seed",
-                 "18446744073709551615"}).exit_code, 0);
+  EXPECT_EQ(run({bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + (dir / "o.pcd").string(),
+                 "--seed", "18446744073709551615"})
+                .exit_code,
+            0);
 }
 
 TEST_F(HostileInput, AnIntegerTooLargeIsReportedAsTypedAndATinyVoxelAsBelowItsPhysicalBound) {
   const fs::path in = cloud(dir / "in.pcd");
-  const auto big = run({bin("semap-preprocess"), "--set", "preprocess.normal_k=9223372036854775807", "--in", "cloud=" + in.string(), "--out",
-                        "cloud=" + (dir / "o.pcd").string()});
+  const auto big = run({bin("semap-preprocess"), "--set", "preprocess.normal_k=9223372036854775807", "--in",
+                        "cloud=" + in.string(), "--out", "cloud=" + (dir / "o.pcd").string()});
   expect_refused(big, "9223372036854775807 is above the maximum");
-  const auto tiny = run({bin("semap-preprocess"), "--set", "preprocess.voxel_size=1e-30", "--in", "cloud=" + in.string(), "--out",
-                         "cloud=" + (dir / "o.pcd").string()});
+  const auto tiny = run({bin("semap-preprocess"), "--set", "preprocess.voxel_size=1e-30", "--in",
+                         "cloud=" + in.string(), "--out", "cloud=" + (dir / "o.pcd").string()});
   expect_refused(tiny, "at least 0.001");
   EXPECT_FALSE(fs::exists(dir / "o.pcd"));
 }
@@ -177,7 +201,8 @@ TEST_F(HostileInput, ACommandWithAQuoteInAPathIsRecordedSoThatAShellReplaysIt) {
   pipeline.replace(pipeline.find("name = \"t\"\n"), 11, "name = \"t\"\nconfig = \"c.toml\"\n");
   write_text(folder / "p.toml", pipeline);
   const fs::path out = dir / "run";
-  ASSERT_EQ(run({bin("semap-run"), (folder / "p.toml").string(), "--out", out.string(), "--threads", "1"}).exit_code, 0);
+  ASSERT_EQ(run({bin("semap-run"), (folder / "p.toml").string(), "--out", out.string(), "--threads", "1"}).exit_code,
+            0);
   const auto manifest = nlohmann::json::parse(read_text(out / "manifest.json"));
   const std::string command = manifest.at("steps").at(1).at("command");
   ASSERT_NE(command.find("it"), std::string::npos) << command;
@@ -190,7 +215,8 @@ TEST_F(HostileInput, ACommandWithAQuoteInAPathIsRecordedSoThatAShellReplaysIt) {
 TEST_F(HostileInput, ACorruptManifestIsNamedByTheReportAndOnlyCostsTheRunnerItsEarlierTimings) {
   write_pipeline(dir / "p.toml");
   fs::create_directories(dir / "run");
-  const std::string corrupt = R"({"pipeline": "t", "steps": [{"name": "generate", "status": "ran", "wall_seconds": "slow"}, {"name": 7}]})";
+  const std::string corrupt =
+      R"({"pipeline": "t", "steps": [{"name": "generate", "status": "ran", "wall_seconds": "slow"}, {"name": 7}]})";
   write_text(dir / "run" / "manifest.json", corrupt);
   expect_refused(run({bin("semap-evaluate"), "--in", "manifest=" + (dir / "run" / "manifest.json").string(), "--out",
                       "report=" + (dir / "r.html").string(), "--out", "metrics=" + (dir / "r.json").string()}),
@@ -202,7 +228,8 @@ TEST_F(HostileInput, ACorruptManifestIsNamedByTheReportAndOnlyCostsTheRunnerItsE
 
 // A folder on a file system of its own (a private mount namespace, so nothing outside sees it):
 // `setup` runs first in the shell, then the command. Skipped where mounts are not allowed.
-ProcessResult in_own_mount(const fs::path& mount, const std::string& options, const std::string& setup, const std::vector<std::string>& argv) {
+ProcessResult in_own_mount(const fs::path& mount, const std::string& options, const std::string& setup,
+                           const std::vector<std::string>& argv) {
   std::string command = "mount -t tmpfs -o " + options + " tmpfs '" + mount.string() + "' && " + setup + " exec \"$@\"";
   std::vector<std::string> full = {"unshare", "-m", "/bin/sh", "-c", command, "sh"};
   full.insert(full.end(), argv.begin(), argv.end());
@@ -210,13 +237,16 @@ ProcessResult in_own_mount(const fs::path& mount, const std::string& options, co
 }
 
 TEST_F(HostileInput, AFullDiskOrAReadOnlyFolderIsSaidInOneLineNamingTheUsersPath) {
-  if (run({"unshare", "-m", "/bin/sh", "-c", "mount -t tmpfs tmpfs /mnt"}).exit_code != 0) GTEST_SKIP() << "no mount namespaces here";
+  if (run({"unshare", "-m", "/bin/sh", "-c", "mount -t tmpfs tmpfs /mnt"}).exit_code != 0)
+    GTEST_SKIP() << "no mount namespaces here";
   const fs::path in = cloud(dir / "in.pcd");
   const fs::path mount = dir / "mnt";
   fs::create_directories(mount);
-  const std::vector<std::string> stage = {bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out", "cloud=" + (mount / "out.pcd").string()};
+  const std::vector<std::string> stage = {bin("semap-preprocess"), "--in", "cloud=" + in.string(), "--out",
+                                          "cloud=" + (mount / "out.pcd").string()};
   // Full before the stage starts, and full part way (the data fits, its sidecar does not).
-  const auto full = in_own_mount(mount, "size=64k", "dd if=/dev/zero of='" + (mount / "fill").string() + "' bs=4k 2>/dev/null;", stage);
+  const auto full = in_own_mount(mount, "size=64k",
+                                 "dd if=/dev/zero of='" + (mount / "fill").string() + "' bs=4k 2>/dev/null;", stage);
   expect_refused(full, "no space left");
   EXPECT_NE(full.stderr_text.find((mount / "out.pcd").string()), std::string::npos) << full.stderr_text;
   EXPECT_EQ(full.stderr_text.find(".tmp."), std::string::npos) << "names a temporary: " << full.stderr_text;
@@ -238,7 +268,8 @@ ProcessResult signalled_once_writing(const std::vector<std::string>& argv, const
   bool seen = false;
   while (!seen && child.running() && std::chrono::steady_clock::now() < deadline) {
     std::error_code ec;
-    for (auto it = fs::recursive_directory_iterator(folder, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    for (auto it = fs::recursive_directory_iterator(folder, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec))
       seen = seen || it->path().filename().string().find(".tmp.") != std::string::npos;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -261,19 +292,21 @@ TEST_F(HostileInput, TerminationSignalsLeaveNoTemporaryBehindAStageOrTheRunner) 
     const fs::path out = dir / ("sim_" + std::to_string(signal_number));
     fs::create_directories(out);
     // 20 poses: writing the dataset takes about a second, long enough to be caught at it
-    const auto r = signalled_once_writing({bin("semap-simulate"), "--config", config.string(), "--set", "simulate.scan_poses=20", "--out",
-                                           "dataset=" + (out / "dataset").string()},
+    const auto r = signalled_once_writing({bin("semap-simulate"), "--config", config.string(), "--set",
+                                           "simulate.scan_poses=20", "--out", "dataset=" + (out / "dataset").string()},
                                           out, signal_number);
     EXPECT_EQ(r.signal, signal_number) << r.stderr_text;
     EXPECT_EQ(temporaries_below(out), std::vector<std::string>{});
     EXPECT_FALSE(fs::exists(out / "dataset"));
   }
   // The runner passes the signal to its stage, which cleans up; then it ends by it too.
-  write_text(dir / "sim.toml", "[pipeline]\nname = \"s\"\nconfig = \"" + config.string() +
-                                   "\"\n[[steps]]\nname = \"simulate\"\nstage = \"simulate\"\nset = [\"simulate.scan_poses=20\"]\n"
-                                   "out = { dataset = \"dataset\" }\n");
+  write_text(dir / "sim.toml",
+             "[pipeline]\nname = \"s\"\nconfig = \"" + config.string() +
+                 "\"\n[[steps]]\nname = \"simulate\"\nstage = \"simulate\"\nset = [\"simulate.scan_poses=20\"]\n"
+                 "out = { dataset = \"dataset\" }\n");
   fs::create_directories(dir / "run");
-  const auto r = signalled_once_writing({bin("semap-run"), (dir / "sim.toml").string(), "--out", (dir / "run").string()}, dir / "run", SIGTERM);
+  const auto r = signalled_once_writing(
+      {bin("semap-run"), (dir / "sim.toml").string(), "--out", (dir / "run").string()}, dir / "run", SIGTERM);
   EXPECT_EQ(r.signal, SIGTERM) << r.stderr_text;
   EXPECT_EQ(temporaries_below(dir / "run"), std::vector<std::string>{});
 }
@@ -300,12 +333,15 @@ TEST_F(HostileInput, APcdThatLiesAboutItsDecodedSizeIsRefusedWithinTwiceTheFiles
   std::string stream;
   while (stream.size() < 200000) stream += char(31) + std::string(32, 'a');
   const std::uint32_t sizes[2] = {std::uint32_t(stream.size()), 12000000u};
-  const std::string header = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000000\nHEIGHT 1\n"
-                             "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000000\nDATA binary_compressed\n";
+  const std::string header =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000000\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000000\nDATA binary_compressed\n";
   write_text(dir / "lying.pcd", header + std::string(reinterpret_cast<const char*>(sizes), 8) + stream);
-  const auto base = run({bin("semap-preprocess"), "--in", "cloud=" + valid.string(), "--out", "cloud=" + (dir / "o.pcd").string()});
+  const auto base =
+      run({bin("semap-preprocess"), "--in", "cloud=" + valid.string(), "--out", "cloud=" + (dir / "o.pcd").string()});
   ASSERT_EQ(base.exit_code, 0);
-  const auto lying = run({bin("semap-preprocess"), "--in", "cloud=" + (dir / "lying.pcd").string(), "--out", "cloud=" + (dir / "o2.pcd").string()});
+  const auto lying = run({bin("semap-preprocess"), "--in", "cloud=" + (dir / "lying.pcd").string(), "--out",
+                          "cloud=" + (dir / "o2.pcd").string()});
   expect_refused(lying, "lying.pcd");
   const double file_mb = double(fs::file_size(dir / "lying.pcd")) / (1 << 20);
   EXPECT_LT(lying.peak_rss_mb, base.peak_rss_mb + 2 * file_mb + 1) << "allocated what the header claims";
@@ -313,8 +349,9 @@ TEST_F(HostileInput, APcdThatLiesAboutItsDecodedSizeIsRefusedWithinTwiceTheFiles
 
 TEST_F(HostileInput, ASimulationThatCannotFitInMemoryIsRefusedBeforeItCastsARay) {
   const fs::path config = testing::source_dir() / "configs/datasets/kitchen-small.toml";
-  const auto r = run({"/usr/bin/env", "SEMAP_MEMORY_LIMIT=500M", bin("semap-simulate"), "--config", config.string(), "--set",
-                      "simulate.laser_lines=10000", "--set", "simulate.laser_beams=100000", "--out", "dataset=" + (dir / "ds").string()});
+  const auto r = run({"/usr/bin/env", "SEMAP_MEMORY_LIMIT=500M", bin("semap-simulate"), "--config", config.string(),
+                      "--set", "simulate.laser_lines=10000", "--set", "simulate.laser_beams=100000", "--out",
+                      "dataset=" + (dir / "ds").string()});
   expect_refused(r, "needs about");
   EXPECT_LT(r.wall_seconds, 30.0) << "refused only after casting";
   EXPECT_FALSE(fs::exists(dir / "ds"));
