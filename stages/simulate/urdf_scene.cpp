@@ -43,12 +43,11 @@ fs::path resolve_mesh(const std::string& name, const fs::path& file) {
   std::string path = name;
   if (path.rfind("file://", 0) == 0) path = path.substr(7);
   if (path.rfind("package://", 0) == 0) {
-    // package://pkg/rest: pkg is a folder above the URDF file.
+    // package://pkg/rest: pkg as ROS finds it (ROS_PACKAGE_PATH), else a folder above the file
     const std::string rest = path.substr(10);
     const std::string pkg = rest.substr(0, rest.find('/'));
-    for (fs::path dir = fs::absolute(file).parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
-      if (dir.filename() == pkg) return dir / rest.substr(rest.find('/') + 1);
-    throw InputError(file.string(), "mesh " + name + ": package " + pkg + " not found above the file");
+    if (const auto found = find_ros_package(pkg, file)) return *found / rest.substr(rest.find('/') + 1);
+    throw InputError(file.string(), "mesh " + name + ": package " + pkg + " not found on ROS_PACKAGE_PATH or above the file");
   }
   return fs::path(path).is_absolute() ? fs::path(path) : file.parent_path() / path;
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 
 #include "semap/common/error.hpp"
 
@@ -175,11 +176,8 @@ class Expander {
 
   fs::path find_package(const std::string& name, const fs::path& from) const {
     if (const auto it = packages_.find(name); it != packages_.end()) return it->second;
-    for (fs::path dir = fs::absolute(from).parent_path(); !dir.empty(); dir = dir.parent_path()) {
-      if (dir.filename() == name) return dir;
-      if (dir == dir.root_path()) break;
-    }
-    throw InputError(from.string(), "$(find " + name + "): package not found beside the file");
+    if (const auto found = find_ros_package(name, from)) return *found;
+    throw InputError(from.string(), "$(find " + name + "): package not found on ROS_PACKAGE_PATH or above the file");
   }
 
   std::string resolve_finds(const std::string& text, const fs::path& from) const {
@@ -337,6 +335,52 @@ class Expander {
 };
 
 }  // namespace
+
+namespace {
+
+// The <name> a package.xml declares, or "".
+std::string package_name(const fs::path& manifest) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(manifest.c_str()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) return "";
+  const tinyxml2::XMLElement* n = doc.RootElement()->FirstChildElement("name");
+  return n && n->GetText() ? std::string(n->GetText()) : "";
+}
+
+std::optional<fs::path> find_below(const fs::path& root, const std::string& name, int depth) {
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) return std::nullopt;
+  // A folder with a package.xml is a package, named by it; as rospack, nothing inside it is searched.
+  const fs::path manifest = root / "package.xml";
+  if (fs::is_regular_file(manifest, ec)) return package_name(manifest) == name ? std::optional<fs::path>(root) : std::nullopt;
+  if (root.filename() == name) return root;
+  if (depth == 0) return std::nullopt;
+  std::vector<fs::path> children;
+  for (const auto& e : fs::directory_iterator(root, ec))
+    if (e.is_directory(ec) && e.path().filename().string().front() != '.') children.push_back(e.path());
+  std::sort(children.begin(), children.end());  // the same package whatever the file system's order
+  for (const auto& child : children)
+    if (const auto found = find_below(child, name, depth - 1)) return found;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<fs::path> find_ros_package(const std::string& name, const fs::path& from) {
+  if (const char* path = std::getenv("ROS_PACKAGE_PATH")) {
+    const std::string roots = path;
+    for (std::size_t start = 0; start <= roots.size();) {
+      const std::size_t end = std::min(roots.find(':', start), roots.size());
+      if (end > start)
+        if (const auto found = find_below(roots.substr(start, end - start), name, 4)) return found;
+      start = end + 1;
+    }
+  }
+  for (fs::path dir = fs::absolute(from).parent_path(); !dir.empty(); dir = dir.parent_path()) {
+    if (dir.filename() == name) return dir;
+    if (dir == dir.root_path()) break;
+  }
+  return std::nullopt;
+}
 
 std::string evaluate_expression(const std::string& expression, const Scope& scope, int& unbalanced) {
   // A lone name is substituted as text: "${rpy}" may be "0 0 1.57".

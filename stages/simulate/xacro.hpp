@@ -6,6 +6,7 @@
 // xacro (xacro:macro, xacro:property, xacro:include) is read the same way.
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,12 @@ struct XacroResult {
 // Throws InputError naming the file for a malformed document, an unknown property, a bad
 // expression, a missing include, or macro recursion deeper than 100.
 XacroResult expand_xacro(const std::filesystem::path& file, const std::map<std::string, std::filesystem::path>& packages = {});
+
+// Where ROS finds package `name`, as rospack does: each folder of ROS_PACKAGE_PATH (':'-separated,
+// in order) and the folders below it (4 levels), the first with a package.xml whose <name> is
+// `name` (or, without a package.xml, a folder of that name); else the folders above `from`
+// with that name (models copied out of their workspace). nullopt when none is.
+std::optional<std::filesystem::path> find_ros_package(const std::string& name, const std::filesystem::path& from);
 
 // Evaluates one ${...} body; exposed for tests. `unbalanced` counts tolerated ')'.
 std::string evaluate_expression(const std::string& expression, const std::map<std::string, std::string>& scope, int& unbalanced);

@@ -193,6 +193,29 @@ TEST_F(UrdfTest, TheApartmentsColladaVisualsLieWhereTheirObjCollisionCopiesDo) {
   EXPECT_GE(pairs, 20u);
 }
 
+// package://NAME/... as ROS resolves it: the package whose package.xml says NAME, anywhere under a
+// ROS_PACKAGE_PATH folder, whatever its folder is called (issue 31).
+TEST_F(UrdfTest, PackageUrlsResolveThroughRosPackagePathByThePackagesDeclaredName) {
+  const MeshBox box;
+  testing::write_text(dir / "ws/src/models_repo/package.xml", "<package format=\"2\"><name>lab_kitchen</name></package>");
+  testing::write_text(dir / "ws/src/models_repo/meshes/box.obj", box.obj());
+  testing::write_text(dir / "ws/src/decoy/lab_kitchen/meshes/box.obj", "v 0 0 0\n");  // a folder of that name inside another package
+  testing::write_text(dir / "ws/src/decoy/package.xml", "<package format=\"2\"><name>decoy</name></package>");
+  testing::write_text(dir / "elsewhere/scene.urdf", "<robot name=\"m\"><link name=\"part\"><visual><geometry>"
+                                                    "<mesh filename=\"package://lab_kitchen/meshes/box.obj\"/></geometry></visual></link></robot>");
+  ::unsetenv("ROS_PACKAGE_PATH");
+  try {
+    load_urdf_scene(dir / "elsewhere/scene.urdf");
+    ADD_FAILURE() << "a package nowhere to be found was found";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ROS_PACKAGE_PATH"), std::string::npos) << e.what();
+  }
+  ::setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + (dir / "ws").string()).c_str(), 1);
+  const Eigen::AlignedBox3d bounds = visual_bounds(load_urdf_scene(dir / "elsewhere/scene.urdf").scene.links.at(0).visuals.at(0));
+  ::unsetenv("ROS_PACKAGE_PATH");
+  EXPECT_TRUE(bounds.max().isApprox(Eigen::Vector3d(0.2, 0.1, 0.1), 1e-6)) << bounds.max().transpose();
+}
+
 TEST_F(UrdfTest, BadScenesAreInputErrorsNamingTheFile) {
   auto message = [&](const std::string& text) {
     testing::write_text(dir / "bad.urdf", text);
