@@ -110,6 +110,14 @@ bool is_knob_shape(const Link& link) {
   return link.visuals[0].size.x() <= 0.04 && link.visuals[0].size.y() <= 0.08;
 }
 
+// A link whose own visuals fit in 8 cm every way (a knob; no door is that small).
+bool is_knob_sized(const Link& link) {
+  if (link.visuals.empty()) return false;
+  Eigen::AlignedBox3d box;
+  for (const auto& v : link.visuals) box.extend(visual_bounds(v));
+  return box.sizes().maxCoeff() <= 0.08;
+}
+
 // A horizontal board is a counter top when fronts (a storage construct) stand below it, a table
 // when it is at table height with open space around, and a shelf when side boards rise beside
 // it or it is too small or too high for a table.
@@ -142,10 +150,12 @@ ObjectType board_type(const Scene& scene, const std::vector<Eigen::AlignedBox3d>
 
 void classify(Scene& scene) {
   for (auto& link : scene.links) link.type = ObjectType::None;
-  // 1. Whatever a movable joint carries is a front: prismatic, a drawer; revolving, a door.
+  // 1. Whatever a movable joint carries is a front: prismatic, a drawer; revolving, a door, unless
+  // it is a knob's size (a control knob turns on a joint of its own in many labs' models).
   for (const auto& j : scene.joints) {
     if (j.type == JointType::Prismatic) scene.links[j.child].type = ObjectType::Drawer;
-    if (j.type == JointType::Revolute || j.type == JointType::Continuous) scene.links[j.child].type = ObjectType::Door;
+    if (j.type == JointType::Revolute || j.type == JointType::Continuous)
+      scene.links[j.child].type = is_knob_sized(scene.links[j.child]) ? ObjectType::Knob : ObjectType::Door;
   }
   const auto poses = scene.world_from_link();
   // 2. Bars and small cylinders fixed to a front are its handles and knobs.

@@ -280,6 +280,22 @@ TEST(IasKitchen, ExpandsToTheModelsLinksJointsAndHandles) {
 }
 
 // A solid block's free top is a support surface; a block with a board on it is not (the board is).
+// A control knob on a revolute joint of its own (as many labs model an oven's) is a knob, not a
+// door; the door it sits beside stays a door (issue 31).
+TEST_F(UrdfTest, AKnobOnARevoluteJointIsAKnobNotADoor) {
+  testing::write_text(dir / "s.urdf",
+                      "<robot name=\"s\"><link name=\"oven\"><visual><geometry><box size=\"0.6 0.6 0.9\"/></geometry></visual></link>"
+                      "<link name=\"door\"><visual><geometry><box size=\"0.02 0.58 0.6\"/></geometry></visual></link>"
+                      "<link name=\"knob\"><visual><geometry><cylinder radius=\"0.02\" length=\"0.03\"/></geometry></visual></link>"
+                      "<joint name=\"d\" type=\"revolute\"><parent link=\"oven\"/><child link=\"door\"/><origin xyz=\"0.31 0 -0.1\"/>"
+                      "<axis xyz=\"0 1 0\"/><limit lower=\"0\" upper=\"1.5\" effort=\"1\" velocity=\"1\"/></joint>"
+                      "<joint name=\"k\" type=\"continuous\"><parent link=\"oven\"/><child link=\"knob\"/><origin xyz=\"0.32 0.2 0.35\" rpy=\"0 1.5708 0\"/>"
+                      "<axis xyz=\"0 0 1\"/></joint></robot>");
+  const UrdfScene loaded = load_urdf_scene(dir / "s.urdf");
+  EXPECT_EQ(loaded.scene.links[loaded.scene.find_link("knob")].type, ObjectType::Knob);
+  EXPECT_EQ(loaded.scene.links[loaded.scene.find_link("door")].type, ObjectType::Door);
+}
+
 TEST_F(UrdfTest, ABlocksFreeTopIsASupportSurface) {
   testing::write_text(dir / "s.urdf",
                       "<robot name=\"s\"><link name=\"room\"/>"
