@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "semap/common/error.hpp"
@@ -54,15 +55,30 @@ void draw_circle(Image& image, double u, double v, double radius, std::uint32_t 
   cv::circle(m, at(u, v), int(std::lround(radius)), colour(rgb), thickness);
 }
 
-bool png_rgb8_size(const std::vector<std::uint8_t>& png, int& width, int& height) {
-  // Signature, then the IHDR chunk: length, "IHDR", width and height (big-endian), bit depth, colour type.
+namespace {
+
+// The width and height a PNG's IHDR chunk claims (signature, length, "IHDR", then both
+// big-endian), and its bit depth and colour type; nullopt when it is no PNG header.
+struct PngHeader {
+  std::uint32_t width, height;
+  std::uint8_t bit_depth, colour_type;
+};
+std::optional<PngHeader> png_header(const std::vector<std::uint8_t>& png) {
   static const std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (png.size() < 33 || !std::equal(signature, signature + 8, png.begin()) || std::string(png.begin() + 12, png.begin() + 16) != "IHDR") return false;
+  if (png.size() < 33 || !std::equal(signature, signature + 8, png.begin()) || std::string(png.begin() + 12, png.begin() + 16) != "IHDR")
+    return std::nullopt;
   auto be32 = [&](std::size_t at) { return std::uint32_t(png[at]) << 24 | std::uint32_t(png[at + 1]) << 16 | std::uint32_t(png[at + 2]) << 8 | png[at + 3]; };
-  const std::uint32_t w = be32(16), h = be32(20);
-  if (png[24] != 8 || png[25] != 2 || w == 0 || h == 0 || w > 100000 || h > 100000) return false;
-  width = int(w);
-  height = int(h);
+  return PngHeader{be32(16), be32(20), png[24], png[25]};
+}
+
+}  // namespace
+
+bool png_rgb8_size(const std::vector<std::uint8_t>& png, int& width, int& height) {
+  const auto h = png_header(png);
+  if (!h || h->bit_depth != 8 || h->colour_type != 2 || h->width == 0 || h->height == 0 || h->width > 100000 || h->height > 100000)
+    return false;
+  width = int(h->width);
+  height = int(h->height);
   return true;
 }
 
@@ -70,10 +86,8 @@ Image decode_png(const std::vector<std::uint8_t>& png, const std::string& origin
   // A PNG of a few bytes can claim 30000 x 30000 pixels, which OpenCV allocates before it finds
   // the data missing: the size its header claims is checked first. 2^28 pixels (268 MP) is past
   // every camera a robot carries (OpenCV's own limit is a gigapixel); a tall screenshot is not.
-  static const std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (png.size() >= 24 && std::equal(signature, signature + 8, png.begin())) {
-    auto be32 = [&](std::size_t at) { return std::uint32_t(png[at]) << 24 | std::uint32_t(png[at + 1]) << 16 | std::uint32_t(png[at + 2]) << 8 | png[at + 3]; };
-    const std::uint64_t w = be32(16), h = be32(20);
+  if (const auto header = png_header(png)) {
+    const std::uint64_t w = header->width, h = header->height;
     if (w * h > (std::uint64_t(1) << 28))
       throw InputError(origin, "a PNG image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels (268 million at most)");
     require_memory(w * h * 6, origin, "decoding a PNG image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels", "the image is too large");

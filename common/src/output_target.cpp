@@ -92,7 +92,7 @@ void check_output_target(const fs::path& target, OutputKind kind, const std::vec
     if (fs::is_directory(status)) throw InputError(name, "is a folder; this output is a file");
     if (exists && !fs::is_regular_file(status))
       throw InputError(name, "exists and is not a regular file (a device, FIFO or socket): refusing to replace it");
-    const fs::path sidecar(name + ".provenance.toml");
+    const fs::path sidecar = sidecar_path(target);
     if (fs::exists(sidecar, ec) && !fs::is_regular_file(sidecar, ec))
       throw InputError(name, "its provenance sidecar " + sidecar.string() + " exists and is not a regular file");
   } else {

@@ -177,7 +177,7 @@ void StageContext::write_hdf5(const std::string& output_name, const std::string&
   });
   // Its hash in a sidecar, as for every file artifact, so an edited HDF5 file is out of date too.
   p.artifact_sha256 = sha256_file(data.temp_path());
-  AtomicFile sidecar(fs::path(target.string() + ".provenance.toml"));
+  AtomicFile sidecar(sidecar_path(target));
   write_temporary(sidecar, encode_sidecar(p));
   pending_.push_back(std::move(data));
   pending_.push_back(std::move(sidecar));
