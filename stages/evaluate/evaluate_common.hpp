@@ -31,6 +31,8 @@ inline nlohmann::json truth_json(const std::filesystem::path& dataset) {
 // An object of the truth with its box in the world.
 struct TruthBox {
   std::string id, type, parent;  // parent "" for none
+  std::string container;         // fronts: the container they open (truth.json's "container"), "" if not given
+  std::string front;             // knobs: the front they belong to, "" for none
   Eigen::Vector3d centre, extents;
   Eigen::Matrix3d rotation;
   bool contains(const Eigen::Vector3d& p, double margin) const {

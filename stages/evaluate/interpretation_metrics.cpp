@@ -30,6 +30,8 @@ std::vector<TruthBox> read_truth(const fs::path& dataset) {
       b.id = o.at("id").get<std::string>();
       b.type = o.at("type").get<std::string>();
       b.parent = o.at("parent").is_null() ? std::string() : o.at("parent").get<std::string>();
+      b.container = o.value("container", std::string());
+      if (o.contains("front") && o.at("front").is_string()) b.front = o.at("front").get<std::string>();
       const auto& box = o.at("box");
       for (int i = 0; i < 3; ++i) {
         b.centre[i] = box.at("centre").at(i).get<double>();

@@ -3,15 +3,16 @@
 #include <fmt/format.h>
 
 #include <map>
+#include <optional>
 #include <set>
 
 #include "evaluate_common.hpp"
 #include "query.hpp"
 #include "semantic_map.hpp"
-#include "surface_metrics.hpp"
 #include "semap/common/image.hpp"
 #include "semap/common/plot.hpp"
 #include "semap/common/raw_scan.hpp"
+#include "surface_metrics.hpp"
 
 namespace semap::evaluate {
 namespace fs = std::filesystem;
@@ -22,14 +23,16 @@ namespace {
 
 constexpr double kFrontMatch = 0.05;  // m: a map front's centre this close to a truth front's box is on that front
 
-// The container a truth front opens: a drawer is one; a door's by its id (the simulator names
-// appliances' doors after them).
-sm::ObjectType truth_kind(const TruthBox& front) {
-  if (front.type == "drawer") return sm::ObjectType::Drawer;
-  if (front.id.find("oven") != std::string::npos) return sm::ObjectType::Oven;
-  if (front.id.find("dishwasher") != std::string::npos) return sm::ObjectType::Dishwasher;
-  if (front.id.find("fridge") != std::string::npos) return sm::ObjectType::Refrigerator;
-  return sm::ObjectType::Cupboard;
+// The container a truth front opens, as the simulator typed it from the model's structure
+// (truth.json "container"; never from names). Unknown (a tall side-hinged door: a refrigerator's
+// or a tall cupboard's) is left out of the type count.
+std::optional<sm::ObjectType> truth_kind(const TruthBox& front) {
+  if (front.container == "drawer" || (front.container.empty() && front.type == "drawer")) return sm::ObjectType::Drawer;
+  if (front.container == "oven") return sm::ObjectType::Oven;
+  if (front.container == "dishwasher") return sm::ObjectType::Dishwasher;
+  if (front.container == "refrigerator") return sm::ObjectType::Refrigerator;
+  if (front.container == "cupboard" || front.container.empty()) return sm::ObjectType::Cupboard;
+  return std::nullopt;
 }
 
 bool is_front(const TruthBox& b) { return b.type == "drawer" || b.type == "door"; }
@@ -71,7 +74,7 @@ sm::SemanticMap truth_map(const std::vector<TruthBox>& truth, std::map<std::stri
   };
   for (const auto& b : truth) {
     if (!is_front(b)) continue;
-    const int c = add("container of " + b.id, truth_kind(b), b, -1);
+    const int c = add("container of " + b.id, truth_kind(b).value_or(sm::ObjectType::Cupboard), b, -1);
     container_front[map.objects[std::size_t(c)].name] = b.id;
     container_of[b.id] = c;
     door_of[b.id] = add(b.id, sm::ObjectType::Door, b, c);
@@ -81,9 +84,8 @@ sm::SemanticMap truth_map(const std::vector<TruthBox>& truth, std::map<std::stri
     if (b.type == "table") add(b.id, sm::ObjectType::Table, b, -1);
     if (b.type != "handle" && b.type != "knob") continue;
     int parent = door_of.count(b.parent) ? door_of[b.parent] : -1;
-    if (parent < 0 && !b.parent.empty())
-      for (const auto& [front, c] : container_of)
-        if (front.rfind(b.parent, 0) == 0) parent = c;  // an appliance's knob: its door's container
+    if (parent < 0 && container_of.count(b.front))
+      parent = container_of[b.front];  // an appliance's knob: its door's container
     add(b.id, b.type == "handle" ? sm::ObjectType::Handle : sm::ObjectType::ControlKnob, b, parent);
   }
   return map;
@@ -134,7 +136,7 @@ json map_metrics(const MapInputs& in) {
   }
   // Containers through their front.
   json rows = json::array();
-  int matched = 0, type_right = 0, within = 0;
+  int matched = 0, type_right = 0, type_known = 0, within = 0;
   std::vector<double> centre_cm, width_cm, height_cm;
   std::map<int, const TruthBox*> container_match;
   std::size_t truth_fronts = 0;
@@ -160,13 +162,21 @@ json map_metrics(const MapInputs& in) {
     const Eigen::Vector3d off = face_centre - t.centre;
     const double in_plane = (off - off.dot(n) * n).norm() * 100;
     ++matched;
-    type_right += truth_kind(t) == c.type;
+    const auto kind = truth_kind(t);
+    type_known += kind.has_value();
+    type_right += kind == c.type;
     within += std::abs(w) <= 2 && std::abs(h) <= 2;
     centre_cm.push_back(in_plane);
     width_cm.push_back(std::abs(w));
     height_cm.push_back(std::abs(h));
-    rows.push_back({{"object", c.name}, {"type", sm::to_string(c.type)}, {"truth", t.id}, {"truth_type", sm::to_string(truth_kind(t))},
-                    {"centre_error_cm", in_plane}, {"width_error_cm", w}, {"height_error_cm", h}, {"depth_m", c.extents.x()}});
+    rows.push_back({{"object", c.name},
+                    {"type", sm::to_string(c.type)},
+                    {"truth", t.id},
+                    {"truth_type", kind ? sm::to_string(*kind) : "unknown"},
+                    {"centre_error_cm", in_plane},
+                    {"width_error_cm", w},
+                    {"height_error_cm", h},
+                    {"depth_m", c.extents.x()}});
   }
   // Handles on the right front.
   int handles_in_map = 0, handles_right = 0, handles_truth = 0, handles_false = 0;
@@ -241,14 +251,27 @@ json map_metrics(const MapInputs& in) {
   truth_several = sorted(truth_several);
   truth_knob = sorted(truth_knob);
   return {{"counts", count_rows},
-          {"containers", {{"truth_fronts", truth_fronts}, {"matched", matched}, {"type_right", type_right}, {"extents_within_2cm", within},
-                          {"centre_error_cm", summary(centre_cm)}, {"width_error_cm", summary(width_cm)}, {"height_error_cm", summary(height_cm)},
-                          {"rows", rows}}},
-          {"handles", {{"truth", handles_truth}, {"in_map", handles_in_map}, {"on_the_right_front", handles_right}, {"on_no_truth_handle", handles_false}}},
+          {"containers",
+           {{"truth_fronts", truth_fronts},
+            {"matched", matched},
+            {"type_known", type_known},
+            {"type_right", type_right},
+            {"extents_within_2cm", within},
+            {"centre_error_cm", summary(centre_cm)},
+            {"width_error_cm", summary(width_cm)},
+            {"height_error_cm", summary(height_cm)},
+            {"rows", rows}}},
+          {"handles",
+           {{"truth", handles_truth},
+            {"in_map", handles_in_map},
+            {"on_the_right_front", handles_right},
+            {"on_no_truth_handle", handles_false}}},
           {"surfaces", surfaces},
           {"queries",
-           {{"doors_with_two_or_more_handles", {{"map", map_several}, {"truth", truth_several}, {"equal", map_several == truth_several}}},
-            {"containers_with_handle_and_knob", {{"map", map_knob}, {"truth", truth_knob}, {"equal", map_knob == truth_knob}}},
+           {{"doors_with_two_or_more_handles",
+             {{"map", map_several}, {"truth", truth_several}, {"equal", map_several == truth_several}}},
+            {"containers_with_handle_and_knob",
+             {{"map", map_knob}, {"truth", truth_knob}, {"equal", map_knob == truth_knob}}},
             {"counter_tops_and_tables", {{"equal", surfaces_equal}, {"equal_where_observable", observable_equal}}}}},
           {"observable_surfaces", {{"truth", observable_surfaces}, {"within_2cm", observable_within}}},
           {"missing", map.missing},
@@ -302,14 +325,19 @@ Image map_over_truth(const MapInputs& in) {
 std::string map_report(const json& m) {
   const auto& c = m.at("containers");
   std::string out = fmt::format(
-      "# The semantic map against the simulator's truth\n\n{} of {} truth fronts have their container in the map, {} of the right type; "
-      "front centre {:.1f} cm median, {:.1f} worst; width {:.1f} / {:.1f} cm, height {:.1f} / {:.1f} cm; {} with width and height within 2 cm. "
+      "# The semantic map against the simulator's truth\n\n{} of {} truth fronts have their container in the map, {} "
+      "of the right type "
+      "(of {} whose type the model's structure tells); "
+      "front centre {:.1f} cm median, {:.1f} worst; width {:.1f} / {:.1f} cm, height {:.1f} / {:.1f} cm; {} with width "
+      "and height within 2 cm. "
       "Handle objects on a truth handle: {} (truth: {} handles), {} of them on the right front, {} on none.\n\n",
-      c.at("matched").get<int>(), c.at("truth_fronts").get<int>(), c.at("type_right").get<int>(), c.at("centre_error_cm").at("median").get<double>(),
-      c.at("centre_error_cm").at("worst").get<double>(), c.at("width_error_cm").at("median").get<double>(), c.at("width_error_cm").at("worst").get<double>(),
-      c.at("height_error_cm").at("median").get<double>(), c.at("height_error_cm").at("worst").get<double>(), c.at("extents_within_2cm").get<int>(),
-      m.at("handles").at("in_map").get<int>(), m.at("handles").at("truth").get<int>(), m.at("handles").at("on_the_right_front").get<int>(),
-      m.at("handles").at("on_no_truth_handle").get<int>());
+      c.at("matched").get<int>(), c.at("truth_fronts").get<int>(), c.at("type_right").get<int>(),
+      c.value("type_known", c.at("matched").get<int>()), c.at("centre_error_cm").at("median").get<double>(),
+      c.at("centre_error_cm").at("worst").get<double>(), c.at("width_error_cm").at("median").get<double>(),
+      c.at("width_error_cm").at("worst").get<double>(), c.at("height_error_cm").at("median").get<double>(),
+      c.at("height_error_cm").at("worst").get<double>(), c.at("extents_within_2cm").get<int>(),
+      m.at("handles").at("in_map").get<int>(), m.at("handles").at("truth").get<int>(),
+      m.at("handles").at("on_the_right_front").get<int>(), m.at("handles").at("on_no_truth_handle").get<int>());
   out += "## Objects per type\n\n| type | map | truth |\n|---|---|---|\n";
   for (const auto& [type, n] : m.at("counts").items()) out += fmt::format("| {} | {} | {} |\n", type, n.at("map").get<int>(), n.at("truth").get<int>());
   out += "\n## The paper's queries, on the map and on the truth's objects\n\n| query | map | truth | equal |\n|---|---|---|---|\n";

@@ -302,6 +302,8 @@ std::string run_report_html(const fs::path& manifest_path, const json& summary) 
         std::sort(pictures.begin(), pictures.end());
         for (const auto& picture : pictures)
           section += figure(read_file(picture), (fs::path(o.at("path").get<std::string>()) / picture.filename()).string());
+        // What a dataset lacks (skipped meshes, fronts not opened), in its own words.
+        if (fs::is_regular_file(p / "notes.md")) section += markdown_to_html(read_file(p / "notes.md"), 2);
       }
       if (ext == ".md") section += markdown_to_html(read_file(p), 2);
       // Registration: the error of every scan against the truth, drawn.

@@ -82,17 +82,27 @@ int main(int argc, char** argv) {
     diff.door_thickness = c.real("door_thickness");
     std::vector<std::pair<std::string, fs::path>> runs;  // name, trajectory file (an episode's scans beside it)
     if (ctx.has_input("dataset")) {
+      // A dataset without episodes (no handle, nowhere to stand) is evidence of nothing opened:
+      // the outputs are written empty and say so, and the map types its fronts from their shape.
+      if (!fs::is_directory(ctx.input("dataset")))
+        throw semap::InputError(ctx.input("dataset").string(), "is not a dataset folder");
       const fs::path folder = ctx.input("dataset") / "interactions";
-      if (!fs::is_directory(folder)) throw semap::InputError(ctx.input("dataset").string(), "has no interactions/ folder");
       std::vector<fs::path> episodes;
-      for (const auto& e : fs::directory_iterator(folder))
-        if (fs::is_regular_file(e.path() / "trajectory.h5")) episodes.push_back(e.path());
+      if (fs::is_directory(folder))
+        for (const auto& e : fs::directory_iterator(folder))
+          if (fs::is_regular_file(e.path() / "trajectory.h5")) episodes.push_back(e.path());
+      if (episodes.empty())
+        semap::log().warn(
+            "{}: no interaction episodes (its truth.json lists the fronts not opened and why): nothing to fit",
+            ctx.input("dataset").string());
       std::sort(episodes.begin(), episodes.end());
       for (const auto& e : episodes) runs.emplace_back("interaction_" + e.filename().string(), e / "trajectory.h5");
     }
     if (ctx.has_input("trajectory"))
       for (const auto& t : ctx.inputs("trajectory")) runs.emplace_back((t.parent_path().filename() / t.stem()).string(), t);
-    if (runs.empty()) throw semap::InputError(ctx.has_input("dataset") ? ctx.input("dataset").string() : "semap-interact", "no trajectories to fit (give --in dataset= or --in trajectory=)");
+    if (runs.empty() && !ctx.has_input("dataset"))
+      throw semap::InputError(ctx.has_input("dataset") ? ctx.input("dataset").string() : "semap-interact",
+                              "no trajectories to fit (give --in dataset= or --in trajectory=)");
     std::vector<in::Articulation> fits;
     std::vector<in::FrontMeasure> fronts;
     std::vector<std::size_t> samples;
@@ -223,6 +233,9 @@ int main(int argc, char** argv) {
       file.write("/revolute/range", r_range, {n});
       file.write("/revolute/rms", r_rms, {n});
       file.set_attribute("/", "names", names);
+      if (n == 0)
+        file.set_attribute("/", "empty_because",
+                           std::string("the dataset has no interaction episodes: no front was opened"));
       file.set_attribute("/type", "names", std::string("not_articulated,rigid,prismatic,revolute"));
       file.set_attribute("/type", "why", why);
       std::vector<double> width, height, depth;

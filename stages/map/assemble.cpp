@@ -1,15 +1,17 @@
 #include "assemble.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>
 #include <tuple>
 
+#include "semap/common/artifacts.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/geometry.hpp"
 #include "semap/common/hdf5.hpp"
-#include "semap/common/artifacts.hpp"
 #include "semap/common/raw_scan.hpp"
 #include "semap/common/text.hpp"
 
@@ -93,6 +95,33 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> outline_along(const MapObject& o, co
   return {lo, hi};
 }
 
+// A front nobody opened, typed by its shape: taller than wide, a door (a refrigerator's when as tall
+// as map.fridge_min_height); wider than tall, a drawer; near square (within 25 %), by its longest
+// handle: a horizontal bar is a drawer's, a vertical one a door's. A bottom-hinged door looks like a
+// drawer until it is opened.
+std::pair<ObjectType, std::string> kind_by_shape(const fronts::Hypothesis& h, const Eigen::Vector2d& size,
+                                                 const fixtures::FixtureSet* fixtures, const Eigen::Vector3d& up,
+                                                 const Params& params) {
+  const double width = size.x(), height = size.y();
+  std::optional<bool> horizontal_bar;
+  double longest = 0;
+  if (fixtures)
+    for (const int f : h.fixtures)
+      if (f >= 0 && std::size_t(f) < fixtures->handles.size() && fixtures->handles[std::size_t(f)].length() > longest) {
+        const auto& bar = fixtures->handles[std::size_t(f)];
+        longest = bar.length();
+        horizontal_bar = std::abs((bar.b - bar.a).normalized().dot(up)) < 0.5;
+      }
+  const bool square = std::max(width, height) <= 1.25 * std::min(width, height);
+  const bool door = square && horizontal_bar ? !*horizontal_bar : height > width;
+  const std::string shape =
+      fmt::format("{:.2f} m wide, {:.2f} m tall", width, height) +
+      (horizontal_bar ? std::string(*horizontal_bar ? ", a horizontal handle" : ", a vertical handle") : "");
+  if (!door) return {ObjectType::Drawer, "a drawer by its shape (" + shape + ")"};
+  if (height >= params.fridge_min_height) return {ObjectType::Refrigerator, "a tall door by its shape (" + shape + ")"};
+  return {ObjectType::Cupboard, "a door by its shape (" + shape + ")"};
+}
+
 }  // namespace
 
 std::vector<Opening> read_openings(const std::filesystem::path& path) {
@@ -106,7 +135,8 @@ std::vector<Opening> read_openings(const std::filesystem::path& path) {
   const auto range = file.read<double>("/range").data;
   const auto depth = file.read<double>("/front/depth").data;
   const auto transforms = file.read<double>("/in_map/map_from_standpoint").data;
-  const auto names = split(file.string_attribute("/", "names"), ',');
+  const std::string name_list = file.string_attribute("/", "names");
+  const auto names = name_list.empty() ? std::vector<std::string>() : split(name_list, ',');  // no episodes: none
   const std::size_t n = type.size();
   if (names.size() != n || depth.size() != n || transforms.size() != 16 * n) throw InputError(path.string(), "its datasets disagree on the number of interactions");
   std::vector<Opening> out;
@@ -261,9 +291,21 @@ SemanticMap assemble_map(const Inputs& in, const Params& params) {
       for (const auto& o : *in.openings)
         if (h.why == "opened (" + o.name + ")") opening = &o;
     if (!opening) {
-      front_object[k] = b.add(ObjectType::Door, front_pose, front_extents, -1,
-                              h.ambiguous ? "front hypothesis, ambiguous (" + h.why + "); not opened" : "front hypothesis from colour; not opened");
-      b.map.missing.push_back(b.map.objects[std::size_t(front_object[k])].name + ": not opened, so its container and joint are unknown");
+      // Not opened: the container from the front's shape, no joint (none was learned), no depth.
+      const auto [kind, evidence] = kind_by_shape(h, size, in.fixtures, up, params);
+      const std::string source =
+          h.ambiguous ? "front hypothesis, ambiguous (" + h.why + ")" : "front hypothesis from colour";
+      const int container = b.add(kind, box_pose(face - frame.normal * params.min_depth / 2, frame.normal, up),
+                                  {params.min_depth, size.x(), size.y()}, -1, source + "; not opened: " + evidence);
+      const int front = b.add(ObjectType::Door, front_pose, front_extents, container,
+                              "the front of " + b.map.objects[std::size_t(container)].name + "; not opened");
+      b.map.objects[std::size_t(container)].joint.type = JointType::None;
+      b.map.objects[std::size_t(front)].joint.type = JointType::None;
+      b.map.missing.push_back(b.map.objects[std::size_t(front)].name +
+                              ": not opened, so its joint and depth are unknown (" +
+                              b.map.objects[std::size_t(container)].name + " by its shape)");
+      front_object[k] = front;
+      container_of[k] = container;
       continue;
     }
     if (opening->type == JointType::None || !opening->map_from_standpoint) {

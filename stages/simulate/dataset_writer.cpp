@@ -1,12 +1,13 @@
 #include "dataset_writer.hpp"
 
-#include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
-
+#include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include "semap/common/atomic_file.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/image.hpp"
@@ -110,17 +111,23 @@ void write_trajectory(const std::filesystem::path& path, const Episode& episode,
   file.close();
 }
 
-void write_truth_json(const std::filesystem::path& path, const DatasetInfo& info, const std::vector<SimulatedScan>& scans,
-                      const std::vector<Episode>& episodes) {
+void write_truth_json(const std::filesystem::path& path, const DatasetInfo& info,
+                      const std::vector<SimulatedScan>& scans, const std::vector<Episode>& episodes,
+                      const std::vector<FrontNotOpened>& not_opened, const std::vector<SkippedVisual>& skipped) {
   nlohmann::json objects = nlohmann::json::array(), surfaces = nlohmann::json::array();
   for (const auto& o : info.objects) {
     nlohmann::json rotation = nlohmann::json::array();
     for (int r = 0; r < 3; ++r) rotation.push_back({o.pose.linear()(r, 0), o.pose.linear()(r, 1), o.pose.linear()(r, 2)});
-    nlohmann::json j = {{"id", o.id},
-                        {"type", to_string(o.type)},
-                        {"parent", o.parent >= 0 ? nlohmann::json(info.objects[o.parent].id) : nlohmann::json(nullptr)},
-                        {"box", {{"centre", vec(o.pose.translation())}, {"rotation", rotation}, {"extents", vec(o.extents)}}},
-                        {"joint", nullptr}};
+    nlohmann::json j = {
+        {"id", o.id},
+        {"type", to_string(o.type)},
+        {"parent", o.parent >= 0 ? nlohmann::json(info.objects[o.parent].id) : nlohmann::json(nullptr)},
+        {"box", {{"centre", vec(o.pose.translation())}, {"rotation", rotation}, {"extents", vec(o.extents)}}},
+        {"joint", nullptr},
+        {"why", info.scene->links[std::size_t(o.link)].type_reason}};
+    if (!o.container.empty()) j["container"] = o.container;
+    if (o.type == ObjectType::Knob)
+      j["front"] = o.front >= 0 ? nlohmann::json(info.objects[o.front].id) : nlohmann::json(nullptr);
     if (o.joint) {
       j["joint"] = {{"name", o.joint->name}, {"type", o.joint->type}, {"axis", vec(o.joint->axis)}, {"origin", vec(o.joint->origin)},
                     {"lower", o.joint->lower}, {"upper", o.joint->upper}, {"value", o.joint->value}};
@@ -152,12 +159,70 @@ void write_truth_json(const std::filesystem::path& path, const DatasetInfo& info
                             {"joint", e.joint}, {"opened_to", e.opened_to}, {"slipped", e.slipped}, {"samples", e.trajectory.size()},
                             {"standpoint", {{"x", e.standpoint.x}, {"y", e.standpoint.y}, {"yaw", e.standpoint.yaw}}}});
   }
-  const nlohmann::json truth = {{"schema", "semap.truth"}, {"schema_version", 1}, {"scene", info.scene->name},
-                                {"objects", objects}, {"scan_poses", poses}, {"surfaces", surfaces}, {"interactions", interactions},
-                                {"labels", "truth/scan_NNN.h5: /sweeps/K/object holds each point's index into objects, -1 for none"}};
+  nlohmann::json unopened = nlohmann::json::array(), left_out = nlohmann::json::array();
+  for (const auto& f : not_opened)
+    unopened.push_back({{"front", info.objects[std::size_t(f.front)].id}, {"why", f.why}});
+  for (const auto& v : skipped) left_out.push_back({{"link", v.link}, {"mesh", v.mesh}});
+  const nlohmann::json truth = {
+      {"schema", "semap.truth"},
+      {"schema_version", 1},
+      {"scene", info.scene->name},
+      {"objects", objects},
+      {"scan_poses", poses},
+      {"surfaces", surfaces},
+      {"interactions", interactions},
+      {"fronts_not_opened", unopened},
+      {"skipped_visuals", left_out},
+      {"labels", "truth/scan_NNN.h5: /sweeps/K/object holds each point's index into objects, -1 for none"}};
   std::ofstream out(path, std::ios::binary);
   out << truth.dump(1) << "\n";
   if (!out.flush()) throw InternalError("cannot write " + path.string());
+}
+
+void write_parts_table(const std::filesystem::path& path, const Scene& scene, const DatasetInfo& info) {
+  std::string text =
+      "# The scene's parts\n\nEvery link of " + scene.name +
+      ", the joint that carries it, the size of its own geometry, and the truth object it belongs to with the rule "
+      "that typed it (docs/simulator.md). Links without a type belong to the typed link above them, or to none.\n\n"
+      "| link | joint | size (cm) | type | object | why |\n|---|---|---|---|---|---|\n";
+  for (std::size_t l = 0; l < scene.links.size(); ++l) {
+    const Link& link = scene.links[l];
+    std::string joint = "root";
+    if (link.parent_joint >= 0) {
+      const Joint& j = scene.joints[std::size_t(link.parent_joint)];
+      static const char* kJointNames[] = {"fixed", "prismatic", "revolute", "continuous"};
+      joint = j.name + " (" + kJointNames[int(j.type)] + ")";
+    }
+    Eigen::AlignedBox3d box;
+    for (const auto& v : link.visuals) box.extend(visual_bounds(v));
+    const std::string size = box.isEmpty() ? "-"
+                                           : fmt::format("{:.1f} x {:.1f} x {:.1f}", box.sizes().x() * 100,
+                                                         box.sizes().y() * 100, box.sizes().z() * 100);
+    const int object = info.object_of_link[l];
+    text += fmt::format("| {} | {} | {} | {} | {} | {} |\n", link.name, joint, size,
+                        link.type == ObjectType::None ? "" : to_string(link.type),
+                        object >= 0 ? info.objects[std::size_t(object)].id : "", link.type_reason);
+  }
+  write_file_atomically(path, text);
+}
+
+void write_notes(const std::filesystem::path& path, const DatasetInfo& info, const std::vector<SkippedVisual>& skipped,
+                 const std::vector<FrontNotOpened>& not_opened) {
+  std::string text = "# What the dataset lacks\n\n";
+  if (!skipped.empty()) {
+    text +=
+        "Mesh visuals left out because their files do not exist (simulate.skip_missing_meshes = true):\n\n| link | "
+        "mesh |\n|---|---|\n";
+    for (const auto& v : skipped) text += "| " + v.link + " | " + v.mesh + " |\n";
+    text += "\n";
+  }
+  if (!not_opened.empty()) {
+    text +=
+        "Fronts the robot did not open (the map types them from their shape and marks them not opened):\n\n| front | "
+        "why |\n|---|---|\n";
+    for (const auto& f : not_opened) text += "| " + info.objects[std::size_t(f.front)].id + " | " + f.why + " |\n";
+  }
+  write_file_atomically(path, text);
 }
 
 void write_topdown(const std::filesystem::path& path, const RayCaster& caster, const Scene& scene, const std::vector<SimulatedScan>& scans,

@@ -7,13 +7,14 @@
 #include <filesystem>
 #include <vector>
 
+#include "path.hpp"
+#include "poses.hpp"
 #include "raycaster.hpp"
 #include "semap/common/provenance.hpp"
 #include "semap/common/raw_scan.hpp"
 #include "simulate.hpp"
 #include "truth.hpp"
-#include "path.hpp"
-#include "poses.hpp"
+#include "urdf_scene.hpp"
 
 namespace semap::simulate {
 
@@ -39,12 +40,24 @@ struct Episode {
   bool slipped = false;
 };
 
+// A front the robot did not open, and why (no handle, no place to stand, the episode limit).
+struct FrontNotOpened {
+  int front = -1;  // index into the truth objects
+  std::string why;
+};
+
 // path.h5 (laser_path: base-laser scans and odometry along the drive) and its truth.
 void write_path(const std::filesystem::path& path, const std::filesystem::path& truth, const DrivenPath& drive, const PathParams& params,
                 const Provenance& provenance, const Provenance& truth_provenance);
 void write_trajectory(const std::filesystem::path& path, const Episode& episode, const Provenance& provenance);
-void write_truth_json(const std::filesystem::path& path, const DatasetInfo& info, const std::vector<SimulatedScan>& scans,
-                      const std::vector<Episode>& episodes);
+void write_truth_json(const std::filesystem::path& path, const DatasetInfo& info,
+                      const std::vector<SimulatedScan>& scans, const std::vector<Episode>& episodes,
+                      const std::vector<FrontNotOpened>& not_opened, const std::vector<SkippedVisual>& skipped);
+// parts.md: every link of the scene, its joint, size, type and the rule that typed it.
+void write_parts_table(const std::filesystem::path& path, const Scene& scene, const DatasetInfo& info);
+// notes.md: what the dataset lacks that the scene has (skipped mesh visuals, fronts not opened).
+void write_notes(const std::filesystem::path& path, const DatasetInfo& info, const std::vector<SkippedVisual>& skipped,
+                 const std::vector<FrontNotOpened>& not_opened);
 void write_topdown(const std::filesystem::path& path, const RayCaster& caster, const Scene& scene,
                    const std::vector<SimulatedScan>& scans, const DrivenPath& drive);
 

@@ -59,6 +59,34 @@ Pose2 standpoint_for(const Eigen::Vector3d& handle, const Eigen::Vector3d& openi
   return {at.x(), at.y(), std::atan2(-d.y(), -d.x())};
 }
 
+std::optional<Pose2> find_standpoint(const FloorGrid& grid, const std::vector<std::uint8_t>& fits,
+                                     const Eigen::Vector2d& from, const Eigen::Vector3d& handle,
+                                     const Eigen::Vector3d& opening, double standoff) {
+  Eigen::Vector2d out = opening.head<2>();
+  if (out.norm() < 1e-6) out = Eigen::Vector2d(1, 0);
+  out.normalize();
+  const Eigen::Vector2d side(-out.y(), out.x());
+  // Nearest to the standard standoff first: the arm reaches a handle best from straight ahead.
+  std::vector<std::pair<double, Eigen::Vector2d>> candidates;
+  for (const double farther : {0.0, 0.15, 0.3, 0.45})
+    for (const double sideways : {0.0, -0.15, 0.15, -0.3, 0.3, -0.45, 0.45})
+      candidates.emplace_back(std::hypot(farther, sideways),
+                              handle.head<2>() + (standoff + farther) * out + sideways * side);
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [cost, at] : candidates) {
+    const int ix = int(std::floor((at.x() - grid.origin.x()) / grid.resolution)),
+              iy = int(std::floor((at.y() - grid.origin.y()) / grid.resolution));
+    if (ix < 0 || iy < 0 || ix >= grid.nx || iy >= grid.ny ||
+        !fits[std::size_t(iy) * std::size_t(grid.nx) + std::size_t(ix)])
+      continue;
+    if (plan_path(grid, fits, from, at).empty()) continue;
+    const Eigen::Vector2d facing = handle.head<2>() - at;
+    return Pose2{at.x(), at.y(), std::atan2(facing.y(), facing.x())};
+  }
+  return std::nullopt;
+}
+
 PullResult pull_with_algorithm1(Scene& scene, int joint, const Eigen::Vector3d& grasp, const Eigen::Vector3d& initial_direction,
                                 const PullParams& p, std::uint64_t seed) {
   Rng rng(seed);

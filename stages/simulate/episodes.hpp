@@ -5,6 +5,7 @@
 // the next pose from the motion so far, and stops when the Cartesian error passes a threshold
 // (the joint limit, or the reach of the arm) or the grasp slips.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "poses.hpp"
@@ -37,6 +38,13 @@ PullResult pull_with_algorithm1(Scene& scene, int joint, const Eigen::Vector3d& 
 // Where the robot stands to open a front: `distance` in front of the handle along the opening
 // direction, facing it.
 Pose2 standpoint_for(const Eigen::Vector3d& handle, const Eigen::Vector3d& opening_direction, double distance);
+
+// Where the robot can stand to pull a handle: `standoff` in front of it when the robot fits there
+// (`fits`, a clearance mask of `grid`) and can drive there from `from`; else the nearest of the
+// poses sideways (up to 45 cm) and farther (up to 45 cm), each facing the handle. Empty if none.
+std::optional<Pose2> find_standpoint(const FloorGrid& grid, const std::vector<std::uint8_t>& fits,
+                                     const Eigen::Vector2d& from, const Eigen::Vector3d& handle,
+                                     const Eigen::Vector3d& opening_direction, double standoff);
 
 // The direction the grasp point moves when the joint starts to open (unit).
 Eigen::Vector3d opening_direction(const Scene& scene, int joint, int link, const Eigen::Vector3d& grasp);

@@ -23,6 +23,9 @@ class Builder {
     scene_.links.push_back({"kitchen_link", {}, -1, ObjectType::None});
   }
   Scene take() { return std::move(scene_); }
+  void set_container(const std::string& front, const std::string& kind) {
+    scene_.links[std::size_t(scene_.find_link(front))].container = kind;
+  }
 
   int link(const std::string& name, ObjectType type, int parent, JointType joint_type, const Eigen::Isometry3d& origin,
            const Eigen::Vector3d& axis = Eigen::Vector3d::UnitX(), double lower = 0, double upper = 0) {
@@ -205,8 +208,11 @@ Scene generate_kitchen(const KitchenParams& p) {
       const double panel = 0.12;
       b.box(oven, {w / 2, kFrontThickness / 2, carcass_h - panel / 2}, {w - 0.004, kFrontThickness, panel - 0.004}, c.steel);
       for (int k = 0; k < 4; ++k) {
-        const int knob = b.fixed(name + "_knob" + std::to_string(k), ObjectType::Knob, oven,
-                                 {w * (k + 1) / 5.0, kFrontThickness, carcass_h - panel / 2});
+        // Knobs turn about the panel's normal, on joints of their own, as they do.
+        const int knob =
+            b.link(name + "_knob" + std::to_string(k), ObjectType::Knob, oven, JointType::Continuous,
+                   Eigen::Isometry3d(Eigen::Translation3d(w * (k + 1) / 5.0, kFrontThickness, carcass_h - panel / 2)),
+                   Eigen::Vector3d::UnitY(), 0.0, 2 * M_PI);
         b.cylinder(knob, Eigen::Isometry3d(Eigen::Translation3d(0, 0.0125, 0) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX())), 0.02,
                    0.025, c.knob);
       }
@@ -240,6 +246,8 @@ Scene generate_kitchen(const KitchenParams& p) {
   const int fridge = b.fixed("fridge", ObjectType::Appliance, root, {run_end + fridge_gap, 0, 0});
   carcass(b, fridge, fridge_w, fridge_h, c);
   side_hinged_door(b, "fridge_door", fridge, 0, fridge_w, 0.02, fridge_h - 0.04, false, c, c.steel, run_end + fridge_gap, X);
+  b.set_container("fridge_door",
+                  "refrigerator");  // a tall side-hinged door is a fridge's or a cupboard's: the generator knows
 
   if (p.table) {
     const double tw = 1.2, td = 0.8, th = 0.74;

@@ -28,11 +28,22 @@ const semap::StageSpec& spec() {
   using namespace semap;
   static const StageSpec s{
       "simulate",
-      "generated kitchen (from the seed) scanned by a simulated PR2: tilting laser, colour camera, odometry; exact truth",
-      {{"scene", "urdf", "URDF or xacro scene (the IAS kitchen's ias_kitchen.urdf.xml); absent: a generated kitchen", false},
-       {"poses", "scan_poses", "text: one scan pose per line, 'x y yaw_deg' in the world (# comments); absent: scan_poses chosen over the free floor", false}},
-      {{"dataset", "dataset", "folder: scans/*.h5 (raw scans), truth.json, truth/*.h5 (labels), topdown.png[, scene.urdf]", true, false, OutputKind::Folder},
-       {"bag", "ros_bag", "the scan poses as a ROS 1 bag, the topics a PR2 publishes (docs/import.md): tf, odometry, PointCloud2 sweeps, LaserScan lines, images", false}},
+      "generated kitchen (from the seed) scanned by a simulated PR2: tilting laser, colour camera, odometry; exact "
+      "truth",
+      {{"scene", "urdf", "URDF or xacro scene (the IAS kitchen's ias_kitchen.urdf.xml); absent: a generated kitchen",
+        false},
+       {"poses", "scan_poses",
+        "text: one scan pose per line, 'x y yaw_deg' in the world (# comments); absent: scan_poses chosen over the "
+        "free floor",
+        false}},
+      {{"dataset", "dataset",
+        "folder: scans/*.h5 (raw scans), truth.json, truth/*.h5 (labels), topdown.png, scene.urdf, parts.md[, "
+        "notes.md]",
+        true, false, OutputKind::Folder},
+       {"bag", "ros_bag",
+        "the scan poses as a ROS 1 bag, the topics a PR2 publishes (docs/import.md): tf, odometry, PointCloud2 sweeps, "
+        "LaserScan lines, images",
+        false}},
       semap::simulate::simulate_params()};
   return s;
 }
@@ -73,47 +84,84 @@ std::string scan_name(int i) {
   return buffer;
 }
 
-// One episode per front with a handle (its first handle): scan, pull, scan again.
-std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene& scene, const std::vector<semap::simulate::TruthObject>& objects,
-                                                    const semap::simulate::ScanParams& params, const semap::simulate::PullParams& pull,
-                                                    const Eigen::Isometry3d& calibration, std::int64_t limit, double standoff,
-                                                    double view_distance, double episode_tilt_min_deg, double episode_tilt_max_deg, int episode_laser_lines,
-                                                    std::uint64_t seed) {
+// One episode per front with a handle (its first handle): scan, pull, scan again, from a place
+// the robot can stand and drive to; every front without one is listed with the reason.
+struct EpisodePlan {
+  std::int64_t limit = -1;
+  double standoff = 0.75, view_distance = 1.3, clearance = 0.3;
+  double tilt_min_deg = -65, tilt_max_deg = 45;
+  int laser_lines = 90;
+};
+
+std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene& scene,
+                                                    const std::vector<semap::simulate::TruthObject>& objects,
+                                                    const semap::simulate::ScanParams& params,
+                                                    const semap::simulate::PullParams& pull,
+                                                    const Eigen::Isometry3d& calibration, const EpisodePlan& plan,
+                                                    const semap::simulate::Pose2& start,
+                                                    const std::vector<int>& object_of_link, std::uint64_t seed,
+                                                    std::vector<semap::simulate::FrontNotOpened>& not_opened) {
   namespace sim = semap::simulate;
   std::vector<sim::Episode> episodes;
-  if (limit == 0) return episodes;
   sim::ScanParams one_sweep = params;
   one_sweep.laser.sweeps = 1;
   // Looking at a front, the robot tilts the laser over the furniture, not the ceiling.
-  one_sweep.laser.tilt_min_deg = episode_tilt_min_deg;
-  one_sweep.laser.tilt_max_deg = episode_tilt_max_deg;
-  one_sweep.laser.tilt_lines = episode_laser_lines;
+  one_sweep.laser.tilt_min_deg = plan.tilt_min_deg;
+  one_sweep.laser.tilt_max_deg = plan.tilt_max_deg;
+  one_sweep.laser.tilt_lines = plan.laser_lines;
   const sim::FloorGrid grid = sim::floor_grid(scene, 0.1);
-  std::vector<bool> done(objects.size(), false);
+  const auto fits = sim::clearance_mask(grid, plan.clearance);
+  std::vector<bool> done(objects.size(), false), has_handle(objects.size(), false);
   const sim::RayCaster closed(scene);
+  auto skip = [&](int front, const std::string& why) {
+    if (!done[std::size_t(front)]) not_opened.push_back({front, why}), done[std::size_t(front)] = true;
+  };
   for (std::size_t h = 0; h < objects.size(); ++h) {
-    if (limit > 0 && std::int64_t(episodes.size()) >= limit) break;
     const auto& handle = objects[h];
     if (handle.type != sim::ObjectType::Handle || handle.parent < 0 || done[handle.parent]) continue;
+    has_handle[std::size_t(handle.parent)] = true;
     const auto& front = objects[handle.parent];
     if (!front.joint) continue;
+    if (plan.limit >= 0 && std::int64_t(episodes.size()) >= plan.limit) {
+      skip(handle.parent, "the interaction limit (simulate.interactions = " + std::to_string(plan.limit) + ")");
+      continue;
+    }
     int joint = -1;
     for (std::size_t j = 0; j < scene.joints.size(); ++j)
       if (scene.joints[j].name == front.joint->name) joint = int(j);
     const Eigen::Vector3d grasp = handle.pose.translation();
     const Eigen::Vector3d direction = sim::opening_direction(scene, joint, scene.joints[joint].child, grasp);
-    const sim::Pose2 stand = sim::standpoint_for(grasp, direction, standoff);
-    // The scans are taken from further back when there is room (the robot returns there exactly:
-    // its own short steps, odometry error left out).
-    const sim::Pose2 further = sim::standpoint_for(grasp, direction, std::max(view_distance, standoff));
-    auto blocked = [&](const sim::Pose2& p) {
-      return grid.is_blocked(int((p.x - grid.origin.x()) / grid.resolution), int((p.y - grid.origin.y()) / grid.resolution));
-    };
-    if (blocked(stand)) {
-      semap::log().info("no room to stand in front of {}: no episode", front.id);
+    const auto stand = sim::find_standpoint(grid, fits, {start.x, start.y}, grasp, direction, plan.standoff);
+    if (!stand) {
+      semap::log().info("no place to stand in front of {}: no episode", front.id);
+      skip(handle.parent, fmt::format("no place to stand: the robot fits nowhere it can drive to within 45 cm of "
+                                      "{:.2f} m in front of its handle",
+                                      plan.standoff));
       continue;
     }
-    const sim::Pose2 view = blocked(further) ? stand : further;
+    // The scans are taken from further back, on the same line to the handle, when there is room
+    // (the robot returns there exactly: its own short steps, odometry error left out).
+    const Eigen::Vector2d back = Eigen::Vector2d(stand->x - grasp.x(), stand->y - grasp.y()).normalized();
+    const Eigen::Vector2d far =
+        Eigen::Vector2d(stand->x, stand->y) + std::max(0.0, plan.view_distance - plan.standoff) * back;
+    const int fx = int(std::floor((far.x() - grid.origin.x()) / grid.resolution)),
+              fy = int(std::floor((far.y() - grid.origin.y()) / grid.resolution));
+    const bool far_fits = fx >= 0 && fy >= 0 && fx < grid.nx && fy < grid.ny &&
+                          fits[std::size_t(fy) * std::size_t(grid.nx) + std::size_t(fx)];
+    const sim::Pose2 view = far_fits ? sim::Pose2{far.x(), far.y(), stand->yaw} : *stand;
+    // A handle the robot cannot see (a dishwasher's rack behind its closed door) it cannot grasp.
+    const Eigen::Vector3f eye(float(stand->x), float(stand->y), float(params.laser.mount.z()));
+    const Eigen::Vector3f to_handle = grasp.cast<float>() - eye;
+    sim::Hit hit;
+    if (closed.cast(eye, to_handle.normalized(), 0.05f, to_handle.norm() + 0.05f, hit) &&
+        hit.distance < to_handle.norm() - 0.03f) {
+      const int in_the_way = object_of_link[hit.link];
+      if (in_the_way != int(h) && in_the_way != handle.parent) {
+        skip(handle.parent, "its handle is hidden behind " +
+                                (in_the_way >= 0 ? objects[std::size_t(in_the_way)].id : scene.links[hit.link].name));
+        continue;
+      }
+    }
     done[handle.parent] = true;
     sim::Episode e;
     e.front = handle.parent;
@@ -133,7 +181,12 @@ std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene
     e.slipped = result.slipped;
     episodes.push_back(std::move(e));
   }
-  semap::log().info("{} interaction episodes", episodes.size());
+  for (std::size_t f = 0; f < objects.size(); ++f)
+    if ((objects[f].type == sim::ObjectType::Drawer || objects[f].type == sim::ObjectType::Door) && !has_handle[f] &&
+        !done[f])
+      skip(int(f), "no handle to pull");
+  std::sort(not_opened.begin(), not_opened.end(), [](const auto& a, const auto& b) { return a.front < b.front; });
+  semap::log().info("{} interaction episodes; {} fronts not opened", episodes.size(), not_opened.size());
   return episodes;
 }
 
@@ -201,8 +254,10 @@ int main(int argc, char** argv) {
     const sim::ScanParams params = sim::scan_params(c);
     const int first_index = int(c.integer("first_scan_index"));
     std::string urdf;
-    const sim::Scene scene = sim::scene_from_config(c, ctx.has_input("scene") ? std::optional<std::filesystem::path>(ctx.input("scene")) : std::nullopt,
-                                                    ctx.seed(), &urdf);
+    std::vector<sim::SkippedVisual> skipped;
+    const sim::Scene scene = sim::scene_from_config(
+        c, ctx.has_input("scene") ? std::optional<std::filesystem::path>(ctx.input("scene")) : std::nullopt, ctx.seed(),
+        &urdf, &skipped);
     const sim::RayCaster caster(scene);
     const auto poses = ctx.has_input("poses") ? given_poses(ctx.input("poses"), scene, c.real("clearance"))
                                               : sim::choose_scan_poses(scene, int(c.integer("scan_poses")), c.real("clearance"),
@@ -242,9 +297,17 @@ int main(int argc, char** argv) {
       drive = sim::drive_through(scene, caster, poses, path_params, ctx.seed());
       semap::log().info("drove through the scan poses: {} base-laser scans", drive.samples.size());
     }
-    const auto episodes = make_episodes(scene, info.objects, params, pull, calibration, c.integer("interactions"), c.real("standoff"),
-                                        c.real("view_distance"), c.real("episode_tilt_min_deg"), c.real("episode_tilt_max_deg"),
-                                        int(c.integer("episode_laser_lines")), ctx.seed());
+    EpisodePlan plan;
+    plan.limit = c.integer("interactions");
+    plan.standoff = c.real("standoff");
+    plan.view_distance = c.real("view_distance");
+    plan.clearance = c.real("standpoint_clearance");
+    plan.tilt_min_deg = c.real("episode_tilt_min_deg");
+    plan.tilt_max_deg = c.real("episode_tilt_max_deg");
+    plan.laser_lines = int(c.integer("episode_laser_lines"));
+    std::vector<sim::FrontNotOpened> not_opened;
+    const auto episodes = make_episodes(scene, info.objects, params, pull, calibration, plan, poses.front(),
+                                        info.object_of_link, ctx.seed(), not_opened);
     ctx.write_directory("dataset", "dataset", 1, [&](const std::filesystem::path& dir) {
       std::filesystem::create_directories(dir / "scans");
       std::filesystem::create_directories(dir / "truth");
@@ -271,9 +334,13 @@ int main(int argc, char** argv) {
       if (!drive.samples.empty())
         sim::write_path(dir / "path.h5", dir / "truth" / "path.h5", drive, path_params, ctx.provenance("laser_path", 1),
                         ctx.provenance("path_truth", 1));
-      sim::write_truth_json(dir / "truth.json", info, scans, episodes);
+      sim::write_truth_json(dir / "truth.json", info, scans, episodes, not_opened, skipped);
+      sim::write_parts_table(dir / "parts.md", scene, info);
+      if (!skipped.empty() || !not_opened.empty()) sim::write_notes(dir / "notes.md", info, skipped, not_opened);
       sim::write_topdown(dir / "topdown.png", caster, scene, scans, drive);
-      if (!urdf.empty()) semap::write_file_atomically(dir / "scene.urdf", urdf);
+      // The scene as URDF: a URDF scene's expansion, a generated kitchen written out (it runs
+      // through pipelines/urdf_scene.toml as any lab's model).
+      semap::write_file_atomically(dir / "scene.urdf", urdf.empty() ? sim::scene_to_urdf(scene) : urdf);
     });
     if (ctx.has_output("bag")) write_bag(ctx, scans, params, first_index);
   });

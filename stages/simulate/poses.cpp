@@ -1,10 +1,11 @@
 #include "poses.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <queue>
 
+#include "semap/common/log.hpp"
 #include "semap/common/random.hpp"
 
 namespace semap::simulate {
@@ -16,17 +17,58 @@ Eigen::Isometry3d to_isometry(const Pose2& pose) {
   return t;
 }
 
+namespace {
+
+void block_box(FloorGrid& grid, const Eigen::AlignedBox3d& box) {
+  const double resolution = grid.resolution;
+  const int x0 = int(std::floor((box.min().x() - grid.origin.x()) / resolution));
+  const int x1 = int(std::ceil((box.max().x() - grid.origin.x()) / resolution));
+  const int y0 = int(std::floor((box.min().y() - grid.origin.y()) / resolution));
+  const int y1 = int(std::ceil((box.max().y() - grid.origin.y()) / resolution));
+  for (int iy = std::max(0, y0); iy < std::min(grid.ny, y1); ++iy)
+    for (int ix = std::max(0, x0); ix < std::min(grid.nx, x1); ++ix) grid.blocked[std::size_t(iy) * grid.nx + ix] = 1;
+}
+
+// A mesh blocks the cells its triangles cover from above, not its bounding box: one mesh of a
+// whole flat's walls would otherwise block every room inside them.
+void block_mesh_triangles(FloorGrid& grid, const Visual& visual, const Eigen::Isometry3d& world_from_visual,
+                          double robot_height) {
+  const double step = grid.resolution / 4;
+  for (const auto& t : visual.triangles) {
+    const Eigen::Vector3d a = world_from_visual * visual.vertices[t[0]].cast<double>();
+    const Eigen::Vector3d b = world_from_visual * visual.vertices[t[1]].cast<double>();
+    const Eigen::Vector3d c = world_from_visual * visual.vertices[t[2]].cast<double>();
+    if (std::max({a.z(), b.z(), c.z()}) <= 0.05 || std::min({a.z(), b.z(), c.z()}) >= robot_height) continue;
+    const double longest = std::max({(b - a).head<2>().norm(), (c - a).head<2>().norm(), (c - b).head<2>().norm()});
+    const int n = std::max(1, int(std::ceil(longest / step)));
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const Eigen::Vector2d p = (a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n)).head<2>();
+        const int ix = int(std::floor((p.x() - grid.origin.x()) / grid.resolution));
+        const int iy = int(std::floor((p.y() - grid.origin.y()) / grid.resolution));
+        if (ix >= 0 && iy >= 0 && ix < grid.nx && iy < grid.ny) grid.blocked[std::size_t(iy) * grid.nx + ix] = 1;
+      }
+  }
+}
+
+}  // namespace
+
 FloorGrid floor_grid(const Scene& scene, double resolution, double robot_height) {
   const auto poses = scene.world_from_link();
   Eigen::AlignedBox3d floor_area;
   std::vector<Eigen::AlignedBox3d> obstacles;
+  std::vector<std::pair<const Visual*, Eigen::Isometry3d>> meshes;
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
     for (const auto& v : scene.links[l].visuals) {
       const auto local = visual_bounds(v);
       Eigen::AlignedBox3d world;
       for (int c = 0; c < 8; ++c) world.extend(poses[l] * local.corner(Eigen::AlignedBox3d::CornerType(c)));
       floor_area.extend(world);
-      if (world.max().z() > 0.05 && world.min().z() < robot_height) obstacles.push_back(world);
+      if (!(world.max().z() > 0.05 && world.min().z() < robot_height)) continue;
+      if (v.shape == Shape::Mesh)
+        meshes.emplace_back(&v, poses[l] * v.link_from_visual);
+      else
+        obstacles.push_back(world);
     }
   }
   FloorGrid grid;
@@ -35,14 +77,8 @@ FloorGrid floor_grid(const Scene& scene, double resolution, double robot_height)
   grid.nx = std::max(1, int(std::ceil(floor_area.sizes().x() / resolution)));
   grid.ny = std::max(1, int(std::ceil(floor_area.sizes().y() / resolution)));
   grid.blocked.assign(std::size_t(grid.nx) * grid.ny, 0);
-  for (const auto& box : obstacles) {
-    const int x0 = int(std::floor((box.min().x() - grid.origin.x()) / resolution));
-    const int x1 = int(std::ceil((box.max().x() - grid.origin.x()) / resolution));
-    const int y0 = int(std::floor((box.min().y() - grid.origin.y()) / resolution));
-    const int y1 = int(std::ceil((box.max().y() - grid.origin.y()) / resolution));
-    for (int iy = std::max(0, y0); iy < std::min(grid.ny, y1); ++iy)
-      for (int ix = std::max(0, x0); ix < std::min(grid.nx, x1); ++ix) grid.blocked[std::size_t(iy) * grid.nx + ix] = 1;
-  }
+  for (const auto& box : obstacles) block_box(grid, box);
+  for (const auto& [visual, pose] : meshes) block_mesh_triangles(grid, *visual, pose, robot_height);
   return grid;
 }
 
@@ -109,6 +145,35 @@ std::vector<int> shortest_paths(const FloorGrid& grid, const std::vector<std::ui
   return previous;
 }
 
+// A cell of the largest 8-connected area of free cells (ties: the area whose first cell comes first).
+int largest_free_area_cell(const FloorGrid& grid, const std::vector<std::uint8_t>& mask,
+                           const std::vector<int>& free_cells) {
+  std::vector<int> area(mask.size(), -1);
+  int best = free_cells.front();
+  std::size_t best_size = 0;
+  for (int seed : free_cells) {
+    if (area[seed] >= 0) continue;
+    std::vector<int> stack = {seed};
+    area[seed] = seed;
+    std::size_t size = 0;
+    while (!stack.empty()) {
+      const int cell = stack.back();
+      stack.pop_back();
+      ++size;
+      const int x = cell % grid.nx, y = cell / grid.nx;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= grid.nx || ny >= grid.ny) continue;
+          const int next = ny * grid.nx + nx;
+          if (mask[next] && area[next] < 0) area[next] = seed, stack.push_back(next);
+        }
+    }
+    if (size > best_size) best_size = size, best = seed;
+  }
+  return best;
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector2d> plan_path(const FloorGrid& grid, const std::vector<std::uint8_t>& mask, const Eigen::Vector2d& from,
@@ -142,9 +207,18 @@ std::vector<Pose2> choose_scan_poses(const Scene& scene, int count, double clear
   std::vector<Pose2> poses;
   if (free_cells.empty() || count <= 0) return poses;
   Rng rng(seed);
-  // Only cells reachable from the first pose, so the robot can drive between all of them.
-  const int first = free_cells[rng.below(free_cells.size())];
-  const auto previous = shortest_paths(grid, mask, first);
+  // Only cells reachable from the first pose, so the robot can drive between all of them; the
+  // first is in the largest free area (a flat's rooms, not the strip outside its walls).
+  int first = free_cells[rng.below(free_cells.size())];
+  auto previous = shortest_paths(grid, mask, first);
+  std::size_t reached = 0;
+  for (int cell : free_cells) reached += cell == first || previous[cell] >= 0;
+  if (2 * reached < free_cells.size()) {
+    const int largest = largest_free_area_cell(grid, mask, free_cells);
+    if (largest != first) first = largest, previous = shortest_paths(grid, mask, first);
+    log().info("scan poses: the seed's first cell reaches {} of {} free cells; starting in the largest free area",
+               reached, free_cells.size());
+  }
   std::vector<Eigen::Vector2d> candidates;
   std::size_t next = 0;
   for (int cell : free_cells) {

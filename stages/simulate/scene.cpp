@@ -21,6 +21,8 @@ std::string to_string(ObjectType type) {
     case ObjectType::Floor: return "floor";
     case ObjectType::Ceiling: return "ceiling";
     case ObjectType::Appliance: return "appliance";
+    case ObjectType::Unknown:
+      return "unknown";
   }
   return "none";
 }

@@ -37,7 +37,23 @@ struct Joint {
 };
 
 // Semantic types of the truth (issue 3): what the pipeline is measured against.
-enum class ObjectType { None, Drawer, Door, Handle, Knob, CounterTop, Table, Shelf, Wall, Floor, Ceiling, Appliance };
+// Unknown: a moving part that the model's structure does not make a front, knob or handle (a tap,
+// a lift); the truth lists it and the evaluations leave it out rather than guess from its name.
+enum class ObjectType {
+  None,
+  Drawer,
+  Door,
+  Handle,
+  Knob,
+  CounterTop,
+  Table,
+  Shelf,
+  Wall,
+  Floor,
+  Ceiling,
+  Appliance,
+  Unknown
+};
 std::string to_string(ObjectType type);
 
 struct Link {
@@ -45,6 +61,10 @@ struct Link {
   std::vector<Visual> visuals;
   int parent_joint = -1;  // joint whose child this link is; -1 for the root
   ObjectType type = ObjectType::None;  // set by the generator, or by classify() for URDF scenes
+  std::string type_reason;             // the rule that typed it (classify), for the dataset's parts table
+  // A front's container when its maker knows it (the generator's refrigerator); empty: from the
+  // structure (truth.cpp's container_kind).
+  std::string container;
 };
 
 struct Scene {

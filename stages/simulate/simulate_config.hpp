@@ -8,10 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "path.hpp"
 #include "scene.hpp"
 #include "semap/common/config.hpp"
-#include "path.hpp"
 #include "simulate.hpp"
+#include "urdf_scene.hpp"
 
 namespace semap::simulate {
 
@@ -22,8 +23,9 @@ ScanParams scan_params(const Config& config);
 PathParams path_params(const Config& config);
 
 // The generated kitchen for `seed`, or the URDF scene enclosed in a room; joints opened as
-// `open` says. `urdf_text` (if given) receives the expanded URDF of a URDF scene.
+// `open` says. `urdf_text` (if given) receives the expanded URDF of a URDF scene, `skipped` the
+// mesh visuals left out because their files are missing (simulate.skip_missing_meshes).
 Scene scene_from_config(const Config& config, const std::optional<std::filesystem::path>& urdf, std::uint64_t seed,
-                        std::string* urdf_text = nullptr);
+                        std::string* urdf_text = nullptr, std::vector<SkippedVisual>* skipped = nullptr);
 
 }  // namespace semap::simulate

@@ -1,5 +1,6 @@
 #include "truth.hpp"
 
+#include <cmath>
 #include <map>
 
 namespace semap::simulate {
@@ -15,6 +16,52 @@ int owner_link(const Scene& scene, int link) {
     link = scene.joints[j].parent;
   }
   return -1;
+}
+
+// The door's extents along its width (horizontal, across the hinge-free direction) and height.
+struct DoorFace {
+  Eigen::Vector3d centre, width_axis;
+  double width = 0, height = 0, bottom = 0, top = 0;
+};
+
+DoorFace door_face(const TruthObject& door) {
+  DoorFace f;
+  f.centre = door.pose.translation();
+  const Eigen::Matrix3d r = door.pose.linear();
+  double best_width = -1;
+  for (int k = 0; k < 3; ++k) {
+    const double reach_z = std::abs(r.col(k).z()) * door.extents[k];
+    f.top += reach_z / 2, f.bottom -= reach_z / 2;
+    // The widest horizontal axis is the width; the thinnest is the door's depth.
+    if (std::abs(r.col(k).z()) < 0.5 && door.extents[k] > best_width)
+      best_width = door.extents[k], f.width_axis = r.col(k);
+  }
+  f.width = std::max(0.0, best_width);
+  f.height = f.top - f.bottom;
+  f.top += f.centre.z(), f.bottom += f.centre.z();
+  return f;
+}
+
+// Whether a knob sits on the door or up to 35 cm above it, within its width (an oven's panel).
+bool knob_controls(const TruthObject& knob, const TruthObject& door) {
+  const DoorFace f = door_face(door);
+  const Eigen::Vector3d k = knob.pose.translation();
+  const double across = std::abs((k - f.centre).dot(f.width_axis));
+  Eigen::Vector3d depth = f.width_axis.cross(Eigen::Vector3d::UnitZ());
+  const double out = std::abs((k - f.centre).dot(depth.normalized()));
+  return across <= f.width / 2 && k.z() >= f.bottom && k.z() <= f.top + 0.35 && out <= 0.15;
+}
+
+std::string container_kind(const Scene& scene, const std::vector<TruthObject>& objects, const TruthObject& front) {
+  if (!scene.links[front.link].container.empty()) return scene.links[front.link].container;
+  if (front.type == ObjectType::Drawer) return "drawer";
+  if (!front.joint) return "unknown";
+  const DoorFace f = door_face(front);
+  if (std::abs(front.joint->axis.z()) > 0.5) return f.height < kTallestCupboardDoor ? "cupboard" : "unknown";
+  if (front.joint->origin.z() > f.centre.z()) return "cupboard";  // a flap hinged at its top
+  for (const auto& o : objects)
+    if (o.type == ObjectType::Knob && knob_controls(o, front)) return "oven";
+  return "dishwasher";
 }
 
 }  // namespace
@@ -84,6 +131,19 @@ std::vector<TruthObject> truth_objects(const Scene& scene) {
       }
       j = scene.links[joint.parent].parent_joint;
     }
+  }
+  for (auto& o : objects)
+    if (o.type == ObjectType::Drawer || o.type == ObjectType::Door) o.container = container_kind(scene, objects, o);
+  // A knob belongs to its front, or to the appliance door it sits over (an oven's panel).
+  for (auto& o : objects) {
+    if (o.type != ObjectType::Knob) continue;
+    if (o.parent >= 0 && (objects[o.parent].type == ObjectType::Drawer || objects[o.parent].type == ObjectType::Door)) {
+      o.front = o.parent;
+      continue;
+    }
+    for (std::size_t f = 0; f < objects.size() && o.front < 0; ++f)
+      if (objects[f].type == ObjectType::Door && objects[f].container == "oven" && knob_controls(o, objects[f]))
+        o.front = int(f);
   }
   return objects;
 }

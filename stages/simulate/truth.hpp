@@ -25,7 +25,16 @@ struct TruthObject {
   std::optional<TruthJoint> joint;
   int parent = -1;             // index of the enclosing object (a handle's front), -1 if none
   int link = -1;
+  // Fronts: the container they open (drawer, cupboard, oven, dishwasher, refrigerator, or unknown
+  // where the structure cannot tell a refrigerator's tall door from a tall cupboard's).
+  std::string container;
+  int front = -1;  // knobs: the front they belong to (theirs, or the appliance door below), -1 if none
 };
+
+// A front door's container from its hinge: a side-hinged door under 0.9 m is a cupboard's; a
+// bottom-hinged one an oven's when knobs sit on or above it, else a dishwasher's; a top-hinged
+// one a cupboard's flap. 0.9 m is the map's refrigerator rule (map.fridge_min_height).
+constexpr double kTallestCupboardDoor = 0.9;
 
 // One object per typed link; untyped links attached by fixed joints count to the typed link
 // above them (a drawer's sides and bottom are part of the drawer).

@@ -1,18 +1,18 @@
 #include "urdf_scene.hpp"
 
+#include <assimp/config.h>
+#include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <console_bridge/console.h>
+#include <fmt/format.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <assimp/Importer.hpp>
-#include <assimp/config.h>
-#include <assimp/material.h>
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-
-#include <algorithm>
-#include <cmath>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -79,9 +79,15 @@ std::optional<std::uint32_t> material_colour(const aiMaterial& material, const f
 // A mesh as ROS tools read it (geometric_shapes, RViz): Collada stays as authored, Z up, whatever
 // its <up_axis> says (assimp would turn a Z_UP file 90 degrees about x to its own Y up); its
 // <unit> is honoured; each part keeps its material's colour unless the URDF gives one.
-void load_mesh(Visual& visual, const urdf::Mesh& mesh, const fs::path& file, bool urdf_colour) {
+// False when the mesh file does not exist and `skip_missing` says to leave its visual out.
+bool load_mesh(Visual& visual, const urdf::Mesh& mesh, const fs::path& file, const std::string& link, bool urdf_colour,
+               bool skip_missing) {
   const fs::path path = resolve_mesh(mesh.filename, file);
-  if (!fs::is_regular_file(path)) throw InputError(file.string(), "mesh " + mesh.filename + " not found (" + path.string() + ")");
+  if (!fs::is_regular_file(path)) {
+    if (skip_missing) return false;
+    throw InputError(file.string(), "link " + link + ": mesh " + mesh.filename + " not found (" + path.string() +
+                                        "; simulate.skip_missing_meshes = true leaves such visuals out)");
+  }
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
@@ -107,13 +113,14 @@ void load_mesh(Visual& visual, const urdf::Mesh& mesh, const fs::path& file, boo
   if (visual.triangles.empty()) throw InputError(path.string(), "mesh has no triangles");
   if (urdf_colour || !coloured) {
     visual.triangle_rgb.clear();
-    return;
+    return true;
   }
   // One colour for whatever reads a visual's colour alone: its triangles' mean.
   double sum[3] = {0, 0, 0};
   for (const std::uint32_t c : visual.triangle_rgb) sum[0] += (c >> 16) & 255, sum[1] += (c >> 8) & 255, sum[2] += c & 255;
   const double n = double(visual.triangle_rgb.size());
   visual.rgb = pack_rgb(std::uint8_t(std::lround(sum[0] / n)), std::uint8_t(std::lround(sum[1] / n)), std::uint8_t(std::lround(sum[2] / n)));
+  return true;
 }
 
 // A shape's lengths must be positive and finite: a NaN, zero or negative box is no part of a
@@ -138,7 +145,8 @@ bool looks_like_xacro(const std::string& text) {
 
 }  // namespace
 
-Scene scene_from_urdf(const std::string& text, const fs::path& file) {
+Scene scene_from_urdf(const std::string& text, const fs::path& file, bool skip_missing_meshes,
+                      std::vector<SkippedVisual>* skipped) {
   // urdfdom reports its parse errors through console_bridge, and drops a <visual> it cannot
   // read (a size of "nan") with an error but no failure: any error it reports is the scene's.
   struct FirstError : console_bridge::OutputHandler {
@@ -194,7 +202,11 @@ Scene scene_from_urdf(const std::string& text, const fs::path& file) {
           break;
         case urdf::Geometry::MESH:
           visual.shape = Shape::Mesh;
-          load_mesh(visual, dynamic_cast<const urdf::Mesh&>(*v->geometry), file, urdf_colour);
+          if (!load_mesh(visual, dynamic_cast<const urdf::Mesh&>(*v->geometry), file, name, urdf_colour,
+                         skip_missing_meshes)) {
+            if (skipped) skipped->push_back({name, dynamic_cast<const urdf::Mesh&>(*v->geometry).filename});
+            continue;
+          }
           break;
       }
       link.visuals.push_back(std::move(visual));
@@ -250,7 +262,7 @@ Scene scene_from_urdf(const std::string& text, const fs::path& file) {
   return scene;
 }
 
-UrdfScene load_urdf_scene(const fs::path& file) {
+UrdfScene load_urdf_scene(const fs::path& file, bool skip_missing_meshes) {
   UrdfScene out;
   const std::string text = read_file(file);
   if (looks_like_xacro(text)) {
@@ -260,9 +272,63 @@ UrdfScene load_urdf_scene(const fs::path& file) {
   } else {
     out.urdf = text;
   }
-  out.scene = scene_from_urdf(out.urdf, file);
+  out.scene = scene_from_urdf(out.urdf, file, skip_missing_meshes, &out.skipped);
   classify(out.scene);
   return out;
+}
+
+namespace {
+
+std::string origin_xml(const Eigen::Isometry3d& t) {
+  const Eigen::Matrix3d r = t.rotation();
+  const double roll = std::atan2(r(2, 1), r(2, 2)), pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0)),
+               yaw = std::atan2(r(1, 0), r(0, 0));
+  return fmt::format("<origin xyz=\"{:.9g} {:.9g} {:.9g}\" rpy=\"{:.9g} {:.9g} {:.9g}\"/>", t.translation().x(),
+                     t.translation().y(), t.translation().z(), roll, pitch, yaw);
+}
+
+}  // namespace
+
+std::string scene_to_urdf(const Scene& scene) {
+  std::string out = "<?xml version=\"1.0\"?>\n<robot name=\"" + scene.name + "\">\n";
+  for (const Link& link : scene.links) {
+    out += "  <link name=\"" + link.name + "\">\n";
+    for (std::size_t k = 0; k < link.visuals.size(); ++k) {
+      const Visual& v = link.visuals[k];
+      std::string geometry;
+      switch (v.shape) {
+        case Shape::Box:
+          geometry = fmt::format("<box size=\"{:.9g} {:.9g} {:.9g}\"/>", v.size.x(), v.size.y(), v.size.z());
+          break;
+        case Shape::Cylinder:
+          geometry = fmt::format("<cylinder radius=\"{:.9g}\" length=\"{:.9g}\"/>", v.size.x(), v.size.y());
+          break;
+        case Shape::Sphere:
+          geometry = fmt::format("<sphere radius=\"{:.9g}\"/>", v.size.x());
+          break;
+        case Shape::Mesh:
+          throw InternalError("scene_to_urdf: link " + link.name + " has a mesh visual");
+      }
+      out += fmt::format(
+          "    <visual>{}<geometry>{}</geometry><material name=\"{}_{}\"><color rgba=\"{:.6g} {:.6g} {:.6g} "
+          "1\"/></material></visual>\n",
+          origin_xml(v.link_from_visual), geometry, link.name, k, ((v.rgb >> 16) & 255) / 255.0,
+          ((v.rgb >> 8) & 255) / 255.0, (v.rgb & 255) / 255.0);
+    }
+    out += "  </link>\n";
+  }
+  static const char* kTypes[] = {"fixed", "prismatic", "revolute", "continuous"};
+  for (const Joint& j : scene.joints) {
+    out += fmt::format("  <joint name=\"{}\" type=\"{}\"><parent link=\"{}\"/><child link=\"{}\"/>{}", j.name,
+                       kTypes[int(j.type)], scene.links[std::size_t(j.parent)].name,
+                       scene.links[std::size_t(j.child)].name, origin_xml(j.parent_from_joint));
+    if (j.type != JointType::Fixed)
+      out += fmt::format("<axis xyz=\"{:.9g} {:.9g} {:.9g}\"/>", j.axis.x(), j.axis.y(), j.axis.z());
+    if (j.type == JointType::Prismatic || j.type == JointType::Revolute)
+      out += fmt::format("<limit lower=\"{:.9g}\" upper=\"{:.9g}\" effort=\"1\" velocity=\"1\"/>", j.lower, j.upper);
+    out += "</joint>\n";
+  }
+  return out + "</robot>\n";
 }
 
 void open_joints(Scene& scene, const std::string& assignments) {

@@ -11,16 +11,28 @@
 
 namespace semap::simulate {
 
+// A mesh visual left out because its file does not exist (when the user asked to skip them).
+struct SkippedVisual {
+  std::string link, mesh;
+};
+
 struct UrdfScene {
   Scene scene;
   std::string urdf;                   // the (expanded) URDF text
   std::vector<std::string> warnings;
+  std::vector<SkippedVisual> skipped;
 };
 
 // Throws InputError naming the file: malformed XML or URDF, unknown joint types (floating,
-// planar), cycles, missing meshes.
-UrdfScene load_urdf_scene(const std::filesystem::path& file);
-Scene scene_from_urdf(const std::string& urdf, const std::filesystem::path& file);
+// planar), cycles, missing meshes (unless `skip_missing_meshes`: then they are listed).
+UrdfScene load_urdf_scene(const std::filesystem::path& file, bool skip_missing_meshes = false);
+Scene scene_from_urdf(const std::string& urdf, const std::filesystem::path& file, bool skip_missing_meshes = false,
+                      std::vector<SkippedVisual>* skipped = nullptr);
+
+// The scene as URDF text (boxes, cylinders, spheres with their colours; joints with their
+// origins, axes and limits): a generated kitchen through the URDF path types as any lab's model
+// does. InternalError for a mesh visual (its file is not the scene's to write).
+std::string scene_to_urdf(const Scene& scene);
 
 // Types links from the model's structure, not from their names: children of prismatic joints
 // are drawers, of revolute and continuous joints doors; elongated boxes fixed to a front are

@@ -255,7 +255,7 @@ TEST_F(MapE2E, OpenedFrontsBecomeContainersWithTheirJoints) {
   const json map = json::parse(testing::read_text(small_run() / "map/map.json"));
   std::map<std::string, json> by_name;
   for (const auto& o : map.at("objects")) by_name[o.at("name")] = o;
-  int containers = 0;
+  int containers = 0, opened = 0;
   for (const auto& [name, o] : by_name) {
     const std::string type = o.at("type");
     if (type != "Drawer" && type != "Cupboard" && type != "Oven" && type != "Dishwasher" && type != "Refrigerator") continue;
@@ -270,17 +270,24 @@ TEST_F(MapE2E, OpenedFrontsBecomeContainersWithTheirJoints) {
     for (const auto& p : by_name.at(front).at("parts")) handle |= by_name.at(p.get<std::string>()).at("type") == "Handle";
     EXPECT_TRUE(handle) << front;
     const json& joint = type == "Drawer" ? o.at("joint") : by_name.at(front).at("joint");
+    // A front nobody opened has a container by its shape and no joint: none was learned.
+    if (o.at("evidence").get<std::string>().find("not opened") != std::string::npos) {
+      EXPECT_TRUE(joint.is_null()) << name;
+      continue;
+    }
+    ++opened;
     EXPECT_EQ(joint.at("type"), type == "Drawer" ? "prismatic" : "revolute") << name;
     EXPECT_GT(joint.at("upper").get<double>(), type == "Drawer" ? 0.2 : 1.0) << name;
   }
-  EXPECT_GE(containers, 3);
-  // Fronts not opened are in the map without an invented container, and listed as missing.
+  EXPECT_GE(opened, 3);
+  // Fronts not opened are listed as missing: their joint and depth are unknown.
   EXPECT_FALSE(map.at("missing").empty());
-  // The map against the truth: every container on its truth front, of the right type, front
-  // extents near it (measured on this sparse preset: width 0.3 cm median, 1.3 worst).
+  // The map against the truth: every opened container on its truth front, of the right type,
+  // front extents near it (measured on this sparse preset: width 0.3 cm median, 1.3 worst).
   const json m = json::parse(testing::read_text(small_run() / "map/evaluation.json"));
-  EXPECT_EQ(m.at("containers").at("matched").get<int>(), containers);
-  EXPECT_EQ(m.at("containers").at("type_right"), m.at("containers").at("matched"));
+  EXPECT_GE(m.at("containers").at("matched").get<int>(), opened);
+  EXPECT_LE(m.at("containers").at("matched").get<int>(), containers);
+  EXPECT_GE(m.at("containers").at("type_right").get<int>(), opened);
   EXPECT_LT(m.at("containers").at("width_error_cm").at("median").get<double>(), 2.0);
   EXPECT_EQ(m.at("handles").at("on_the_right_front"), m.at("handles").at("in_map"));
 }

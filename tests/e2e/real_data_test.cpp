@@ -188,7 +188,10 @@ TEST_F(RealData, TheIasKitchensRunReportsThePapersFiguresBesideItsOwn) {
   // The map's containers: every truth front's, of the right type.
   const auto map = nlohmann::json::parse(testing::read_text(dir / "ias/map/evaluation.json")).at("containers");
   EXPECT_EQ(map.at("matched"), map.at("truth_fronts"));
-  EXPECT_EQ(map.at("type_right"), map.at("truth_fronts"));
+  // Of the right type wherever the model's structure tells it: all but the fridge, whose 0.97 m
+  // side-hinged door could as well be a tall cupboard's (docs/simulator.md).
+  EXPECT_EQ(map.at("type_known").get<int>(), map.at("truth_fronts").get<int>() - 1);
+  EXPECT_EQ(map.at("type_right"), map.at("type_known"));
   // Each step's section says what it shows (the papers' table, registration, the map).
   EXPECT_NE(html.find("What Blodow et al. (IROS 2011) and Trevor et al. report"), std::string::npos);
   EXPECT_NE(html.find("Registration against the simulator's truth"), std::string::npos);

@@ -126,10 +126,20 @@ TEST(AssembleMap, OpenedFrontsBecomeContainersOfTheKindTheEvidenceSays) {
   // The doors: the oven's turns on it; the drawer's front is fixed to the drawer.
   for (int part : map.parts(map.find(oven.name)))
     if (map.objects[std::size_t(part)].type == ObjectType::Door) EXPECT_EQ(map.objects[std::size_t(part)].joint.type, JointType::Revolute);
-  // The front not opened stays a front with its handle, no container invented, and is listed.
-  int lone_doors = 0;
-  for (const auto& o : map.objects) lone_doors += o.type == ObjectType::Door && o.parent == -1;
-  EXPECT_EQ(lone_doors, 1);
+  // The front not opened gets a container by its shape (0.6 m wide, 0.5 m tall, a horizontal
+  // handle: a drawer's), no joint and no depth, and is listed.
+  int lone_doors = 0, by_shape = 0;
+  for (const auto& o : map.objects) {
+    lone_doors += o.type == ObjectType::Door && o.parent == -1;
+    if (is_container(o.type) && o.evidence.find("not opened") != std::string::npos) {
+      ++by_shape;
+      EXPECT_EQ(o.type, ObjectType::Drawer);
+      EXPECT_EQ(o.joint.type, JointType::None);
+      EXPECT_NE(o.evidence.find("by its shape"), std::string::npos) << o.evidence;
+    }
+  }
+  EXPECT_EQ(lone_doors, 0);
+  EXPECT_EQ(by_shape, 1);
   bool listed = false;
   for (const auto& line : map.missing) listed |= line.find("not opened") != std::string::npos;
   EXPECT_TRUE(listed);
@@ -138,7 +148,9 @@ TEST(AssembleMap, OpenedFrontsBecomeContainersOfTheKindTheEvidenceSays) {
   for (const auto& o : map.objects) {
     if (o.type != ObjectType::Door || o.parent < 0) continue;
     const double left = o.pose.translation().x() - o.extents.y() / 2, right = o.pose.translation().x() + o.extents.y() / 2;
-    if (map.objects[std::size_t(o.parent)].type == ObjectType::Drawer) drawer_right = right;
+    if (map.objects[std::size_t(o.parent)].type == ObjectType::Drawer &&
+        map.objects[std::size_t(o.parent)].joint.type == JointType::Prismatic)
+      drawer_right = right;
     if (map.objects[std::size_t(o.parent)].type == ObjectType::Oven) oven_left = left;
   }
   EXPECT_NEAR(drawer_right, oven_left, 1e-9);

@@ -1,16 +1,17 @@
 // URDF scenes and the old-style xacro of the IAS kitchen: expressions, macros and includes,
 // every geometry and joint type, structure-based object types, and errors naming the file.
+#include "urdf_scene.hpp"
+
 #include <gtest/gtest.h>
+#include <tinyxml2.h>
 
 #include <map>
 
-#include <tinyxml2.h>
-
+#include "kitchen.hpp"
 #include "raycaster.hpp"
 #include "semap/common/error.hpp"
 #include "test_support.hpp"
 #include "truth.hpp"
-#include "urdf_scene.hpp"
 #include "xacro.hpp"
 
 namespace semap::simulate {
@@ -75,7 +76,8 @@ TEST_F(UrdfTest, EveryGeometryAndJointTypeAndColour) {
   EXPECT_EQ(scene.links[scene.find_link("base")].visuals[0].rgb, 0xFF0000u);
   EXPECT_EQ(scene.links[scene.find_link("wheel")].visuals[0].triangles.size(), 4u);
   EXPECT_EQ(scene.links[scene.find_link("slide")].type, ObjectType::Drawer);
-  EXPECT_EQ(scene.links[scene.find_link("hinge")].type, ObjectType::Door);
+  EXPECT_EQ(scene.links[scene.find_link("hinge")].type,
+            ObjectType::Unknown);  // a sphere turning about its centre is no door
   open_joints(scene, "p=0.3, r=0.5");
   const auto poses = scene.world_from_link();
   EXPECT_NEAR(poses[scene.find_link("slide")].translation().x(), 0.3, 1e-12);
@@ -283,14 +285,17 @@ TEST(IasKitchen, ExpandsToTheModelsLinksJointsAndHandles) {
 // A control knob on a revolute joint of its own (as many labs model an oven's) is a knob, not a
 // door; the door it sits beside stays a door (issue 31).
 TEST_F(UrdfTest, AKnobOnARevoluteJointIsAKnobNotADoor) {
-  testing::write_text(dir / "s.urdf",
-                      "<robot name=\"s\"><link name=\"oven\"><visual><geometry><box size=\"0.6 0.6 0.9\"/></geometry></visual></link>"
-                      "<link name=\"door\"><visual><geometry><box size=\"0.02 0.58 0.6\"/></geometry></visual></link>"
-                      "<link name=\"knob\"><visual><geometry><cylinder radius=\"0.02\" length=\"0.03\"/></geometry></visual></link>"
-                      "<joint name=\"d\" type=\"revolute\"><parent link=\"oven\"/><child link=\"door\"/><origin xyz=\"0.31 0 -0.1\"/>"
-                      "<axis xyz=\"0 1 0\"/><limit lower=\"0\" upper=\"1.5\" effort=\"1\" velocity=\"1\"/></joint>"
-                      "<joint name=\"k\" type=\"continuous\"><parent link=\"oven\"/><child link=\"knob\"/><origin xyz=\"0.32 0.2 0.35\" rpy=\"0 1.5708 0\"/>"
-                      "<axis xyz=\"0 0 1\"/></joint></robot>");
+  testing::write_text(
+      dir / "s.urdf",
+      "<robot name=\"s\"><link name=\"oven\"><visual><geometry><box size=\"0.6 0.6 0.9\"/></geometry></visual></link>"
+      "<link name=\"door\"><visual><origin xyz=\"0 0 0.3\"/><geometry><box size=\"0.02 0.58 "
+      "0.6\"/></geometry></visual></link>"
+      "<link name=\"knob\"><visual><geometry><cylinder radius=\"0.02\" length=\"0.03\"/></geometry></visual></link>"
+      "<joint name=\"d\" type=\"revolute\"><parent link=\"oven\"/><child link=\"door\"/><origin xyz=\"0.31 0 -0.1\"/>"
+      "<axis xyz=\"0 1 0\"/><limit lower=\"0\" upper=\"1.5\" effort=\"1\" velocity=\"1\"/></joint>"
+      "<joint name=\"k\" type=\"continuous\"><parent link=\"oven\"/><child link=\"knob\"/><origin xyz=\"0.32 0.2 "
+      "0.35\" rpy=\"0 1.5708 0\"/>"
+      "<axis xyz=\"0 0 1\"/></joint></robot>");
   const UrdfScene loaded = load_urdf_scene(dir / "s.urdf");
   EXPECT_EQ(loaded.scene.links[loaded.scene.find_link("knob")].type, ObjectType::Knob);
   EXPECT_EQ(loaded.scene.links[loaded.scene.find_link("door")].type, ObjectType::Door);
@@ -309,6 +314,142 @@ TEST_F(UrdfTest, ABlocksFreeTopIsASupportSurface) {
   EXPECT_EQ(loaded.scene.links[loaded.scene.find_link("block")].type, ObjectType::Shelf);
   EXPECT_EQ(loaded.scene.links[loaded.scene.find_link("base")].type, ObjectType::None);
   EXPECT_NE(loaded.scene.links[loaded.scene.find_link("board")].type, ObjectType::None);
+}
+
+// The IAI apartment (another lab's model: Collada meshes, mesh handles, empty frames between
+// joints, its own walls), typed from structure: the counts are the model's own, by hand from its
+// joints and links (issue 31).
+TEST(IaiApartment, TheTruthTypesEveryDrawerDoorAndHandleTheModelHas) {
+  const fs::path urdf = testing::mirror_file(
+      "code-iai/iai_maps/4d00cf3adcb89767d5992039af4b3a1afaf808f2/iai_apartment/urdf/apartment.urdf");
+  if (urdf.empty()) GTEST_SKIP() << "real-data mirror not found";
+  // Its URDF names two meshes the snapshot lacks: refused, naming the link, unless skipped.
+  try {
+    load_urdf_scene(urdf);
+    ADD_FAILURE() << "a missing mesh was not refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("link oven: mesh package://iai_apartment/meshes/cabinet01/oven.dae not found"),
+              std::string::npos)
+        << e.problem();
+  }
+  UrdfScene loaded = load_urdf_scene(urdf, true);
+  ASSERT_EQ(loaded.skipped.size(), 2u);
+  EXPECT_EQ(loaded.skipped[0].link, "oven");
+  EXPECT_EQ(loaded.skipped[1].link, "windows");
+  const auto objects = truth_objects(loaded.scene);
+  std::map<ObjectType, int> count;
+  std::map<std::string, int> containers;
+  for (const auto& o : objects) {
+    ++count[o.type];
+    if (!o.container.empty()) ++containers[o.container];
+    if (o.type == ObjectType::Handle) {
+      ASSERT_GE(o.parent, 0) << o.id;
+      EXPECT_TRUE(objects[o.parent].type == ObjectType::Drawer || objects[o.parent].type == ObjectType::Door) << o.id;
+    }
+  }
+  EXPECT_EQ(count[ObjectType::Drawer], 23);  // 27 prismatic joints, 4 of them carrying an empty frame
+  EXPECT_EQ(count[ObjectType::Door], 11);    // wardrobe 2, cabinets 1, 2, 3 (2), 4 (2), 7, 12 (2)
+  EXPECT_EQ(count[ObjectType::Handle], 27);  // 24 handle meshes, the rack's box, the wardrobe's 2
+  EXPECT_EQ(count[ObjectType::Knob], 0);
+  EXPECT_EQ(count[ObjectType::Unknown], 2);  // the tap's body and lever: they turn, but are no fronts
+  EXPECT_EQ(count[ObjectType::CounterTop], 2);
+  auto type_of = [&](const char* link) { return loaded.scene.links[std::size_t(loaded.scene.find_link(link))].type; };
+  EXPECT_EQ(type_of("walls"), ObjectType::Wall);
+  EXPECT_EQ(type_of("island_countertop"), ObjectType::CounterTop);
+  EXPECT_EQ(type_of("sink"), ObjectType::None);                      // a basin, not a surface
+  EXPECT_EQ(type_of("cabinet1_coloksu_level5"), ObjectType::Shelf);  // a board inside a cupboard
+  EXPECT_EQ(containers["dishwasher"], 1);                            // cabinet7's bottom-hinged door, no knobs over it
+  EXPECT_EQ(containers["drawer"], 23);
+  // Its own walls: a floor and a ceiling are added, no second room around it.
+  enclose_in_room(loaded.scene, 1.0, 2.75);
+  EXPECT_EQ(loaded.scene.find_link("room_wall_south"), -1);
+  EXPECT_GE(loaded.scene.find_link("room_floor"), 0);
+}
+
+// Another lab's structures, small: a door behind an empty frame on a joint, a mesh-free handle
+// flush on a drawer's face, a tap turning about itself, a bottom-hinged door with a knob over it.
+TEST_F(UrdfTest, FrontsHandlesAndAppliancesAreTypedFromTheirStructure) {
+  const std::string limit = "<limit lower=\"0\" upper=\"1.5\" effort=\"1\" velocity=\"1\"/>";
+  testing::write_text(
+      dir / "s.urdf",
+      "<robot name=\"s\"><link name=\"block\"><visual><origin xyz=\"0 0.3 0.45\"/><geometry><box size=\"0.6 1.8 "
+      "0.9\"/></geometry></visual></link>"
+      // an empty frame that slides, carrying a side-hinged door
+      "<link name=\"frame\"/><link name=\"door\"><visual><origin xyz=\"0 0.3 0.4\"/><geometry><box size=\"0.02 0.6 "
+      "0.78\"/></geometry></visual></link>"
+      "<joint name=\"slide\" type=\"prismatic\"><parent link=\"block\"/><child link=\"frame\"/><origin xyz=\"0.31 -0.6 "
+      "0.05\"/>"
+      "<axis xyz=\"1 0 0\"/>" +
+          limit +
+          "</joint>"
+          "<joint name=\"hinge\" type=\"revolute\"><parent link=\"frame\"/><child link=\"door\"/><axis xyz=\"0 0 "
+          "1\"/>" +
+          limit +
+          "</joint>"
+          "<link name=\"grip\"><visual><origin xyz=\"0.02 0.55 0.6\"/><geometry><box size=\"0.03 0.02 "
+          "0.15\"/></geometry></visual></link>"
+          "<joint name=\"g\" type=\"fixed\"><parent link=\"door\"/><child link=\"grip\"/></joint>"
+          // a bottom-hinged door with a knob on the panel above it
+          "<link name=\"flap\"><visual><origin xyz=\"0 0.3 0.3\"/><geometry><box size=\"0.02 0.6 "
+          "0.6\"/></geometry></visual></link>"
+          "<joint name=\"tilt\" type=\"revolute\"><parent link=\"block\"/><child link=\"flap\"/><origin xyz=\"0.31 0 "
+          "0.1\"/>"
+          "<axis xyz=\"0 -1 0\"/>" +
+          limit +
+          "</joint>"
+          "<link name=\"knob\"><visual><geometry><cylinder radius=\"0.02\" length=\"0.03\"/></geometry></visual></link>"
+          "<joint name=\"turn\" type=\"continuous\"><parent link=\"block\"/><child link=\"knob\"/><origin xyz=\"0.32 "
+          "0.3 0.8\" rpy=\"0 1.5708 0\"/>"
+          "<axis xyz=\"0 0 1\"/></joint>"
+          // a tap: turns about a vertical axis through itself
+          "<link name=\"tap\"><visual><origin xyz=\"0.03 0 0.15\"/><geometry><box size=\"0.3 0.05 "
+          "0.3\"/></geometry></visual></link>"
+          "<joint name=\"swivel\" type=\"revolute\"><parent link=\"block\"/><child link=\"tap\"/><origin xyz=\"0 1 "
+          "0.9\"/>"
+          "<axis xyz=\"0 0 1\"/>" +
+          limit + "</joint></robot>");
+  const UrdfScene loaded = load_urdf_scene(dir / "s.urdf");
+  auto type_of = [&](const char* link) { return loaded.scene.links[std::size_t(loaded.scene.find_link(link))].type; };
+  EXPECT_EQ(type_of("frame"), ObjectType::None);  // no geometry: the door is the front
+  EXPECT_EQ(type_of("door"), ObjectType::Door);
+  EXPECT_EQ(type_of("grip"), ObjectType::Handle);
+  EXPECT_EQ(type_of("flap"), ObjectType::Door);
+  EXPECT_EQ(type_of("knob"), ObjectType::Knob);
+  EXPECT_EQ(type_of("tap"), ObjectType::Unknown);
+  const auto objects = truth_objects(loaded.scene);
+  auto object = [&](const char* id) {
+    for (const auto& o : objects)
+      if (o.id == id) return o;
+    ADD_FAILURE() << id;
+    return TruthObject();
+  };
+  EXPECT_EQ(object("door").container, "cupboard");
+  EXPECT_EQ(object("flap").container, "oven");  // bottom-hinged, a knob over it
+  ASSERT_GE(object("knob").front, 0);
+  EXPECT_EQ(objects[std::size_t(object("knob").front)].id, "flap");
+}
+
+// A generated kitchen written as URDF and read back is typed from its structure as its generator
+// typed it: every drawer, door, handle and knob, the counter top, the table, the shelves, the room
+// (the generator's appliances are their fronts' containers, not links of their own).
+TEST_F(UrdfTest, AGeneratedKitchenThroughUrdfIsTypedAsItsGeneratorTypedIt) {
+  for (const std::uint64_t seed : {1u, 2u, 3u, 7u}) {
+    KitchenParams params;
+    params.seed = seed;
+    const Scene generated = generate_kitchen(params);
+    testing::write_text(dir / "kitchen.urdf", scene_to_urdf(generated));
+    const UrdfScene loaded = load_urdf_scene(dir / "kitchen.urdf");
+    ASSERT_EQ(loaded.scene.links.size(), generated.links.size());
+    int fronts = 0;
+    for (const auto& link : generated.links) {
+      if (link.type == ObjectType::Appliance) continue;
+      const auto& read = loaded.scene.links[std::size_t(loaded.scene.find_link(link.name))];
+      EXPECT_EQ(to_string(read.type), to_string(link.type))
+          << "seed " << seed << ": " << link.name << " (" << read.type_reason << ")";
+      fronts += link.type == ObjectType::Drawer || link.type == ObjectType::Door;
+    }
+    EXPECT_GE(fronts, 8) << seed;
+  }
 }
 
 TEST_F(UrdfTest, IasExpansionPassesCheckUrdf) {
