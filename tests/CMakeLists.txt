@@ -72,6 +72,7 @@ semap_add_test(e2e_tests
   e2e/resume_determinism_test.cpp
   e2e/memory_budget_test.cpp
   e2e/hostile_input_test.cpp
+  e2e/urdf_scene_e2e_test.cpp
   LIBS semap_fronts semap_octree nlohmann_json::nlohmann_json)
 add_dependencies(e2e_tests semap-preprocess semap-generate-cloud semap-simulate semap-colorize semap-register semap-run semap-inspect
   semap-planes semap-fixtures semap-fronts semap-evaluate semap-interact semap-map semap-export semap-query semap-octree semap-nbv semap-explore semap-surfaces semap-slam semap-import)

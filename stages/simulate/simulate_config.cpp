@@ -46,6 +46,8 @@ const std::vector<ParamSpec>& simulate_params() {
                    "y axis, as a real tilting laser (and ROS LaserScan lines)"),
       integer_param("laser_lines", 28, "lines", "fans per sweep", 1, 10000),
       real_param("laser_height", 1.2, "m", "height of the tilt centre above the floor", 0.1, 3.0),
+      real_param("torso_lift", 0.0, "m", "the PR2's torso lift: the tilting laser and the head this much higher (0 to 0.31 m: poses "
+                 "that see over a counter, or onto higher shelves)", 0.0, 0.31),
       integer_param("sweeps", 4, "sweeps", "sweeps per pose, turning 360/sweeps degrees in place between them", 1, 360),
       bool_param("images", true, "colour images from the head camera"),
       integer_param("image_width", 640, "px", "image width", 16, 8192),
@@ -101,12 +103,13 @@ ScanParams scan_params(const Config& c) {
   params.laser.tilt_max_deg = c.real("laser_tilt_max_deg");
   params.laser.tilt_lines = int(c.integer("laser_lines"));
   params.laser.planar_fan = c.string("laser_fan") == "tilted_plane";
-  params.laser.mount.z() = c.real("laser_height");
+  params.laser.mount.z() = c.real("laser_height") + c.real("torso_lift");
   params.laser.sweeps = int(c.integer("sweeps"));
   params.images = c.boolean("images");
   params.camera.width = int(c.integer("image_width"));
   params.camera.height = int(c.integer("image_height"));
   params.camera.fx = params.camera.fy = c.real("focal_px");
+  params.camera.head.z() += c.real("torso_lift");  // the head rides on the torso with the laser
   params.camera.cx = (params.camera.width - 1) / 2.0;
   params.camera.cy = (params.camera.height - 1) / 2.0;
   params.camera.calibration_error_px = c.real("calibration_error_px");

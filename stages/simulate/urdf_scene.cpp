@@ -39,17 +39,19 @@ std::uint32_t to_rgb(const urdf::Color& c) {
   return pack_rgb(channel(c.r), channel(c.g), channel(c.b));
 }
 
-fs::path resolve_mesh(const std::string& name, const fs::path& file) {
+// The mesh file a URDF names, or why it cannot be found (": package P not found ...", " not found (path)").
+std::pair<fs::path, std::string> resolve_mesh(const std::string& name, const fs::path& file) {
   std::string path = name;
   if (path.rfind("file://", 0) == 0) path = path.substr(7);
   if (path.rfind("package://", 0) == 0) {
     // package://pkg/rest: pkg as ROS finds it (ROS_PACKAGE_PATH), else a folder above the file
     const std::string rest = path.substr(10);
     const std::string pkg = rest.substr(0, rest.find('/'));
-    if (const auto found = find_ros_package(pkg, file)) return *found / rest.substr(rest.find('/') + 1);
-    throw InputError(file.string(), "mesh " + name + ": package " + pkg + " not found on ROS_PACKAGE_PATH or above the file");
+    if (const auto found = find_ros_package(pkg, file)) return {*found / rest.substr(rest.find('/') + 1), ""};
+    return {fs::path(), ": package " + pkg + " not found on ROS_PACKAGE_PATH or above the file"};
   }
-  return fs::path(path).is_absolute() ? fs::path(path) : file.parent_path() / path;
+  const fs::path resolved = fs::path(path).is_absolute() ? fs::path(path) : file.parent_path() / path;
+  return {resolved, fs::is_regular_file(resolved) ? "" : " not found (" + resolved.string() + ")"};
 }
 
 // The colour a mesh part's material gives it: its diffuse colour, times its diffuse texture's
@@ -82,11 +84,12 @@ std::optional<std::uint32_t> material_colour(const aiMaterial& material, const f
 // False when the mesh file does not exist and `skip_missing` says to leave its visual out.
 bool load_mesh(Visual& visual, const urdf::Mesh& mesh, const fs::path& file, const std::string& link, bool urdf_colour,
                bool skip_missing) {
-  const fs::path path = resolve_mesh(mesh.filename, file);
-  if (!fs::is_regular_file(path)) {
+  auto [path, missing] = resolve_mesh(mesh.filename, file);
+  if (missing.empty() && !fs::is_regular_file(path)) missing = " not found (" + path.string() + ")";
+  if (!missing.empty()) {
     if (skip_missing) return false;
-    throw InputError(file.string(), "link " + link + ": mesh " + mesh.filename + " not found (" + path.string() +
-                                        "; simulate.skip_missing_meshes = true leaves such visuals out)");
+    throw InputError(file.string(), "link " + link + ": mesh " + mesh.filename + missing +
+                                        " (simulate.skip_missing_meshes = true leaves such visuals out)");
   }
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);

@@ -87,6 +87,34 @@ TEST_F(InteractE2E, ASimulatedKitchensFrontsAreMeasuredAgainstTheirJoints) {
   EXPECT_LT(metrics.at("width_error_cm").at("median").get<double>(), 5.0);
 }
 
+// No episodes (no handle, nowhere to stand, interactions = 0): nothing to fit is no error. The
+// articulation is empty and says why, its evaluation has nothing to count, and the map still
+// assembles, its fronts typed by their shape (issue 31).
+TEST_F(InteractE2E, ADatasetWithoutEpisodesGivesAnEmptyArticulationThatSaysWhy) {
+  const auto sim = run({bin("semap-simulate"), "--config", (testing::source_dir() / "configs/datasets/kitchen-small.toml").string(), "--seed", "3",
+                        "--set", "simulate.interactions=0", "--out", "dataset=" + (dir / "ds").string()});
+  ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
+  ASSERT_FALSE(fs::exists(dir / "ds/interactions"));
+  const auto truth = nlohmann::json::parse(testing::read_text(dir / "ds/truth.json"));
+  ASSERT_FALSE(truth.at("fronts_not_opened").empty());
+  EXPECT_NE(truth.at("fronts_not_opened")[0].at("why").get<std::string>().find("interaction limit"), std::string::npos);
+  EXPECT_NE(testing::read_text(dir / "ds/notes.md").find("Fronts the robot did not open"), std::string::npos);
+  const auto r = run({bin("semap-interact"), "--in", "dataset=" + (dir / "ds").string(), "--out", "articulation=" + (dir / "a.h5").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("no interaction episodes"), std::string::npos);
+  const H5File a = H5File::open_read(dir / "a.h5");
+  EXPECT_TRUE(a.read<std::int32_t>("/type").data.empty());
+  EXPECT_NE(a.string_attribute("/", "empty_because").find("no front was opened"), std::string::npos);
+  const auto e = run({bin("semap-evaluate"), "--in", "articulation=" + (dir / "a.h5").string(), "--in", "dataset=" + (dir / "ds").string(), "--out",
+                      "report=" + (dir / "r.md").string(), "--out", "metrics=" + (dir / "m.json").string()});
+  ASSERT_EQ(e.exit_code, 0) << e.stderr_text;
+  EXPECT_EQ(nlohmann::json::parse(testing::read_text(dir / "m.json")).at("interactions").get<int>(), 0);
+  // A folder that is no dataset is still bad input.
+  const auto bad = run({bin("semap-interact"), "--in", "dataset=" + (dir / "nothing").string(), "--out", "articulation=" + (dir / "b.h5").string()});
+  EXPECT_EQ(bad.exit_code, 2) << bad.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "b.h5"));
+}
+
 TEST_F(InteractE2E, BadTrajectoriesAreRecordsOrOneLineErrors) {
   testing::write_text(dir / "still.log", std::string(20 * 1, ' ') + "\n" + [] {
     std::string s;

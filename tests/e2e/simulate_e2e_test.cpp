@@ -87,6 +87,18 @@ TEST_F(SimulateE2E, RunnerSkipsAnUpToDateDatasetAndRejectsBadConfig) {
 
 // A planner's poses (the exploration loop): scanned where given; a pose in the furniture or a
 // malformed line is bad input naming the file and line, nothing written.
+// The PR2's torso lift raises the tilting laser and the head together (issue 31).
+TEST_F(SimulateE2E, TheTorsoLiftRaisesTheLaserAndTheHead) {
+  ASSERT_EQ(simulate("low", 1, {"--set", "simulate.interactions=0"}).exit_code, 0);
+  const auto r = simulate("high", 1, {"--set", "simulate.interactions=0", "--set", "simulate.torso_lift=0.31"});
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const H5File low = H5File::open_read(dir / "low/scans/scan_000.h5"), high = H5File::open_read(dir / "high/scans/scan_000.h5");
+  EXPECT_NEAR(high.read<float>("/sweeps/0/sensor_origin").data[2] - low.read<float>("/sweeps/0/sensor_origin").data[2], 0.31, 1e-5);
+  // base_from_camera, row-major: its z translation is element 11.
+  EXPECT_NEAR(high.read<double>("/images/0/base_from_camera").data[11] - low.read<double>("/images/0/base_from_camera").data[11], 0.31, 1e-9);
+  EXPECT_EQ(simulate("too_high", 1, {"--set", "simulate.torso_lift=0.5"}).exit_code, 2);
+}
+
 TEST_F(SimulateE2E, ScansAtThePosesItIsGiven) {
   const auto chosen = simulate("chosen", 1, {"--set", "simulate.interactions=0"});
   ASSERT_EQ(chosen.exit_code, 0) << chosen.stderr_text;
