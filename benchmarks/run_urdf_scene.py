@@ -92,7 +92,7 @@ def main():
     lines = ["# Any lab's URDF kitchen: pipelines/urdf_scene.toml to the end", "",
              f"- date: {datetime.date.today().isoformat()}", f"- machine: {machine()}",
              f"- command: `/usr/bin/python3 benchmarks/run_urdf_scene.py --threads {args.threads}`",
-             "- job: `build/bin/semap-run pipelines/urdf_scene.toml --dataset FILE.urdf` (20 scan poses, 84 lines in 2 sweeps, every front "
+             "- job: `build/bin/semap-run pipelines/urdf_scene.toml --dataset FILE.urdf` (32 scan poses, 84 lines in 2 sweeps, every front "
              "with a handle opened where the robot finds a place to stand); the apartment with `--set simulate.skip_missing_meshes=true`",
              "", "| scene | exit | end to end s | simulate s | steps' walls s | largest peak (step) |", "|---|---|---|---|---|---|"]
     for name, result, note in rows:

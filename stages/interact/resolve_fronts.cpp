@@ -25,6 +25,27 @@ std::vector<Eigen::Vector3d> closed_outline(const Opening& o) {
   return out;
 }
 
+// The front plane (not horizontal) the closed outline lies on: its centre within 3 cm of the
+// plane, every corner within 5 cm; the nearest such plane, or -1.
+int front_plane_of(const planes::PlaneSet& planes, const std::vector<Eigen::Vector3d>& outline, const Eigen::Isometry3d& map_from_stand) {
+  if (outline.empty()) return -1;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> corners;
+  for (const auto& p : outline) corners.push_back(map_from_stand * p), centre += corners.back();
+  centre /= double(corners.size());
+  int best = -1;
+  double nearest = 0.03;
+  for (std::size_t k = 0; k < planes.planes.size(); ++k) {
+    const auto& plane = planes.planes[k];
+    if (plane.horizontal() || plane.label == planes::Label::Wall) continue;
+    auto distance = [&](const Eigen::Vector3d& p) { return std::abs(plane.coefficients.head<3>().dot(p) + plane.coefficients.w()); };
+    if (distance(centre) >= nearest) continue;
+    if (std::all_of(corners.begin(), corners.end(), [&](const Eigen::Vector3d& p) { return distance(p) < 0.05; }))
+      nearest = distance(centre), best = int(k);
+  }
+  return best;
+}
+
 }  // namespace
 
 std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const planes::PlaneSet& planes, const fixtures::FixtureSet& fixtures,
@@ -94,12 +115,15 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
         if (on_it && (bar.centre() - grasp).norm() < nearest) nearest = (bar.centre() - grasp).norm(), handle = int(k);
       }
     }
-    if (handle < 0) {
-      report.notes.push_back(o.name + ": no handle of the map within 10 cm of the grasp or on the front that moved");
+    // No handle of the map stands for it (too few laser points on a thin mesh bar): the front
+    // that moved is measured all the same, and its closed outline lies on a front plane.
+    const int plane_index = handle >= 0 ? fixtures.handles[std::size_t(handle)].front : front_plane_of(planes, outline, map_from_stand);
+    if (plane_index < 0) {
+      report.notes.push_back(o.name + ": no handle of the map within 10 cm of the grasp or on the front that moved, and no front plane under it");
       continue;
     }
+    if (handle < 0) report.notes.push_back(o.name + ": no handle of the map on it; its front from the opening alone");
     report.handle[index] = handle;
-    const int plane_index = fixtures.handles[std::size_t(handle)].front;
     const PlaneFrame frame = planes.planes[std::size_t(plane_index)].frame(up);
     fronts::Hypothesis h;
     h.plane = plane_index;
@@ -115,7 +139,7 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
       if (fixtures.handles[k].front == plane_index && inside(fixtures.handles[k].centre())) h.fixtures.push_back(int(k));
     for (std::size_t k = 0; k < fixtures.knobs.size(); ++k)
       if (fixtures.knobs[k].front == plane_index && inside(fixtures.knobs[k].centre)) h.fixtures.push_back(int(fixtures.handles.size() + k));
-    if (std::find(h.fixtures.begin(), h.fixtures.end(), handle) == h.fixtures.end()) h.fixtures.insert(h.fixtures.begin(), handle);
+    if (handle >= 0 && std::find(h.fixtures.begin(), h.fixtures.end(), handle) == h.fixtures.end()) h.fixtures.insert(h.fixtures.begin(), handle);
     std::vector<double> grey;
     for (auto i : planes.planes[std::size_t(plane_index)].inliers)
       if (inside(map.points[i].cast<double>())) h.points.push_back(i), grey.push_back(intensity[i]);
@@ -125,7 +149,7 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
     h.why = "opened (" + o.name + ")";
     // It replaces every hypothesis grown from the handle pulled.
     auto grown_from_it = [&](const fronts::Hypothesis& x) {
-      return !opened(x) && std::find(x.fixtures.begin(), x.fixtures.end(), handle) != x.fixtures.end();
+      return handle >= 0 && !opened(x) && std::find(x.fixtures.begin(), x.fixtures.end(), handle) != x.fixtures.end();
     };
     out.erase(std::remove_if(out.begin(), out.end(), grown_from_it), out.end());
     out.push_back(std::move(h));
