@@ -5,12 +5,14 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "fixtures.hpp"
 #include "fronts.hpp"
 #include "plane_set.hpp"
 #include "registration_metrics.hpp"
 #include "evaluate_common.hpp"
+#include "surface_metrics.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/raw_scan.hpp"
@@ -192,6 +194,32 @@ json interpretation_metrics(const InterpretationInputs& in, const Interpretation
   for (const auto& k : fixtures.knobs) knobs.push_back({world * k.centre, normal_of(k.front)});
   out["handles"] = match_fixtures(handles, truth_handles, params.handle_match);
   out["knobs"] = match_fixtures(knobs, truth_knobs, params.knob_match);
+  // What no scan saw well enough to find is listed as unobservable, never as missed.
+  const auto seen = object_points_all_scans(in.dataset);
+  for (const auto& [kind, boxes] : {std::pair{"handles", &truth_handles}, std::pair{"knobs", &truth_knobs}}) {
+    json& f = out[kind];
+    std::set<std::string> matched;
+    for (const auto& m : f.at("matches")) matched.insert(m.at("object").get<std::string>());
+    int observable = 0, observable_matched = 0;
+    json unobservable = json::array();
+    for (const TruthBox* b : *boxes) {
+      const std::size_t points = seen.at(std::size_t(b - truth.data()));
+      if (points < kObservableFixturePoints && !matched.count(b->id)) {
+        unobservable.push_back(b->id);
+        continue;
+      }
+      ++observable;
+      observable_matched += matched.count(b->id) > 0;
+    }
+    f["observable"] = observable;
+    f["observable_matched"] = observable_matched;
+    f["recall_observable"] = observable == 0 ? json() : json(double(observable_matched) / observable);
+    f["unobservable"] = unobservable;
+    json missed = json::array();
+    for (const auto& id : f.at("missed"))
+      if (std::find(unobservable.begin(), unobservable.end(), id) == unobservable.end()) missed.push_back(id);
+    f["missed"] = missed;
+  }
   if (in.hypotheses.empty()) return out;
 
   // Fronts: each truth door or drawer against the hypothesis rectangle that overlaps it most,
@@ -256,14 +284,19 @@ std::string interpretation_report(const json& m) {
     if (!m.contains(kind)) continue;
     const auto& f = m.at(kind);
     auto ratio = [](const json& v, const char* undefined) { return v.is_null() ? std::string(undefined) : fmt::format("{:.2f}", v.get<double>()); };
-    out += fmt::format("\n## {}\n\n{} in the truth, {} found, {} matched: precision {}, recall {}; centre error in the front plane "
+    out += fmt::format("\n## {}\n\n{} in the truth ({} observable: found, or {} or more laser points on it in the scans), {} found, {} matched "
+                       "({} of the observable): precision {}, recall {} ({} over the observable); centre error in the front plane "
                        "{:.2f} cm median, {:.2f} cm worst ({:.2f} / {:.2f} cm in 3D).\n",
-                       std::string(kind) == "handles" ? "Handles" : "Knobs", f.at("truth").get<int>(), f.at("found").get<int>(),
-                       f.at("matched").get<int>(), ratio(f.at("precision"), "undefined (none found)"),
+                       std::string(kind) == "handles" ? "Handles" : "Knobs", f.at("truth").get<int>(), f.value("observable", f.at("truth").get<int>()),
+                       kObservableFixturePoints, f.at("found").get<int>(), f.at("matched").get<int>(),
+                       f.value("observable_matched", f.at("matched").get<int>()), ratio(f.at("precision"), "undefined (none found)"),
                        ratio(f.at("recall"), "undefined (none in the truth)"),
+                       ratio(f.value("recall_observable", json()), "undefined (none observable)"),
                        f.at("centre_error_cm").at("median").get<double>(), f.at("centre_error_cm").at("worst").get<double>(),
                        f.at("centre_error_3d_cm").at("median").get<double>(), f.at("centre_error_3d_cm").at("worst").get<double>());
     if (!f.at("missed").empty()) out += "Missed: " + f.at("missed").dump() + ".\n";
+    if (f.contains("unobservable") && !f.at("unobservable").empty())
+      out += "Unobservable (neither found nor missed): " + f.at("unobservable").dump() + ".\n";
   }
   if (m.contains("fronts")) {
     const auto& f = m.at("fronts");

@@ -119,15 +119,25 @@ json map_metrics(const MapInputs& in) {
   json count_rows = json::object();
   for (const auto& [type, c] : counts) count_rows[type] = {{"map", c.first}, {"truth", c.second}};
 
-  // Map fronts (Door objects) to truth fronts, nearest first.
+  // Map fronts (Door objects) to truth fronts by position and size, best first: the map front's
+  // centre inside the truth front's box, its width and height each within half to twice the
+  // truth's; the cost is the centres' distance across the face plus both size differences (a
+  // front spanning three drawers is no match for the middle one).
   std::map<int, const TruthBox*> front_match;  // map object -> truth front
   {
     std::vector<std::tuple<double, int, const TruthBox*>> pairs;
     for (std::size_t i = 0; i < map.objects.size(); ++i) {
-      if (map.objects[i].type != sm::ObjectType::Door) continue;
-      const Eigen::Vector3d centre = map.objects[i].pose.translation();
-      for (const auto& b : truth)
-        if (is_front(b) && b.contains(centre, kFrontMatch)) pairs.emplace_back((centre - b.centre).norm(), int(i), &b);
+      const auto& f = map.objects[i];
+      if (f.type != sm::ObjectType::Door) continue;
+      const Eigen::Vector3d centre = f.pose.translation(), n = f.pose.linear().col(0);
+      for (const auto& b : truth) {
+        if (!is_front(b) || !b.contains(centre, kFrontMatch)) continue;
+        const Eigen::Vector2d size = face_extents(b, n);
+        const double w = f.extents.y(), h = f.extents.z();
+        if (w < size.x() / 2 || w > 2 * size.x() || h < size.y() / 2 || h > 2 * size.y()) continue;
+        const Eigen::Vector3d off = centre - b.centre;
+        pairs.emplace_back((off - off.dot(n) * n).norm() + std::abs(w - size.x()) + std::abs(h - size.y()), int(i), &b);
+      }
     }
     std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
     std::set<const TruthBox*> used;
@@ -177,6 +187,18 @@ json map_metrics(const MapInputs& in) {
                     {"width_error_cm", w},
                     {"height_error_cm", h},
                     {"depth_m", c.extents.x()}});
+  }
+  // The fronts the scans saw (found, or 100 laser points on them): what no scan saw is
+  // unobservable, not missed.
+  const auto seen = object_points_all_scans(in.dataset);
+  std::set<const TruthBox*> matched_fronts;
+  for (const auto& [i, t] : front_match) matched_fronts.insert(t);
+  int observable_fronts = 0;
+  json unobservable_fronts = json::array();
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    if (!is_front(truth[k])) continue;
+    if (seen.at(k) >= kObservableFrontPoints || matched_fronts.count(&truth[k])) ++observable_fronts;
+    else unobservable_fronts.push_back(truth[k].id);
   }
   // Handles on the right front.
   int handles_in_map = 0, handles_right = 0, handles_truth = 0, handles_false = 0;
@@ -253,6 +275,8 @@ json map_metrics(const MapInputs& in) {
   return {{"counts", count_rows},
           {"containers",
            {{"truth_fronts", truth_fronts},
+            {"observable_fronts", observable_fronts},
+            {"unobservable_fronts", unobservable_fronts},
             {"matched", matched},
             {"type_known", type_known},
             {"type_right", type_right},
@@ -325,13 +349,13 @@ Image map_over_truth(const MapInputs& in) {
 std::string map_report(const json& m) {
   const auto& c = m.at("containers");
   std::string out = fmt::format(
-      "# The semantic map against the simulator's truth\n\n{} of {} truth fronts have their container in the map, {} "
-      "of the right type "
-      "(of {} whose type the model's structure tells); "
+      "# The semantic map against the simulator's truth\n\n{} of {} truth fronts ({} observable: found, or {} laser points on "
+      "them in the scans) have their container in the map, {} of the right type (of {} whose type the model's structure tells); "
       "front centre {:.1f} cm median, {:.1f} worst; width {:.1f} / {:.1f} cm, height {:.1f} / {:.1f} cm; {} with width "
       "and height within 2 cm. "
       "Handle objects on a truth handle: {} (truth: {} handles), {} of them on the right front, {} on none.\n\n",
-      c.at("matched").get<int>(), c.at("truth_fronts").get<int>(), c.at("type_right").get<int>(),
+      c.at("matched").get<int>(), c.at("truth_fronts").get<int>(), c.value("observable_fronts", c.at("truth_fronts").get<int>()),
+      kObservableFrontPoints, c.at("type_right").get<int>(),
       c.value("type_known", c.at("matched").get<int>()), c.at("centre_error_cm").at("median").get<double>(),
       c.at("centre_error_cm").at("worst").get<double>(), c.at("width_error_cm").at("median").get<double>(),
       c.at("width_error_cm").at("worst").get<double>(), c.at("height_error_cm").at("median").get<double>(),
@@ -375,6 +399,8 @@ std::string map_report(const json& m) {
                        r.at("truth").get<std::string>(), r.at("truth_type").get<std::string>(), r.at("centre_error_cm").get<double>(),
                        r.at("width_error_cm").get<double>(), r.at("height_error_cm").get<double>(), r.at("depth_m").get<double>());
   }
+  if (c.contains("unobservable_fronts") && !c.at("unobservable_fronts").empty())
+    out += "\nFronts no scan saw (unobservable, neither found nor missed): " + c.at("unobservable_fronts").dump() + ".\n";
   out += "\n## Missing from the map\n\n";
   for (const auto& line : m.at("missing")) out += "- " + line.get<std::string>() + "\n";
   return out;

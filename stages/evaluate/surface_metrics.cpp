@@ -119,6 +119,20 @@ std::vector<std::vector<std::size_t>> top_face_points(const fs::path& dataset, c
 
 }  // namespace
 
+std::vector<std::size_t> object_points_all_scans(const fs::path& dataset) {
+  const json truth = truth_json(dataset);
+  std::vector<std::size_t> counts(truth.at("objects").size(), 0);
+  for (const auto& pose : truth.at("scan_poses")) {
+    const fs::path truth_path = dataset / "truth" / fs::path(pose.at("raw").get<std::string>()).filename();
+    const H5File scan_truth = H5File::open_read(truth_path);
+    check_schema(scan_truth, "scan_truth");
+    for (std::size_t k = 0; scan_truth.exists("/sweeps/" + std::to_string(k) + "/object"); ++k)
+      for (const std::int32_t o : scan_truth.read<std::int32_t>("/sweeps/" + std::to_string(k) + "/object").data)
+        if (o >= 0 && std::size_t(o) < counts.size()) ++counts[std::size_t(o)];
+  }
+  return counts;
+}
+
 std::map<std::string, std::size_t> top_face_points_best_scan(const fs::path& dataset) {
   std::ifstream in(dataset / "truth.json");
   if (!in) throw InputError((dataset / "truth.json").string(), "cannot be read");

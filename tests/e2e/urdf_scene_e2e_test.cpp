@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+
 #include "test_support.hpp"
 
 namespace semap {
@@ -83,6 +85,13 @@ TEST_F(UrdfSceneE2E, TheIaiApartmentRunsToTheEndAndItsReportRenders) {
   EXPECT_EQ(count["handle"], 27);
   EXPECT_EQ(truth.at("skipped_visuals").size(), 2u);
   EXPECT_GT(truth.at("interactions").size(), 20u);
+  // What no scan saw is listed as unobservable, never as missed; whatever was found was observable.
+  const json handles = json::parse(read_text(dir / "apartment/interpretation/evaluation.json")).at("handles");
+  EXPECT_FALSE(handles.at("unobservable").empty());
+  EXPECT_EQ(handles.at("observable_matched"), handles.at("matched"));
+  EXPECT_EQ(handles.at("observable").get<std::size_t>() + handles.at("unobservable").size(), 27u);
+  for (const auto& id : handles.at("missed"))
+    EXPECT_EQ(std::find(handles.at("unobservable").begin(), handles.at("unobservable").end(), id), handles.at("unobservable").end()) << id;
   const std::string html = read_text(dir / "apartment/report.html");
   EXPECT_NE(html.find("package://iai_apartment/meshes/cabinet01/oven.dae"), std::string::npos);
   EXPECT_NE(html.find("no handle to pull"), std::string::npos);
