@@ -271,7 +271,11 @@ Scene generate_kitchen(const KitchenParams& p) {
       b.box(board, {0, 0, 0}, {sd, sw - 2 * kBoard, kBoard}, c.shelf);
     }
   }
-  return b.take();
+  Scene scene = b.take();
+  if (p.mesh_fixtures)
+    for (auto& link : scene.links)
+      if (link.type == ObjectType::Handle || link.type == ObjectType::Knob) link.visuals = {merged_mesh(link.visuals)};
+  return scene;
 }
 
 }  // namespace semap::simulate

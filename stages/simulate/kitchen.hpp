@@ -17,6 +17,7 @@ struct KitchenParams {
   int base_units = 8;        // units in the counter run at most: it ends where the fridge still fits
   bool table = true;
   bool shelves = true;
+  bool mesh_fixtures = false;  // handles and knobs as triangle meshes (as most labs' models give them), not boxes and cylinders
   std::uint64_t seed = 0;
 };
 

@@ -340,7 +340,12 @@ int main(int argc, char** argv) {
       sim::write_topdown(dir / "topdown.png", caster, scene, scans, drive);
       // The scene as URDF: a URDF scene's expansion, a generated kitchen written out (it runs
       // through pipelines/urdf_scene.toml as any lab's model).
-      semap::write_file_atomically(dir / "scene.urdf", urdf.empty() ? sim::scene_to_urdf(scene) : urdf);
+      std::vector<std::pair<std::string, std::string>> meshes;
+      semap::write_file_atomically(dir / "scene.urdf", urdf.empty() ? sim::scene_to_urdf(scene, &meshes) : urdf);
+      for (const auto& [file, text] : meshes) {
+        std::filesystem::create_directories((dir / file).parent_path());
+        semap::write_file_atomically(dir / file, text);
+      }
     });
     if (ctx.has_output("bag")) write_bag(ctx, scans, params, first_index);
   });

@@ -156,6 +156,18 @@ void add_sphere(TriangleSoup& soup, const Eigen::Isometry3d& world_from_visual, 
 
 }  // namespace
 
+Visual merged_mesh(const std::vector<Visual>& visuals, int cylinder_segments) {
+  Scene one;
+  one.links.push_back({"part", visuals, -1, ObjectType::None});
+  const TriangleSoup soup = tessellate(one, cylinder_segments);
+  Visual mesh;
+  mesh.shape = Shape::Mesh;
+  mesh.vertices = soup.vertices;
+  mesh.triangles = soup.triangles;
+  mesh.rgb = visuals.empty() ? mesh.rgb : visuals.front().rgb;
+  return mesh;
+}
+
 TriangleSoup tessellate(const Scene& scene, int cylinder_segments) {
   TriangleSoup soup;
   const auto poses = scene.world_from_link();

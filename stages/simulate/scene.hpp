@@ -96,4 +96,8 @@ struct TriangleSoup {
 };
 TriangleSoup tessellate(const Scene& scene, int cylinder_segments = 24);
 
+// A link's visuals as one triangle mesh in the link's frame (its first visual's colour): a part
+// as most labs' models give it.
+Visual merged_mesh(const std::vector<Visual>& visuals, int cylinder_segments = 24);
+
 }  // namespace semap::simulate

@@ -17,6 +17,8 @@ const std::vector<ParamSpec>& simulate_params() {
           1, 60),
       bool_param("table", true, "a free-standing table"),
       bool_param("shelves", true, "open shelves against a side wall"),
+      bool_param("mesh_fixtures", false, "generated kitchens: handles and knobs as triangle meshes, as most labs' URDF models give "
+                 "them (typed from their structure through the URDF path all the same)"),
       real_param("room_margin", 1.0, "m", "URDF scenes: floor, ceiling and walls this far around the furniture", 0.3,
                  20.0),
       bool_param("skip_missing_meshes", false,
@@ -148,6 +150,7 @@ Scene scene_from_config(const Config& c, const std::optional<std::filesystem::pa
     kitchen.base_units = int(c.integer("base_units"));
     kitchen.table = c.boolean("table");
     kitchen.shelves = c.boolean("shelves");
+    kitchen.mesh_fixtures = c.boolean("mesh_fixtures");
     kitchen.seed = seed;
     scene = generate_kitchen(kitchen);
   }

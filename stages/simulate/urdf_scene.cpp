@@ -292,7 +292,18 @@ std::string origin_xml(const Eigen::Isometry3d& t) {
 
 }  // namespace
 
-std::string scene_to_urdf(const Scene& scene) {
+namespace {
+
+std::string obj_text(const Visual& mesh) {
+  std::string out;
+  for (const auto& v : mesh.vertices) out += fmt::format("v {:.9g} {:.9g} {:.9g}\n", v.x(), v.y(), v.z());
+  for (const auto& t : mesh.triangles) out += fmt::format("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+  return out;
+}
+
+}  // namespace
+
+std::string scene_to_urdf(const Scene& scene, std::vector<std::pair<std::string, std::string>>* mesh_files) {
   std::string out = "<?xml version=\"1.0\"?>\n<robot name=\"" + scene.name + "\">\n";
   for (const Link& link : scene.links) {
     out += "  <link name=\"" + link.name + "\">\n";
@@ -309,8 +320,13 @@ std::string scene_to_urdf(const Scene& scene) {
         case Shape::Sphere:
           geometry = fmt::format("<sphere radius=\"{:.9g}\"/>", v.size.x());
           break;
-        case Shape::Mesh:
-          throw InternalError("scene_to_urdf: link " + link.name + " has a mesh visual");
+        case Shape::Mesh: {
+          if (!mesh_files) throw InternalError("scene_to_urdf: link " + link.name + " has a mesh visual and nowhere to write it");
+          const std::string file = "meshes/" + link.name + "_" + std::to_string(k) + ".obj";
+          mesh_files->emplace_back(file, obj_text(v));
+          geometry = "<mesh filename=\"" + file + "\"/>";
+          break;
+        }
       }
       out += fmt::format(
           "    <visual>{}<geometry>{}</geometry><material name=\"{}_{}\"><color rgba=\"{:.6g} {:.6g} {:.6g} "

@@ -29,10 +29,11 @@ UrdfScene load_urdf_scene(const std::filesystem::path& file, bool skip_missing_m
 Scene scene_from_urdf(const std::string& urdf, const std::filesystem::path& file, bool skip_missing_meshes = false,
                       std::vector<SkippedVisual>* skipped = nullptr);
 
-// The scene as URDF text (boxes, cylinders, spheres with their colours; joints with their
-// origins, axes and limits): a generated kitchen through the URDF path types as any lab's model
-// does. InternalError for a mesh visual (its file is not the scene's to write).
-std::string scene_to_urdf(const Scene& scene);
+// The scene as URDF text (boxes, cylinders, spheres and meshes with their colours; joints with
+// their origins, axes and limits): a generated kitchen through the URDF path types as any lab's
+// model does. Mesh visuals are named meshes/LINK_K.obj, relative to the URDF, and their OBJ text
+// added to `mesh_files` (path, text); InternalError for a mesh without it.
+std::string scene_to_urdf(const Scene& scene, std::vector<std::pair<std::string, std::string>>* mesh_files = nullptr);
 
 // Types links from the model's structure, not from their names: children of prismatic joints
 // are drawers, of revolute and continuous joints doors; elongated boxes fixed to a front are

@@ -28,13 +28,16 @@ class UrdfSceneE2E : public testing::TempDirTest {
   }
 };
 
-// A generated kitchen through the URDF path: the whole job ends, and the map finds its fronts.
+// A generated kitchen through the URDF path, its handles and knobs meshes (OBJ files beside its
+// scene.urdf): the whole job ends, and the map finds its fronts and handles.
 TEST_F(UrdfSceneE2E, AGeneratedKitchenWrittenAsUrdfRunsTheWholeJob) {
   const auto sim = run({bin("semap-simulate").string(), "--config", (testing::source_dir() / "configs/datasets/kitchen-small.toml").string(),
-                        "--seed", "2", "--set", "simulate.interactions=0", "--out", "dataset=" + (dir / "generated").string()});
+                        "--seed", "2", "--set", "simulate.interactions=0", "--set", "simulate.mesh_fixtures=true", "--out",
+                        "dataset=" + (dir / "generated").string()});
   ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
   const auto r = run_scene(dir / "generated/scene.urdf", "run", {"--set", "simulate.scan_poses=6"});
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_TRUE(fs::exists(dir / "generated/meshes"));
   EXPECT_TRUE(fs::exists(dir / "run/report.html"));
   EXPECT_TRUE(json::parse(read_text(dir / "run/report.json")).at("missing").empty());
   const json map = json::parse(read_text(dir / "run/map/evaluation.json"));

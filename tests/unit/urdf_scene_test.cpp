@@ -432,13 +432,22 @@ TEST_F(UrdfTest, FrontsHandlesAndAppliancesAreTypedFromTheirStructure) {
 // A generated kitchen written as URDF and read back is typed from its structure as its generator
 // typed it: every drawer, door, handle and knob, the counter top, the table, the shelves, the room
 // (the generator's appliances are their fronts' containers, not links of their own).
+// With mesh_fixtures its handles and knobs are triangle meshes (OBJ files beside the URDF), as
+// most labs' models give them: typed the same.
 TEST_F(UrdfTest, AGeneratedKitchenThroughUrdfIsTypedAsItsGeneratorTypedIt) {
   for (const std::uint64_t seed : {1u, 2u, 3u, 7u}) {
     KitchenParams params;
     params.seed = seed;
+    params.mesh_fixtures = seed % 2 == 1;
     const Scene generated = generate_kitchen(params);
-    testing::write_text(dir / "kitchen.urdf", scene_to_urdf(generated));
+    std::vector<std::pair<std::string, std::string>> meshes;
+    testing::write_text(dir / "kitchen.urdf", scene_to_urdf(generated, &meshes));
+    EXPECT_EQ(meshes.empty(), !params.mesh_fixtures);
+    for (const auto& [file, text] : meshes) testing::write_text(dir / file, text);
     const UrdfScene loaded = load_urdf_scene(dir / "kitchen.urdf");
+    for (const auto& link : loaded.scene.links)
+      if (link.type == ObjectType::Handle || link.type == ObjectType::Knob)
+        EXPECT_EQ(link.visuals.front().shape == Shape::Mesh, params.mesh_fixtures) << link.name;
     ASSERT_EQ(loaded.scene.links.size(), generated.links.size());
     int fronts = 0;
     for (const auto& link : generated.links) {
