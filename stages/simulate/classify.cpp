@@ -176,30 +176,38 @@ Axis axis_of(const Scene& scene, const std::vector<Eigen::Isometry3d>& poses, co
   return axis;
 }
 
-// Whether a part fixed to a front reaches 5 mm or more out of the front's own box (its panel and
-// the large parts fixed to it), in the front's frame: a handle stands proud, a divider does not.
-bool stands_proud(const Scene& scene, const std::vector<Eigen::Isometry3d>& poses,
-                  const std::vector<std::vector<int>>& fixed_children, int front, int part) {
-  const Eigen::Isometry3d front_from_world = poses[front].inverse();
-  auto box_in_front = [&](int link) {
-    Eigen::AlignedBox3d out;
-    const auto box = local_box(scene.links[link]);
-    if (box.isEmpty()) return out;
-    const Eigen::Isometry3d t = front_from_world * poses[link];
-    for (int c = 0; c < 8; ++c) out.extend(t * box.corner(Eigen::AlignedBox3d::CornerType(c)));
-    return out;
-  };
+// A link's own box in another link's frame.
+Eigen::AlignedBox3d box_in_frame(const Scene& scene, const std::vector<Eigen::Isometry3d>& poses, int frame, int link) {
+  Eigen::AlignedBox3d out;
+  const auto box = local_box(scene.links[link]);
+  if (box.isEmpty()) return out;
+  const Eigen::Isometry3d t = poses[frame].inverse() * poses[link];
+  for (int c = 0; c < 8; ++c) out.extend(t * box.corner(Eigen::AlignedBox3d::CornerType(c)));
+  return out;
+}
+
+// A front's body in its own frame: its panel and the parts fixed to it that are more than 8 cm
+// across in two directions (sides, bottom; not its handles). Once per front: a front with many
+// parts fixed to it costs their number, not its square.
+Eigen::AlignedBox3d front_body(const Scene& scene, const std::vector<Eigen::Isometry3d>& poses,
+                               const std::vector<std::vector<int>>& fixed_children, int front) {
   Eigen::AlignedBox3d body = local_box(scene.links[front]);
   std::vector<int> stack = fixed_children[front];
   while (!stack.empty()) {
     const int l = stack.back();
     stack.pop_back();
-    if (l == part) continue;
-    const auto box = box_in_front(l);
+    const auto box = box_in_frame(scene, poses, front, l);
     if (!box.isEmpty() && sorted_sizes(box)[1] > 0.08) body.extend(box);
     stack.insert(stack.end(), fixed_children[l].begin(), fixed_children[l].end());
   }
-  const auto own = box_in_front(part);
+  return body;
+}
+
+// Whether a part fixed to a front reaches 5 mm or more out of the front's body (front_body, its
+// frame): a handle stands proud, a divider does not.
+bool stands_proud(const Scene& scene, const std::vector<Eigen::Isometry3d>& poses, const Eigen::AlignedBox3d& body,
+                  int front, int part) {
+  const auto own = box_in_frame(scene, poses, front, part);
   if (body.isEmpty() || own.isEmpty()) return false;
   if (((own.max() - body.max()).array() >= 0.005).any() || ((body.min() - own.min()).array() >= 0.005).any())
     return true;
@@ -432,6 +440,12 @@ void classify(Scene& scene) {
   // geometry (bars, meshes); anything else belongs to the front (its sides, its bottom).
   std::vector<bool> on_front(scene.links.size(), false);
   const std::vector<int> above = fronts_above(scene);
+  std::unordered_map<int, Eigen::AlignedBox3d> bodies;
+  auto body_of = [&](int front) -> const Eigen::AlignedBox3d& {
+    auto it = bodies.find(front);
+    if (it == bodies.end()) it = bodies.emplace(front, front_body(scene, poses, fixed_children, front)).first;
+    return it->second;
+  };
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
     if (scene.links[l].type != ObjectType::None || above[l] < 0) continue;
     on_front[l] = true;
@@ -441,7 +455,7 @@ void classify(Scene& scene) {
     if (is_knob_cylinder(scene.links[l])) {
       set(int(l), ObjectType::Knob, "a small cylinder fixed to " + scene.links[above[l]].name);
     } else if (d[1] <= 0.08 && d[2] <= 1.5 && d[2] >= 0.03 &&
-               stands_proud(scene, poses, fixed_children, above[l], int(l))) {
+               stands_proud(scene, poses, body_of(above[l]), above[l], int(l))) {
       set(int(l), ObjectType::Handle, "small across and standing proud of " + scene.links[above[l]].name);
     }
   }

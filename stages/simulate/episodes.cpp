@@ -59,9 +59,8 @@ Pose2 standpoint_for(const Eigen::Vector3d& handle, const Eigen::Vector3d& openi
   return {at.x(), at.y(), std::atan2(-d.y(), -d.x())};
 }
 
-std::optional<Pose2> find_standpoint(const FloorGrid& grid, const std::vector<std::uint8_t>& fits,
-                                     const Eigen::Vector2d& from, const Eigen::Vector3d& handle,
-                                     const Eigen::Vector3d& opening, double standoff) {
+std::optional<Pose2> find_standpoint(const FloorGrid& grid, const std::vector<std::uint8_t>& reachable,
+                                     const Eigen::Vector3d& handle, const Eigen::Vector3d& opening, double standoff) {
   Eigen::Vector2d out = opening.head<2>();
   if (out.norm() < 1e-6) out = Eigen::Vector2d(1, 0);
   out.normalize();
@@ -78,9 +77,8 @@ std::optional<Pose2> find_standpoint(const FloorGrid& grid, const std::vector<st
     const int ix = int(std::floor((at.x() - grid.origin.x()) / grid.resolution)),
               iy = int(std::floor((at.y() - grid.origin.y()) / grid.resolution));
     if (ix < 0 || iy < 0 || ix >= grid.nx || iy >= grid.ny ||
-        !fits[std::size_t(iy) * std::size_t(grid.nx) + std::size_t(ix)])
+        !reachable[std::size_t(iy) * std::size_t(grid.nx) + std::size_t(ix)])
       continue;
-    if (plan_path(grid, fits, from, at).empty()) continue;
     const Eigen::Vector2d facing = handle.head<2>() - at;
     return Pose2{at.x(), at.y(), std::atan2(facing.y(), facing.x())};
   }

@@ -39,12 +39,12 @@ PullResult pull_with_algorithm1(Scene& scene, int joint, const Eigen::Vector3d& 
 // direction, facing it.
 Pose2 standpoint_for(const Eigen::Vector3d& handle, const Eigen::Vector3d& opening_direction, double distance);
 
-// Where the robot can stand to pull a handle: `standoff` in front of it when the robot fits there
-// (`fits`, a clearance mask of `grid`) and can drive there from `from`; else the nearest of the
-// poses sideways (up to 45 cm) and farther (up to 45 cm), each facing the handle. Empty if none.
-std::optional<Pose2> find_standpoint(const FloorGrid& grid, const std::vector<std::uint8_t>& fits,
-                                     const Eigen::Vector2d& from, const Eigen::Vector3d& handle,
-                                     const Eigen::Vector3d& opening_direction, double standoff);
+// Where the robot can stand to pull a handle: `standoff` in front of it when it fits there and
+// can drive there (`reachable`: reachable_from over a clearance mask of `grid`); else the nearest
+// of the poses sideways (up to 45 cm) and farther (up to 45 cm), each facing the handle. Empty if none.
+std::optional<Pose2> find_standpoint(const FloorGrid& grid, const std::vector<std::uint8_t>& reachable,
+                                     const Eigen::Vector3d& handle, const Eigen::Vector3d& opening_direction,
+                                     double standoff);
 
 // The direction the grasp point moves when the joint starts to open (unit).
 Eigen::Vector3d opening_direction(const Scene& scene, int joint, int link, const Eigen::Vector3d& grasp);

@@ -1,26 +1,26 @@
 // semap-simulate: a kitchen and the PR2's recordings of it, with exact truth.
 #include <tbb/parallel_for.h>
-
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "bag_layout.hpp"
 #include "dataset_writer.hpp"
-#include "simulate_config.hpp"
 #include "episodes.hpp"
-#include "path.hpp"
 #include "kitchen.hpp"
+#include "path.hpp"
 #include "semap/common/atomic_file.hpp"
-#include "urdf_scene.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/log.hpp"
 #include "semap/common/memory.hpp"
 #include "semap/common/progress.hpp"
 #include "semap/common/stage.hpp"
+#include "simulate_config.hpp"
+#include "urdf_scene.hpp"
 
 namespace {
 
@@ -111,6 +111,9 @@ std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene
   one_sweep.laser.tilt_lines = plan.laser_lines;
   const sim::FloorGrid grid = sim::floor_grid(scene, 0.1);
   const auto fits = sim::clearance_mask(grid, plan.clearance);
+  const auto reachable = sim::reachable_from(grid, fits, {start.x, start.y});
+  std::map<std::string, int> joint_index;
+  for (std::size_t j = 0; j < scene.joints.size(); ++j) joint_index.emplace(scene.joints[j].name, int(j));
   std::vector<bool> done(objects.size(), false), has_handle(objects.size(), false);
   const sim::RayCaster closed(scene);
   auto skip = [&](int front, const std::string& why) {
@@ -126,12 +129,10 @@ std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene
       skip(handle.parent, "the interaction limit (simulate.interactions = " + std::to_string(plan.limit) + ")");
       continue;
     }
-    int joint = -1;
-    for (std::size_t j = 0; j < scene.joints.size(); ++j)
-      if (scene.joints[j].name == front.joint->name) joint = int(j);
+    const int joint = joint_index.at(front.joint->name);
     const Eigen::Vector3d grasp = handle.pose.translation();
     const Eigen::Vector3d direction = sim::opening_direction(scene, joint, scene.joints[joint].child, grasp);
-    const auto stand = sim::find_standpoint(grid, fits, {start.x, start.y}, grasp, direction, plan.standoff);
+    const auto stand = sim::find_standpoint(grid, reachable, grasp, direction, plan.standoff);
     if (!stand) {
       semap::log().info("no place to stand in front of {}: no episode", front.id);
       skip(handle.parent, fmt::format("no place to stand: the robot fits nowhere it can drive to within 45 cm of "

@@ -176,6 +176,28 @@ int largest_free_area_cell(const FloorGrid& grid, const std::vector<std::uint8_t
 
 }  // namespace
 
+std::vector<std::uint8_t> reachable_from(const FloorGrid& grid, const std::vector<std::uint8_t>& mask,
+                                         const Eigen::Vector2d& from) {
+  std::vector<std::uint8_t> reached(mask.size(), 0);
+  const int start = cell_of(grid, from);
+  if (!mask[std::size_t(start)]) return reached;
+  std::vector<int> stack = {start};
+  reached[std::size_t(start)] = 1;
+  while (!stack.empty()) {
+    const int cell = stack.back();
+    stack.pop_back();
+    const int x = cell % grid.nx, y = cell / grid.nx;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= grid.nx || ny >= grid.ny) continue;
+        const std::size_t next = std::size_t(ny) * std::size_t(grid.nx) + std::size_t(nx);
+        if (mask[next] && !reached[next]) reached[next] = 1, stack.push_back(int(next));
+      }
+  }
+  return reached;
+}
+
 std::vector<Eigen::Vector2d> plan_path(const FloorGrid& grid, const std::vector<std::uint8_t>& mask, const Eigen::Vector2d& from,
                                        const Eigen::Vector2d& to) {
   const int start = cell_of(grid, from), goal = cell_of(grid, to);

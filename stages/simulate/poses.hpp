@@ -26,6 +26,10 @@ FloorGrid floor_grid(const Scene& scene, double resolution, double robot_height 
 // Cells whose centre is at least `clearance` from every blocked cell (where the robot fits).
 std::vector<std::uint8_t> clearance_mask(const FloorGrid& grid, double clearance);
 
+// The cells of `mask` the robot can drive to from `from` (8-connected), as a mask of the grid.
+std::vector<std::uint8_t> reachable_from(const FloorGrid& grid, const std::vector<std::uint8_t>& mask,
+                                         const Eigen::Vector2d& from);
+
 // A collision-free path over the cells of `mask` (8-connected, shortest), as world points from
 // `from` to `to`, shortened where a straight line stays inside the mask; empty if none.
 std::vector<Eigen::Vector2d> plan_path(const FloorGrid& grid, const std::vector<std::uint8_t>& mask, const Eigen::Vector2d& from,

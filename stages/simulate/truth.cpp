@@ -1,7 +1,10 @@
 #include "truth.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
+#include <unordered_map>
 
 namespace semap::simulate {
 namespace {
@@ -52,16 +55,59 @@ bool knob_controls(const TruthObject& knob, const TruthObject& door) {
   return across <= f.width / 2 && k.z() >= f.bottom && k.z() <= f.top + 0.35 && out <= 0.15;
 }
 
-std::string container_kind(const Scene& scene, const std::vector<TruthObject>& objects, const TruthObject& front) {
+// Knobs by the 0.5 m xy cell they are in, so a door looks at the knobs near it only (a model of
+// 50 000 doors and knobs would otherwise cost their product).
+class KnobGrid {
+ public:
+  explicit KnobGrid(const std::vector<TruthObject>& objects) {
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      if (objects[i].type == ObjectType::Knob)
+        cells_[key(cell(objects[i].pose.translation().x()), cell(objects[i].pose.translation().y()))].push_back(int(i));
+  }
+  // The knobs within `radius` (xy) of `centre`, ascending.
+  std::vector<int> near(const Eigen::Vector3d& centre, double radius) const {
+    std::vector<int> out;
+    if (cells_.empty()) return out;
+    const std::int64_t x0 = cell(centre.x() - radius), x1 = cell(centre.x() + radius), y0 = cell(centre.y() - radius),
+                       y1 = cell(centre.y() + radius);
+    if ((x1 - x0 + 1) * (y1 - y0 + 1) > std::int64_t(cells_.size())) {
+      for (const auto& [k, list] : cells_) out.insert(out.end(), list.begin(), list.end());
+    } else {
+      for (std::int64_t x = x0; x <= x1; ++x)
+        for (std::int64_t y = y0; y <= y1; ++y)
+          if (const auto it = cells_.find(key(x, y)); it != cells_.end())
+            out.insert(out.end(), it->second.begin(), it->second.end());
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  static std::int64_t cell(double v) {
+    return std::isfinite(v) ? std::int64_t(std::clamp(std::floor(v / 0.5), -1e9, 1e9)) : 0;
+  }
+  static std::int64_t key(std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xffffffff); }
+  std::unordered_map<std::int64_t, std::vector<int>> cells_;
+};
+
+// The knobs a door's face controls (knob_controls), by the grid.
+std::vector<int> knobs_over(const std::vector<TruthObject>& objects, const KnobGrid& knobs, const TruthObject& door) {
+  const DoorFace f = door_face(door);
+  std::vector<int> out;
+  for (const int k : knobs.near(f.centre, f.width / 2 + 0.2))
+    if (knob_controls(objects[std::size_t(k)], door)) out.push_back(k);
+  return out;
+}
+
+std::string container_kind(const Scene& scene, const std::vector<TruthObject>& objects, const KnobGrid& knobs,
+                           const TruthObject& front) {
   if (!scene.links[front.link].container.empty()) return scene.links[front.link].container;
   if (front.type == ObjectType::Drawer) return "drawer";
   if (!front.joint) return "unknown";
   const DoorFace f = door_face(front);
   if (std::abs(front.joint->axis.z()) > 0.5) return f.height < kTallestCupboardDoor ? "cupboard" : "unknown";
   if (front.joint->origin.z() > f.centre.z()) return "cupboard";  // a flap hinged at its top
-  for (const auto& o : objects)
-    if (o.type == ObjectType::Knob && knob_controls(o, front)) return "oven";
-  return "dishwasher";
+  return knobs_over(objects, knobs, front).empty() ? "dishwasher" : "oven";
 }
 
 }  // namespace
@@ -132,19 +178,19 @@ std::vector<TruthObject> truth_objects(const Scene& scene) {
       j = scene.links[joint.parent].parent_joint;
     }
   }
+  const KnobGrid knobs(objects);
   for (auto& o : objects)
-    if (o.type == ObjectType::Drawer || o.type == ObjectType::Door) o.container = container_kind(scene, objects, o);
-  // A knob belongs to its front, or to the appliance door it sits over (an oven's panel).
-  for (auto& o : objects) {
-    if (o.type != ObjectType::Knob) continue;
-    if (o.parent >= 0 && (objects[o.parent].type == ObjectType::Drawer || objects[o.parent].type == ObjectType::Door)) {
+    if (o.type == ObjectType::Drawer || o.type == ObjectType::Door)
+      o.container = container_kind(scene, objects, knobs, o);
+  // A knob belongs to its front, or to the first oven door it sits over (an oven's panel).
+  for (auto& o : objects)
+    if (o.type == ObjectType::Knob && o.parent >= 0 &&
+        (objects[o.parent].type == ObjectType::Drawer || objects[o.parent].type == ObjectType::Door))
       o.front = o.parent;
-      continue;
-    }
-    for (std::size_t f = 0; f < objects.size() && o.front < 0; ++f)
-      if (objects[f].type == ObjectType::Door && objects[f].container == "oven" && knob_controls(o, objects[f]))
-        o.front = int(f);
-  }
+  for (std::size_t f = 0; f < objects.size(); ++f)
+    if (objects[f].type == ObjectType::Door && objects[f].container == "oven")
+      for (const int k : knobs_over(objects, knobs, objects[f]))
+        if (objects[std::size_t(k)].front < 0) objects[std::size_t(k)].front = int(f);
   return objects;
 }
 
