@@ -56,11 +56,12 @@ def figures(out):
                  f"{count['counter_top']} counter tops, {count['unknown']} unknown",
         "opened": f"{len(truth['interactions'])} opened, {len(truth['fronts_not_opened'])} not",
         "registration": f"{registration['registered_error']['median_cm']:.2f} / {registration['registered_error']['worst_cm']:.2f} cm",
-        "handles": f"{interpretation['handles']['matched']} of {interpretation['handles']['truth']} found, "
-                   f"{len(interpretation['handles']['false'])} false",
+        "handles": f"{interpretation['handles']['matched']} of {interpretation['handles']['truth']} found "
+                   f"({interpretation['handles'].get('observable', '-')} observable), {len(interpretation['handles']['false'])} false",
         "knobs": f"{interpretation['knobs']['matched']} of {interpretation['knobs']['truth']} found, {len(interpretation['knobs']['false'])} false",
         "joints": f"{articulation['type_right']} of {articulation['interactions']} right",
-        "containers": f"{m['containers']['matched']} of {m['containers']['truth_fronts']} in the map, {m['containers']['type_right']} of "
+        "containers": f"{m['containers']['matched']} of {m['containers']['truth_fronts']} in the map "
+                      f"({m['containers'].get('observable_fronts', '-')} observable), {m['containers']['type_right']} of "
                       f"{m['containers'].get('type_known', m['containers']['matched'])} typed right, "
                       f"{m['containers']['extents_within_2cm']} within 2 cm",
         "queries": ", ".join(f"{q}: {'equal' if a.get('equal_where_observable', a.get('equal')) else 'not equal'}" for q, a in queries.items()),
