@@ -147,6 +147,13 @@ ScanPoses read_scan_poses(const std::filesystem::path& path) {
     poses.map_from_scan.push_back(rigid_from_row_major(rows, path.string() + " " + poses.names[i]));
     poses.registered.push_back(registered[i] != 0);
   }
+  if (file.exists("/odometry")) {
+    const auto guesses = file.read<double>("/odometry").data;
+    if (guesses.size() != transforms.size()) throw InputError(path.string(), "/odometry and /map_from_scan disagree in number");
+    for (std::size_t i = 0; i < poses.names.size(); ++i)
+      poses.odometry.push_back(rigid_from_row_major(std::vector<double>(guesses.begin() + long(16 * i), guesses.begin() + long(16 * i + 16)),
+                                                    path.string() + " /odometry " + poses.names[i]));
+  }
   return poses;
 }
 

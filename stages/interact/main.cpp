@@ -33,7 +33,9 @@ const semap::StageSpec& spec() {
        {"cloud", "registered_cloud", "with the dataset: the registered map the fronts were found in (resolves them)", false},
        {"planes", "planes", "its planes", false},
        {"fixtures", "fixtures", "its fixtures", false},
-       {"hypotheses", "hypotheses", "its front hypotheses (semap-fronts), resolved by the openings", false}},
+       {"hypotheses", "hypotheses", "its front hypotheses (semap-fronts), resolved by the openings", false},
+       {"poses", "poses", "with the hypotheses: the registration the map came from; each episode's pose estimate is put into the map "
+                          "through the registered scan nearest it (the map's frame is its first scan's estimate, not the odometry's)", false}},
       {{"articulation", "articulation", "HDF5: per interaction the joint type, axis, origin, radius, range, residual, BIC of each model; the front's "
                                         "width, height and depth from the scans before and after (dataset episodes)"},
        {"diffs", "interaction_diffs", "folder: per episode the points only the scan after opening has (PCD; label 1: the front that moved, 2: its face, measured)", false, false, OutputKind::Folder},
@@ -113,6 +115,22 @@ int main(int argc, char** argv) {
       throw semap::InputError(resolve ? ctx.input("hypotheses").string() : "semap-interact",
                               "resolving fronts needs --in dataset, cloud, planes, fixtures, hypotheses and --out fronts together");
     std::vector<in::Opening> openings;
+    // The map's frame is its first scan's pose estimate: far from that scan, the estimate's
+    // yaw error alone moves an episode's odometry guess by decimetres in the map (2 degrees at
+    // 12 m: 42 cm on the IAI apartment). The registered scan nearest the episode maps its
+    // estimate into the map as that scan's own registration did.
+    const semap::ScanPoses registration = ctx.has_input("poses") ? semap::read_scan_poses(ctx.input("poses")) : semap::ScanPoses{};
+    if (ctx.has_input("poses") && registration.odometry.empty())
+      throw semap::InputError(ctx.input("poses").string(), "has no /odometry: not a registration's poses");
+    auto map_from_odometry_near = [&](const Eigen::Isometry3d& estimate) {
+      int nearest = -1;
+      for (std::size_t i = 0; i < registration.odometry.size(); ++i)
+        if (registration.registered[i] && (nearest < 0 || (registration.odometry[i].translation() - estimate.translation()).norm() <
+                                                              (registration.odometry[std::size_t(nearest)].translation() - estimate.translation()).norm()))
+          nearest = int(i);
+      if (nearest < 0) return estimate;
+      return Eigen::Isometry3d(registration.map_from_scan[std::size_t(nearest)] * registration.odometry[std::size_t(nearest)].inverse() * estimate);
+    };
     // All sweeps of a raw scan in its scan frame.
     auto scan_points = [](const semap::RawScan& scan) {
       std::vector<Eigen::Vector3f> points;
@@ -139,7 +157,8 @@ int main(int argc, char** argv) {
         fronts.back() = in::measure_front(before, scan_points(raw_after), f, positions, diff, sensor_of(raw_after), sensor_of(raw_before));
         if (resolve)
           openings.push_back({runs[r].first, f, fronts.back(), positions, before,
-                              semap::planar_isometry(raw_before.odometry_x, raw_before.odometry_y, raw_before.odometry_yaw)});
+                              map_from_odometry_near(semap::planar_isometry(raw_before.odometry_x, raw_before.odometry_y,
+                                                                            raw_before.odometry_yaw))});
         const auto& m = fronts.back();
         if (m.valid)
           log.info("{}: front {:.3f} x {:.3f} m, depth {:.3f} m ({} of {} points that appeared)", runs[r].first, m.width, m.height, m.depth,

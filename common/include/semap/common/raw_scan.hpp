@@ -57,6 +57,7 @@ struct ScanPoses {
   std::vector<std::string> names;
   std::vector<Eigen::Isometry3d> map_from_scan;
   std::vector<bool> registered;
+  std::vector<Eigen::Isometry3d> odometry;  // the guess each scan started from (empty when the file has none)
 };
 ScanPoses read_scan_poses(const std::filesystem::path& path);  // InputError naming the file
 
