@@ -35,9 +35,10 @@ def run(scene, out, threads, extra):
 
 
 def generated_kitchen_urdf(out):
-    """The default generated kitchen written as URDF by the simulator (its dataset's scene.urdf)."""
-    subprocess.run([str(ROOT / "build/bin/semap-simulate"), "--config", str(ROOT / "configs/datasets/kitchen-small.toml"), "--seed", "1",
-                    "--out", f"dataset={out}"], check=True, stderr=subprocess.DEVNULL)
+    """A small generated kitchen with an oven (seed 3: four knobs over a bottom-hinged door), its handles and knobs
+    meshes, written as URDF by the simulator (its dataset's scene.urdf and meshes/)."""
+    subprocess.run([str(ROOT / "build/bin/semap-simulate"), "--config", str(ROOT / "configs/datasets/kitchen-small.toml"), "--seed", "3",
+                    "--set", "simulate.mesh_fixtures=true", "--out", f"dataset={out}"], check=True, stderr=subprocess.DEVNULL)
     return out / "scene.urdf"
 
 
@@ -80,7 +81,7 @@ def main():
     shutil.rmtree(out, ignore_errors=True)
     out.mkdir(parents=True)
     scenes = [("IAI apartment", APARTMENT, ["--set", "simulate.skip_missing_meshes=true"]), ("IAS kitchen", IAS, []),
-              ("generated kitchen (kitchen-small, seed 1, as URDF)", generated_kitchen_urdf(out / "generated-dataset"), [])]
+              ("generated kitchen (kitchen-small, seed 3, an oven, mesh handles and knobs, as URDF)", generated_kitchen_urdf(out / "generated-dataset"), [])]
     rows = []
     for name, scene, extra in scenes:
         if not scene.exists():
