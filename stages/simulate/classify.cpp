@@ -3,6 +3,7 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "box_grid.hpp"
 #include "semap/common/pointcloud.hpp"
 #include "urdf_scene.hpp"
 
@@ -13,8 +14,7 @@ namespace {
 Eigen::AlignedBox3d own_box(const Scene& scene, const std::vector<Eigen::Isometry3d>& poses, int link) {
   Eigen::AlignedBox3d box;
   for (const auto& v : scene.links[link].visuals) {
-    const auto local = visual_bounds(v);
-    for (int c = 0; c < 8; ++c) box.extend(poses[link] * local.corner(Eigen::AlignedBox3d::CornerType(c)));
+    box.extend(transformed_box(visual_bounds(v), poses[link]));
   }
   return box;
 }
@@ -48,54 +48,6 @@ std::vector<int> fronts_above(const Scene& scene) {
   }
   return above;
 }
-
-// Boxes by the 0.25 m xy cells they cover, so a link's neighbours are found without a pass over
-// every link (a URDF of 100 000 links took 224 s in classify); boxes over 16 cells across
-// (floors, walls) are in one list every query reads.
-class BoxGrid {
- public:
-  explicit BoxGrid(const std::vector<Eigen::AlignedBox3d>& boxes) : boxes_(boxes) {
-    for (std::size_t i = 0; i < boxes.size(); ++i) {
-      if (boxes[i].isEmpty()) continue;
-      const auto [x0, y0] = cell(boxes[i].min().head<2>());
-      const auto [x1, y1] = cell(boxes[i].max().head<2>());
-      if (std::int64_t(x1) - x0 > 16 || std::int64_t(y1) - y0 > 16) {
-        large_.push_back(i);
-        continue;
-      }
-      for (int x = x0; x <= x1; ++x)
-        for (int y = y0; y <= y1; ++y) cells_[key(x, y)].push_back(i);
-    }
-  }
-  // The boxes whose xy extent may come within `margin` of [lo, hi], ascending (so sums over
-  // them add in the same order as a pass over all links).
-  std::vector<std::size_t> near(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double margin) const {
-    const auto [x0, y0] = cell(lo - Eigen::Vector2d::Constant(margin));
-    const auto [x1, y1] = cell(hi + Eigen::Vector2d::Constant(margin));
-    std::vector<std::size_t> out = large_;
-    if ((double(x1) - x0 + 1) * (double(y1) - y0 + 1) > double(boxes_.size())) {  // a wide query: every box is cheaper
-      out.clear();
-      for (std::size_t i = 0; i < boxes_.size(); ++i) out.push_back(i);
-      return out;
-    }
-    for (int x = x0; x <= x1; ++x)
-      for (int y = y0; y <= y1; ++y)
-        if (const auto it = cells_.find(key(x, y)); it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
-  }
-
- private:
-  static std::pair<int, int> cell(const Eigen::Vector2d& p) {
-    auto index = [](double v) { return std::isfinite(v) ? int(std::clamp(std::floor(v / 0.25), -1e9, 1e9)) : 0; };
-    return {index(p.x()), index(p.y())};
-  }
-  static std::int64_t key(int x, int y) { return (std::int64_t(x) << 32) ^ std::uint32_t(y); }
-  const std::vector<Eigen::AlignedBox3d>& boxes_;
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;
-  std::vector<std::size_t> large_;
-};
 
 // The box of a link's own visuals in its own frame.
 Eigen::AlignedBox3d local_box(const Link& link) {
@@ -178,12 +130,7 @@ Axis axis_of(const Scene& scene, const std::vector<Eigen::Isometry3d>& poses, co
 
 // A link's own box in another link's frame.
 Eigen::AlignedBox3d box_in_frame(const Scene& scene, const std::vector<Eigen::Isometry3d>& poses, int frame, int link) {
-  Eigen::AlignedBox3d out;
-  const auto box = local_box(scene.links[link]);
-  if (box.isEmpty()) return out;
-  const Eigen::Isometry3d t = poses[frame].inverse() * poses[link];
-  for (int c = 0; c < 8; ++c) out.extend(t * box.corner(Eigen::AlignedBox3d::CornerType(c)));
-  return out;
+  return transformed_box(local_box(scene.links[link]), poses[frame].inverse() * poses[link]);
 }
 
 // A front's body in its own frame: its panel and the parts fixed to it that are more than 8 cm
@@ -246,9 +193,7 @@ bool solid_top(const Link& link, const Eigen::Isometry3d& world_from_link, const
     if (v.shape != Shape::Mesh) {
       // A box, cylinder or sphere covers its world box from above (the table's top; a shelf
       // frame's two sides cover a strip of their footprint).
-      Eigen::AlignedBox3d world;
-      const auto local = visual_bounds(v);
-      for (int c = 0; c < 8; ++c) world.extend(world_from_link * local.corner(Eigen::AlignedBox3d::CornerType(c)));
+      const Eigen::AlignedBox3d world = transformed_box(visual_bounds(v), world_from_link);
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
           const Eigen::Vector2d p = cell_point(i, j);
@@ -291,9 +236,7 @@ bool on_legs(const Link& link, const Eigen::Isometry3d& world_from_link, const E
           box.min().head<2>() + box.sizes().head<2>().cwiseProduct(Eigen::Vector2d((i + 0.5) / n, (j + 0.5) / n));
       for (const auto& v : link.visuals) {
         if (v.shape == Shape::Mesh) return false;
-        Eigen::AlignedBox3d world;
-        const auto local = visual_bounds(v);
-        for (int c = 0; c < 8; ++c) world.extend(world_from_link * local.corner(Eigen::AlignedBox3d::CornerType(c)));
+        const Eigen::AlignedBox3d world = transformed_box(visual_bounds(v), world_from_link);
         if (world.contains(Eigen::Vector3d(p.x(), p.y(), mid))) {
           ++inside;
           break;

@@ -74,11 +74,7 @@ std::optional<Pose2> find_standpoint(const FloorGrid& grid, const std::vector<st
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& [cost, at] : candidates) {
-    const int ix = int(std::floor((at.x() - grid.origin.x()) / grid.resolution)),
-              iy = int(std::floor((at.y() - grid.origin.y()) / grid.resolution));
-    if (ix < 0 || iy < 0 || ix >= grid.nx || iy >= grid.ny ||
-        !reachable[std::size_t(iy) * std::size_t(grid.nx) + std::size_t(ix)])
-      continue;
+    if (!grid.holds(reachable, at)) continue;
     const Eigen::Vector2d facing = handle.head<2>() - at;
     return Pose2{at.x(), at.y(), std::atan2(facing.y(), facing.x())};
   }

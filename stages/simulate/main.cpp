@@ -68,8 +68,7 @@ std::vector<semap::simulate::Pose2> given_poses(const std::filesystem::path& pat
     if (!(fields >> pose.y >> yaw_deg) || (fields >> rest) || !std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(yaw_deg))
       throw semap::InputError(path.string(), "line " + std::to_string(number) + " is not 'x y yaw_deg'");
     pose.yaw = yaw_deg * M_PI / 180;
-    const int ix = int(std::floor((pose.x - grid.origin.x()) / grid.resolution)), iy = int(std::floor((pose.y - grid.origin.y()) / grid.resolution));
-    if (ix < 0 || iy < 0 || ix >= grid.nx || iy >= grid.ny || !fits[std::size_t(iy) * std::size_t(grid.nx) + std::size_t(ix)])
+    if (!grid.holds(fits, {pose.x, pose.y}))
       throw semap::InputError(path.string(), "line " + std::to_string(number) + ": the robot does not fit at " + std::to_string(pose.x) + ", " +
                                                  std::to_string(pose.y) + " (within " + std::to_string(clearance) + " m of something, or outside the room)");
     poses.push_back(pose);
@@ -145,11 +144,7 @@ std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene
     const Eigen::Vector2d back = Eigen::Vector2d(stand->x - grasp.x(), stand->y - grasp.y()).normalized();
     const Eigen::Vector2d far =
         Eigen::Vector2d(stand->x, stand->y) + std::max(0.0, plan.view_distance - plan.standoff) * back;
-    const int fx = int(std::floor((far.x() - grid.origin.x()) / grid.resolution)),
-              fy = int(std::floor((far.y() - grid.origin.y()) / grid.resolution));
-    const bool far_fits = fx >= 0 && fy >= 0 && fx < grid.nx && fy < grid.ny &&
-                          fits[std::size_t(fy) * std::size_t(grid.nx) + std::size_t(fx)];
-    const sim::Pose2 view = far_fits ? sim::Pose2{far.x(), far.y(), stand->yaw} : *stand;
+    const sim::Pose2 view = grid.holds(fits, far) ? sim::Pose2{far.x(), far.y(), stand->yaw} : *stand;
     // A handle the robot cannot see (a dishwasher's rack behind its closed door) it cannot grasp.
     const Eigen::Vector3f eye(float(stand->x), float(stand->y), float(params.laser.mount.z()));
     const Eigen::Vector3f to_handle = grasp.cast<float>() - eye;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <queue>
 
+#include "box_grid.hpp"
 #include "semap/common/log.hpp"
 #include "semap/common/random.hpp"
 
@@ -44,9 +45,7 @@ void block_mesh_triangles(FloorGrid& grid, const Visual& visual, const Eigen::Is
     for (int i = 0; i <= n; ++i)
       for (int j = 0; i + j <= n; ++j) {
         const Eigen::Vector2d p = (a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n)).head<2>();
-        const int ix = int(std::floor((p.x() - grid.origin.x()) / grid.resolution));
-        const int iy = int(std::floor((p.y() - grid.origin.y()) / grid.resolution));
-        if (ix >= 0 && iy >= 0 && ix < grid.nx && iy < grid.ny) grid.blocked[std::size_t(iy) * grid.nx + ix] = 1;
+        if (const std::ptrdiff_t cell = grid.cell_at(p); cell >= 0) grid.blocked[std::size_t(cell)] = 1;
       }
   }
 }
@@ -60,9 +59,7 @@ FloorGrid floor_grid(const Scene& scene, double resolution, double robot_height)
   std::vector<std::pair<const Visual*, Eigen::Isometry3d>> meshes;
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
     for (const auto& v : scene.links[l].visuals) {
-      const auto local = visual_bounds(v);
-      Eigen::AlignedBox3d world;
-      for (int c = 0; c < 8; ++c) world.extend(poses[l] * local.corner(Eigen::AlignedBox3d::CornerType(c)));
+      const Eigen::AlignedBox3d world = transformed_box(visual_bounds(v), poses[l]);
       floor_area.extend(world);
       if (!(world.max().z() > 0.05 && world.min().z() < robot_height)) continue;
       if (v.shape == Shape::Mesh)
@@ -145,6 +142,30 @@ std::vector<int> shortest_paths(const FloorGrid& grid, const std::vector<std::ui
   return previous;
 }
 
+// Marks with `label` every cell of `mask` 8-connected to `start` that `area` has unmarked (-1);
+// how many it marked.
+std::size_t flood(const FloorGrid& grid, const std::vector<std::uint8_t>& mask, int start, int label,
+                  std::vector<int>& area) {
+  std::vector<int> stack = {start};
+  area[std::size_t(start)] = label;
+  std::size_t size = 0;
+  while (!stack.empty()) {
+    const int cell = stack.back();
+    stack.pop_back();
+    ++size;
+    const int x = cell % grid.nx, y = cell / grid.nx;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= grid.nx || ny >= grid.ny) continue;
+        const int next = ny * grid.nx + nx;
+        if (mask[std::size_t(next)] && area[std::size_t(next)] < 0)
+          area[std::size_t(next)] = label, stack.push_back(next);
+      }
+  }
+  return size;
+}
+
 // A cell of the largest 8-connected area of free cells (ties: the area whose first cell comes first).
 int largest_free_area_cell(const FloorGrid& grid, const std::vector<std::uint8_t>& mask,
                            const std::vector<int>& free_cells) {
@@ -152,23 +173,8 @@ int largest_free_area_cell(const FloorGrid& grid, const std::vector<std::uint8_t
   int best = free_cells.front();
   std::size_t best_size = 0;
   for (int seed : free_cells) {
-    if (area[seed] >= 0) continue;
-    std::vector<int> stack = {seed};
-    area[seed] = seed;
-    std::size_t size = 0;
-    while (!stack.empty()) {
-      const int cell = stack.back();
-      stack.pop_back();
-      ++size;
-      const int x = cell % grid.nx, y = cell / grid.nx;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = x + dx, ny = y + dy;
-          if (nx < 0 || ny < 0 || nx >= grid.nx || ny >= grid.ny) continue;
-          const int next = ny * grid.nx + nx;
-          if (mask[next] && area[next] < 0) area[next] = seed, stack.push_back(next);
-        }
-    }
+    if (area[std::size_t(seed)] >= 0) continue;
+    const std::size_t size = flood(grid, mask, seed, seed, area);
     if (size > best_size) best_size = size, best = seed;
   }
   return best;
@@ -181,20 +187,9 @@ std::vector<std::uint8_t> reachable_from(const FloorGrid& grid, const std::vecto
   std::vector<std::uint8_t> reached(mask.size(), 0);
   const int start = cell_of(grid, from);
   if (!mask[std::size_t(start)]) return reached;
-  std::vector<int> stack = {start};
-  reached[std::size_t(start)] = 1;
-  while (!stack.empty()) {
-    const int cell = stack.back();
-    stack.pop_back();
-    const int x = cell % grid.nx, y = cell / grid.nx;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int nx = x + dx, ny = y + dy;
-        if (nx < 0 || ny < 0 || nx >= grid.nx || ny >= grid.ny) continue;
-        const std::size_t next = std::size_t(ny) * std::size_t(grid.nx) + std::size_t(nx);
-        if (mask[next] && !reached[next]) reached[next] = 1, stack.push_back(int(next));
-      }
-  }
+  std::vector<int> area(mask.size(), -1);
+  flood(grid, mask, start, 0, area);
+  for (std::size_t i = 0; i < area.size(); ++i) reached[i] = area[i] == 0;
   return reached;
 }
 

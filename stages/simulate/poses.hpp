@@ -1,6 +1,8 @@
 #pragma once
 // Where the robot stands: scan poses spread over the free floor, and the navigation grid they
 // are chosen on (cells blocked by anything between the floor and the robot's height).
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -18,6 +20,17 @@ struct FloorGrid {
   int nx = 0, ny = 0;
   std::vector<std::uint8_t> blocked;  // row-major, y rows
   bool is_blocked(int ix, int iy) const { return ix < 0 || iy < 0 || ix >= nx || iy >= ny || blocked[std::size_t(iy) * nx + ix]; }
+  // The row-major index of the cell holding world point `p`, or -1 outside the grid.
+  std::ptrdiff_t cell_at(const Eigen::Vector2d& p) const {
+    const double fx = std::floor((p.x() - origin.x()) / resolution), fy = std::floor((p.y() - origin.y()) / resolution);
+    if (!(fx >= 0 && fy >= 0 && fx < nx && fy < ny)) return -1;
+    return std::ptrdiff_t(fy) * nx + std::ptrdiff_t(fx);
+  }
+  // Whether `mask` (one flag per cell) holds at world point `p`; false outside the grid.
+  bool holds(const std::vector<std::uint8_t>& mask, const Eigen::Vector2d& p) const {
+    const std::ptrdiff_t cell = cell_at(p);
+    return cell >= 0 && mask[std::size_t(cell)] != 0;
+  }
 };
 
 // Blocked cells: any geometry overlapping heights [0.05, robot_height] m.

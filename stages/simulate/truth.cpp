@@ -1,10 +1,9 @@
 #include "truth.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <map>
-#include <unordered_map>
+
+#include "box_grid.hpp"
 
 namespace semap::simulate {
 namespace {
@@ -55,51 +54,18 @@ bool knob_controls(const TruthObject& knob, const TruthObject& door) {
   return across <= f.width / 2 && k.z() >= f.bottom && k.z() <= f.top + 0.35 && out <= 0.15;
 }
 
-// Knobs by the 0.5 m xy cell they are in, so a door looks at the knobs near it only (a model of
-// 50 000 doors and knobs would otherwise cost their product).
-class KnobGrid {
- public:
-  explicit KnobGrid(const std::vector<TruthObject>& objects) {
-    for (std::size_t i = 0; i < objects.size(); ++i)
-      if (objects[i].type == ObjectType::Knob)
-        cells_[key(cell(objects[i].pose.translation().x()), cell(objects[i].pose.translation().y()))].push_back(int(i));
-  }
-  // The knobs within `radius` (xy) of `centre`, ascending.
-  std::vector<int> near(const Eigen::Vector3d& centre, double radius) const {
-    std::vector<int> out;
-    if (cells_.empty()) return out;
-    const std::int64_t x0 = cell(centre.x() - radius), x1 = cell(centre.x() + radius), y0 = cell(centre.y() - radius),
-                       y1 = cell(centre.y() + radius);
-    if ((x1 - x0 + 1) * (y1 - y0 + 1) > std::int64_t(cells_.size())) {
-      for (const auto& [k, list] : cells_) out.insert(out.end(), list.begin(), list.end());
-    } else {
-      for (std::int64_t x = x0; x <= x1; ++x)
-        for (std::int64_t y = y0; y <= y1; ++y)
-          if (const auto it = cells_.find(key(x, y)); it != cells_.end())
-            out.insert(out.end(), it->second.begin(), it->second.end());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-
- private:
-  static std::int64_t cell(double v) {
-    return std::isfinite(v) ? std::int64_t(std::clamp(std::floor(v / 0.5), -1e9, 1e9)) : 0;
-  }
-  static std::int64_t key(std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xffffffff); }
-  std::unordered_map<std::int64_t, std::vector<int>> cells_;
-};
-
 // The knobs a door's face controls (knob_controls), by the grid.
-std::vector<int> knobs_over(const std::vector<TruthObject>& objects, const KnobGrid& knobs, const TruthObject& door) {
+// (A model of 50 000 doors and knobs would cost their product without the grid.)
+std::vector<int> knobs_over(const std::vector<TruthObject>& objects, const BoxGrid& knobs, const TruthObject& door) {
   const DoorFace f = door_face(door);
+  const Eigen::Vector2d centre = f.centre.head<2>(), reach = Eigen::Vector2d::Constant(f.width / 2 + 0.2);
   std::vector<int> out;
-  for (const int k : knobs.near(f.centre, f.width / 2 + 0.2))
-    if (knob_controls(objects[std::size_t(k)], door)) out.push_back(k);
+  for (const std::size_t k : knobs.near(centre - reach, centre + reach, 0.0))
+    if (objects[k].type == ObjectType::Knob && knob_controls(objects[k], door)) out.push_back(int(k));
   return out;
 }
 
-std::string container_kind(const Scene& scene, const std::vector<TruthObject>& objects, const KnobGrid& knobs,
+std::string container_kind(const Scene& scene, const std::vector<TruthObject>& objects, const BoxGrid& knobs,
                            const TruthObject& front) {
   if (!scene.links[front.link].container.empty()) return scene.links[front.link].container;
   if (front.type == ObjectType::Drawer) return "drawer";
@@ -145,7 +111,7 @@ std::vector<TruthObject> truth_objects(const Scene& scene) {
     const Eigen::Isometry3d owner_from_link = poses[objects[o].link].inverse() * poses[l];
     for (const auto& v : scene.links[l].visuals) {
       const auto box = visual_bounds(v);
-      for (int c = 0; c < 8; ++c) boxes[o].extend(owner_from_link * box.corner(Eigen::AlignedBox3d::CornerType(c)));
+      boxes[o].extend(transformed_box(box, owner_from_link));
     }
   }
   for (std::size_t o = 0; o < objects.size(); ++o) {
@@ -178,7 +144,10 @@ std::vector<TruthObject> truth_objects(const Scene& scene) {
       j = scene.links[joint.parent].parent_joint;
     }
   }
-  const KnobGrid knobs(objects);
+  std::vector<Eigen::AlignedBox3d> knob_points(objects.size());  // empty but for knobs: the grid holds those alone
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    if (objects[i].type == ObjectType::Knob) knob_points[i].extend(objects[i].pose.translation());
+  const BoxGrid knobs(knob_points);
   for (auto& o : objects)
     if (o.type == ObjectType::Drawer || o.type == ObjectType::Door)
       o.container = container_kind(scene, objects, knobs, o);

@@ -47,8 +47,10 @@ std::pair<fs::path, std::string> resolve_mesh(const std::string& name, const fs:
     // package://pkg/rest: pkg as ROS finds it (ROS_PACKAGE_PATH), else a folder above the file
     const std::string rest = path.substr(10);
     const std::string pkg = rest.substr(0, rest.find('/'));
-    if (const auto found = find_ros_package(pkg, file)) return {*found / rest.substr(rest.find('/') + 1), ""};
-    return {fs::path(), ": package " + pkg + " not found on ROS_PACKAGE_PATH or above the file"};
+    const auto found = find_ros_package(pkg, file);
+    if (!found) return {fs::path(), ": package " + pkg + " not found on ROS_PACKAGE_PATH or above the file"};
+    path = fs::absolute(*found / rest.substr(rest.find('/') + 1))
+               .string();  // a ROS_PACKAGE_PATH entry may be relative to the working folder
   }
   const fs::path resolved = fs::path(path).is_absolute() ? fs::path(path) : file.parent_path() / path;
   return {resolved, fs::is_regular_file(resolved) ? "" : " not found (" + resolved.string() + ")"};
@@ -84,8 +86,7 @@ std::optional<std::uint32_t> material_colour(const aiMaterial& material, const f
 // False when the mesh file does not exist and `skip_missing` says to leave its visual out.
 bool load_mesh(Visual& visual, const urdf::Mesh& mesh, const fs::path& file, const std::string& link, bool urdf_colour,
                bool skip_missing) {
-  auto [path, missing] = resolve_mesh(mesh.filename, file);
-  if (missing.empty() && !fs::is_regular_file(path)) missing = " not found (" + path.string() + ")";
+  const auto [path, missing] = resolve_mesh(mesh.filename, file);
   if (!missing.empty()) {
     if (skip_missing) return false;
     throw InputError(file.string(), "link " + link + ": mesh " + mesh.filename + missing +
