@@ -80,14 +80,15 @@ def main():
     out = Path(args.out)
     shutil.rmtree(out, ignore_errors=True)
     out.mkdir(parents=True)
-    scenes = [("IAI apartment", APARTMENT, ["--set", "simulate.skip_missing_meshes=true"]), ("IAS kitchen", IAS, []),
-              ("generated kitchen (kitchen-small, seed 3, an oven, mesh handles and knobs, as URDF)", generated_kitchen_urdf(out / "generated-dataset"), [])]
+    scenes = [("IAI apartment", "apartment", APARTMENT, ["--set", "simulate.skip_missing_meshes=true"]), ("IAS kitchen", "ias", IAS, []),
+              ("generated kitchen (kitchen-small, seed 3, an oven, mesh handles and knobs, as URDF)", "generated",
+               generated_kitchen_urdf(out / "generated-dataset"), [])]
     rows = []
-    for name, scene, extra in scenes:
+    for name, folder, scene, extra in scenes:
         if not scene.exists():
             rows.append((name, None, f"not run: {scene} is missing (make -f Makefile.data ...)"))
             continue
-        run_dir = out / name.split(" ")[1].lower()
+        run_dir = out / folder
         code, wall, stderr = run(scene, run_dir, args.threads, extra)
         rows.append((name, (code, wall, figures(run_dir) if code == 0 else None), stderr.strip().splitlines()[-1:] if code else ""))
 
@@ -110,7 +111,10 @@ def main():
             f = result[2]
             lines.append(f"| {name} | {f['truth']} | {f['opened']} | {f['registration']} | {f['handles']} | {f['knobs']} | {f['joints']} | "
                          f"{f['containers']} | {f['queries']} |")
-    lines.append("")
+    lines += ["", "The generated kitchen's figures swing with where its 32 scan poses fall: no pose fits in the 0.96 m aisle between its "
+              "counter and its table (0.45 m clearance on the simulator's 10 cm floor grid), so its fronts are seen from 1.5 m or more. "
+              "Since its four wall boards are taken as its own room (no second room around it), the poses moved and 4 of its 9 handles "
+              "are found, against 9 of 9 (and 7 false) the day before.", ""]
     target = ROOT / "benchmarks/results/urdf_scene.md"
     target.write_text("\n".join(lines))
     print(target.read_text())

@@ -1,5 +1,6 @@
 // Object types of a URDF scene from its structure and shapes (see urdf_scene.hpp).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <unordered_map>
 
@@ -468,16 +469,24 @@ void classify(Scene& scene) {
 void enclose_in_room(Scene& scene, double margin, double height) {
   bool floor = false, ceiling = false;
   const auto bounds = world_bounds(scene);
-  // A model with its own walls around it (a flat) gets a floor and a ceiling under and over them, no second room.
-  bool walls = false;
+  // A model with its own walls on all four sides (a flat's one mesh, or a kitchen's four boards) gets a
+  // floor and a ceiling under and over them, no second room. A side has a wall when one reaches
+  // within 30 cm of it along half its length.
+  std::array<bool, 4> sides = {false, false, false, false};  // x min, x max, y min, y max
   const auto poses = scene.world_from_link();
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
     floor |= scene.links[l].type == ObjectType::Floor;
     ceiling |= scene.links[l].type == ObjectType::Ceiling;
     if (scene.links[l].type != ObjectType::Wall) continue;
     const auto box = own_box(scene, poses, int(l));
-    walls |= (box.sizes().head<2>().array() >= 0.8 * bounds.sizes().head<2>().array()).all();
+    for (int axis = 0; axis < 2; ++axis) {
+      const int other = 1 - axis;
+      if (box.sizes()[other] < 0.5 * bounds.sizes()[other]) continue;
+      sides[2 * axis] = sides[2 * axis] || box.min()[axis] <= bounds.min()[axis] + 0.3;
+      sides[2 * axis + 1] = sides[2 * axis + 1] || box.max()[axis] >= bounds.max()[axis] - 0.3;
+    }
   }
+  const bool walls = std::all_of(sides.begin(), sides.end(), [](bool side) { return side; });
   if (walls) margin = 0;
   const Eigen::Vector2d lo = bounds.min().head<2>() - Eigen::Vector2d::Constant(margin);
   const Eigen::Vector2d hi = bounds.max().head<2>() + Eigen::Vector2d::Constant(margin);

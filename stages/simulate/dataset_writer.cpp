@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "box_grid.hpp"
 #include "semap/common/atomic_file.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
@@ -230,10 +231,13 @@ void write_topdown(const std::filesystem::path& path, const RayCaster& caster, c
   const auto bounds = world_bounds(scene);
   const double resolution = 0.01;  // m per pixel
   const int width = std::max(1, int((bounds.sizes().x()) / resolution)), height = std::max(1, int(bounds.sizes().y() / resolution));
-  // Orthographic view from just under the highest ceiling object, looking down.
+  // Orthographic view from just under the lowest ceiling's underside, looking down.
   double top = bounds.max().z() + 0.5;
+  const auto poses = scene.world_from_link();
   for (std::size_t l = 0; l < scene.links.size(); ++l)
-    if (scene.links[l].type == ObjectType::Ceiling) top = std::min(top, bounds.max().z() - 0.06);
+    if (scene.links[l].type == ObjectType::Ceiling)
+      for (const auto& v : scene.links[l].visuals)
+        top = std::min(top, transformed_box(visual_bounds(v), poses[l]).min().z() - 0.01);
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u) {

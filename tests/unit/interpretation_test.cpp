@@ -334,6 +334,33 @@ TEST(Fixtures, AFewLoneRangeOutliersInFrontOfAFrontAreNoKnob) {
   EXPECT_EQ(room_fixtures(room, without).knobs.size(), 2u);  // by its shape alone the outliers' cluster is a knob
 }
 
+// Two of an oven's knobs 12 cm apart, 3 cm in front of a front, with a few range-noise points
+// scattered between them that chain them into one cluster about as long as wide: two knobs,
+// each where it is, and no bar.
+TEST(Fixtures, KnobsChainedByNoiseIntoABlobAreKnobsNotABar) {
+  auto room = testing::synthetic_room();
+  const double y = testing::SyntheticRoom::kFrontY + 0.03, z = 0.55;
+  std::vector<Eigen::Vector3d> knobs;
+  for (int k = 0; k < 2; ++k)
+    for (double dx = -0.02; dx <= 0.0201; dx += 0.01)
+      for (double dz = -0.02; dz <= 0.0201; dz += 0.01)
+        if (dx * dx + dz * dz <= 0.02 * 0.02 + 1e-9) knobs.emplace_back(0.8 + 0.12 * k + dx, y, z + dz);
+  const std::vector<Eigen::Vector3d> noise = {{0.84, y, z + 0.04}, {0.86, y, z + 0.07}, {0.88, y, z + 0.04},
+                                              {0.84, y, z - 0.04}, {0.86, y, z - 0.07}, {0.88, y, z - 0.04}};
+  add_front_facing_points(room, knobs);
+  add_front_facing_points(room, noise);
+  const auto found = room_fixtures(room, fixtures::Params{});
+  EXPECT_TRUE(handles_at_height(found, room, z).empty());
+  std::vector<double> at;
+  for (const auto& knob : found.knobs) {
+    const Eigen::Vector3d centre = room.world_from_room.inverse() * knob.centre;
+    if (std::abs(centre.z() - z) < 0.03) at.push_back(centre.x());
+  }
+  std::sort(at.begin(), at.end());
+  ASSERT_EQ(at.size(), 2u);
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(at[std::size_t(k)], 0.8 + 0.12 * k, 0.015);
+}
+
 // The room as a sampled map: each surface point stands for `surface` laser points, the bars'
 // and the knob's for `fixture`.
 testing::SyntheticRoom counted_room(std::uint32_t surface, std::uint32_t fixture) {

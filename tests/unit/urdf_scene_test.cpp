@@ -316,6 +316,36 @@ TEST_F(UrdfTest, ABlocksFreeTopIsASupportSurface) {
   EXPECT_NE(loaded.scene.links[loaded.scene.find_link("board")].type, ObjectType::None);
 }
 
+// A kitchen whose walls are four boards (as semap writes its generated kitchens): the room is
+// its own, with a floor and ceiling added; a model with walls on two sides only gets walls around.
+TEST_F(UrdfTest, FourWallBoardsAreTheModelsOwnRoomTwoAreNot) {
+  auto scene_with_walls = [&](int walls) {
+    std::string urdf =
+        "<robot name=\"s\"><link name=\"room\"/>"
+        "<link name=\"block\"><visual><origin xyz=\"2 0.3 0.45\"/><geometry><box size=\"1.2 0.6 0.9\"/>"
+        "</geometry></visual></link><joint name=\"b\" type=\"fixed\"><parent link=\"room\"/>"
+        "<child link=\"block\"/></joint>";
+    const char* boards[4] = {
+        "2 -0.05 1.35\"/><geometry><box size=\"4.2 0.1 2.7", "2 3.55 1.35\"/><geometry><box size=\"4.2 0.1 2.7",
+        "-0.05 1.75 1.35\"/><geometry><box size=\"0.1 3.5 2.7", "4.05 1.75 1.35\"/><geometry><box size=\"0.1 3.5 2.7"};
+    for (int w = 0; w < walls; ++w)
+      urdf += "<link name=\"wall_" + std::to_string(w) + "\"><visual><origin xyz=\"" + boards[w] +
+              "\"/></geometry></visual></link><joint name=\"w" + std::to_string(w) +
+              "\" type=\"fixed\"><parent link=\"room\"/><child link=\"wall_" + std::to_string(w) + "\"/></joint>";
+    testing::write_text(dir / "s.urdf", urdf + "</robot>");
+    UrdfScene loaded = load_urdf_scene(dir / "s.urdf");
+    for (int w = 0; w < walls; ++w)
+      EXPECT_EQ(loaded.scene.links[std::size_t(loaded.scene.find_link("wall_" + std::to_string(w)))].type,
+                ObjectType::Wall);
+    enclose_in_room(loaded.scene, 1.0, 2.75);
+    return loaded.scene;
+  };
+  const Scene own = scene_with_walls(4);
+  EXPECT_EQ(own.find_link("room_wall_south"), -1);
+  EXPECT_GE(own.find_link("room_floor"), 0);
+  EXPECT_GE(scene_with_walls(2).find_link("room_wall_south"), 0);
+}
+
 // The IAI apartment (another lab's model: Collada meshes, mesh handles, empty frames between
 // joints, its own walls), typed from structure: the counts are the model's own, by hand from its
 // joints and links (issue 31).
