@@ -244,18 +244,32 @@ json labelled_surface_metrics(const fs::path& surfaces, const fs::path& cloud_pa
     table[i] = valid[i] && cloud.labels[i] >= 1 && cloud.labels[i] <= 9;
     table_points += table[i];
   }
-  std::size_t largest = 0;
-  for (std::size_t k = 1; k < found.size(); ++k)
-    if (found[k].indices.size() > found[largest].indices.size()) largest = k;
-  if (!found.empty())
-    for (auto i : found[largest].indices) {
+  // The surface the table's labels overlap most is the table (not the largest: a wall or the
+  // floor can be larger); a table in pieces is reported as split, each piece holding at least
+  // 5 % of the table's points.
+  std::vector<std::size_t> on_table(found.size(), 0);
+  for (std::size_t k = 0; k < found.size(); ++k)
+    for (auto i : found[k].indices) {
       if (i >= cloud.size()) throw InputError(surfaces.string(), "a point index is beyond " + cloud_path.filename().string());
-      detected[i] = valid[i];
+      on_table[k] += table[i];
     }
+  std::size_t best = 0, pieces = 0;
+  for (std::size_t k = 0; k < found.size(); ++k) {
+    if (on_table[k] > on_table[best]) best = k;
+    pieces += table_points > 0 && double(on_table[k]) >= 0.05 * double(table_points);
+  }
+  if (!found.empty())
+    for (auto i : found[best].indices) detected[i] = valid[i];
   std::size_t both = 0, either = 0;
   for (std::size_t i = 0; i < cloud.size(); ++i) both += table[i] && detected[i], either += table[i] || detected[i];
-  return {{"kind", "labelled_surface"}, {"cloud", cloud_path.filename().string()}, {"surfaces", found.size()}, {"table_points", table_points},
-          {"detected_points", found.empty() ? 0 : found[largest].indices.size()}, {"iou", either ? double(both) / double(either) : 0.0}};
+  return {{"kind", "labelled_surface"},
+          {"cloud", cloud_path.filename().string()},
+          {"surfaces", found.size()},
+          {"table_points", table_points},
+          {"detected_points", found.empty() ? 0 : found[best].indices.size()},
+          {"iou", either ? double(both) / double(either) : 0.0},
+          {"table_pieces", pieces},
+          {"split", pieces > 1}};
 }
 
 std::string surface_report(const json& m) {
@@ -263,8 +277,13 @@ std::string surface_report(const json& m) {
   out.setf(std::ios::fixed);
   out.precision(2);
   if (m.at("kind") == "labelled_surface") {
-    out << "# The largest surface against the points labelled table\n\n" << m.at("cloud").get<std::string>() << ": IoU "
-        << m.at("iou").get<double>() << " (" << m.at("detected_points") << " points detected, " << m.at("table_points") << " labelled table)\n";
+    out << "# The surface the table's labels overlap most against the points labelled table\n\n"
+        << m.at("cloud").get<std::string>() << ": IoU " << m.at("iou").get<double>() << " (" << m.at("detected_points")
+        << " points detected, " << m.at("table_points") << " labelled table)"
+        << (m.at("split").get<bool>()
+                ? "; the table is split into " + std::to_string(m.at("table_pieces").get<int>()) + " surfaces"
+                : "")
+        << "\n";
     return out.str();
   }
   out << "# Horizontal surfaces against the simulator's truth\n\n" << m.at("found") << " of " << m.at("truth_surfaces") << " truth surfaces found ("

@@ -14,6 +14,7 @@
 #include "semap/common/hdf5.hpp"
 #include "semap/common/raw_scan.hpp"
 #include "semap/common/text.hpp"
+#include "semap/common/union_find.hpp"
 
 namespace semap::semantic_map {
 namespace {
@@ -169,26 +170,21 @@ std::size_t snap_edges(std::vector<Eigen::Vector2d>& low, std::vector<Eigen::Vec
     };
     std::vector<Edge> edges;
     for (std::size_t i = 0; i < n; ++i) edges.push_back({i, false, low[i][axis]}), edges.push_back({i, true, high[i][axis]});
-    std::vector<std::size_t> root(edges.size());
-    std::iota(root.begin(), root.end(), 0);
-    auto find = [&](std::size_t a) {
-      while (root[a] != a) a = root[a] = root[root[a]];
-      return a;
-    };
+    UnionFind sets(edges.size());
     for (std::size_t a = 0; a < edges.size(); ++a)
       for (std::size_t b = a + 1; b < edges.size(); ++b) {
         const Edge &e = edges[a], &f = edges[b];
         if (e.rect == f.rect || std::abs(e.value - f.value) > distance) continue;
         if (!grown_overlap(low[e.rect], high[e.rect], low[f.rect], high[f.rect], distance)) continue;
-        root[find(a)] = find(b);
+        sets.join(b, a);
       }
     std::map<std::size_t, std::pair<double, int>> mean;
     for (std::size_t a = 0; a < edges.size(); ++a) {
-      auto& m = mean[find(a)];
+      auto& m = mean[sets.find(a)];
       m.first += edges[a].value, m.second += 1;
     }
     for (std::size_t a = 0; a < edges.size(); ++a) {
-      const auto& m = mean[find(a)];
+      const auto& m = mean[sets.find(a)];
       if (m.second < 2) continue;
       const double value = m.first / m.second;
       double& target = edges[a].is_high ? high[edges[a].rect][axis] : low[edges[a].rect][axis];

@@ -14,35 +14,56 @@ const semap::StageSpec& spec() {
   using namespace semap;
   static const StageSpec s{
       "planes",
-      "main directions by RANSAC on the normal sphere, planes along them, labelled floor, ceiling, wall, counter_top, table, "
+      "main directions by RANSAC on the normal sphere, planes along them, labelled floor, ceiling, wall, counter_top, "
+      "table, "
       "shelf, underside or front",
-      {{"cloud", "registered_cloud", "a registered cloud with normals (semap-register's cloud; any PCD: normals are estimated when missing)"}},
+      {{"cloud", "registered_cloud",
+        "a registered cloud with normals (semap-register's cloud; any PCD: normals are estimated when missing)"}},
       {{"planes", "planes", "HDF5: axes; per plane coefficients, label, inlier indices, hull polygon"}},
-      {off_or_at_least(real_param("normal_radius", 0.08, "m", "normals are estimated again in the cloud within this radius; 0 keeps the cloud's", 0.0, 1.0),
-                       0.005, "a smaller ball holds no neighbours at any laser's point spacing"),
-       real_param("normal_min_spread", 0.05, "", "no normal where the neighbours lie along a line (second over largest eigenvalue below this)",
-                  0.0, 1.0),
-       integer_param("axis_iterations", 1000, "iterations", "RANSAC iterations on the normal sphere, per axis", 1, 1000000),
+      {off_or_at_least(
+           real_param("normal_radius", 0.08, "m",
+                      "normals are estimated again in the cloud within this radius; 0 keeps the cloud's", 0.0, 1.0),
+           0.005, "a smaller ball holds no neighbours at any laser's point spacing"),
+       real_param("normal_min_spread", 0.05, "",
+                  "no normal where the neighbours lie along a line (second over largest eigenvalue below this)", 0.0,
+                  1.0),
+       integer_param("axis_iterations", 1000, "iterations", "RANSAC iterations on the normal sphere, per axis", 1,
+                     1000000),
        real_param("axis_angle_deg", 5.0, "deg", "a normal votes for a main direction within this angle", 0.1, 45.0),
-       real_param("plane_angle_eps", 0.025, "rad", "a plane's normal may tilt this far from its main direction", 0.0, 0.5),
-       real_param("point_normal_deg", 25.0, "deg", "a point can belong to a plane along an axis within this normal angle", 1.0, 44.9),
+       real_param("plane_angle_eps", 0.025, "rad", "a plane's normal may tilt this far from its main direction", 0.0,
+                  0.5),
+       real_param("point_normal_deg", 25.0, "deg",
+                  "a point can belong to a plane along an axis within this normal angle", 1.0, 44.9),
        real_param("distance", 0.025, "m", "inlier distance to a plane", 0.001, 1.0),
-       real_param("outline_band", 0.005, "m", "a horizontal surface's outline from its inliers this close to it (not its edge faces); 0: all", 0.0, 1.0),
+       real_param("outline_band", 0.005, "m",
+                  "a horizontal surface's outline from its inliers this close to it (not its edge faces); 0: all", 0.0,
+                  1.0),
        choice_param("outline_ends", "half_density", {"half_density", "extreme"},
-                    "a horizontal surface ends where its points' density halves (range noise spreads an edge's points past it) or at its extreme points"),
+                    "a horizontal surface ends where its points' density halves (range noise spreads an edge's points "
+                    "past it) or at its extreme points"),
        real_param("edge_face_depth", 0.03, "m",
-                  "a horizontal surface ends at the edge face seen facing out across an end this far below its top (a counter's front), "
+                  "a horizontal surface ends at the edge face seen facing out across an end this far below its top (a "
+                  "counter's front), "
                   "else at a wall it reaches; 0: neither",
                   0.0, 0.5),
        integer_param("min_inliers", 500, "points", "a plane needs this many inliers before clustering", 3, 100000000),
        real_param("cluster_tolerance", 0.10, "m", "connected parts of a plane: points this close join", 0.001, 10.0),
        integer_param("min_cluster", 500, "points", "points per connected part of a plane", 3, 100000000),
-       real_param("min_fill", 0.25, "share", "a part must cover this share of its hull with cluster_tolerance cells", 0.0, 1.0),
+       real_param("min_fill", 0.25, "share", "a part must cover this share of its hull with cluster_tolerance cells",
+                  0.0, 1.0),
        real_param("min_floor_area", 1.0, "m2", "floor and ceiling are at least this large", 0.0, 1e6),
-       real_param("wall_ceiling_gap", 0.25, "m", "a vertical plane reaching this close to the ceiling is a wall", 0.0, 10.0),
-       real_param("counter_front_gap", 0.15, "m", "a horizontal plane with a front's top edge this close below is a counter top", 0.0, 2.0),
+       real_param("wall_ceiling_gap", 0.25, "m", "a vertical plane reaching this close to the ceiling is a wall", 0.0,
+                  10.0),
+       real_param("counter_front_gap", 0.15, "m",
+                  "a horizontal plane with a front's top edge this close below is a counter top", 0.0, 2.0),
        real_param("table_min_height", 0.5, "m", "tables stand at least this high above the floor", 0.0, 10.0),
-       real_param("table_max_height", 1.0, "m", "and at most this high", 0.0, 10.0)}};
+       real_param("table_max_height", 1.0, "m", "and at most this high", 0.0, 10.0),
+       choice_param("up", "z", {"z", "estimate"},
+                    "z: the main direction nearest the cloud's z is up; estimate: a camera's own frame, up is the "
+                    "largest plane's normal "
+                    "towards the sensor, and with no floor in view an upward plane of table_min_area is a table"),
+       real_param("table_min_area", 0.2, "m2",
+                  "up estimated and no floor in view: an upward plane this large is a table", 0.0, 1e6)}};
   return s;
 }
 
@@ -70,6 +91,8 @@ int main(int argc, char** argv) {
     params.counter_front_gap = c.real("counter_front_gap");
     params.table_min_height = c.real("table_min_height");
     params.table_max_height = c.real("table_max_height");
+    params.estimate_up = c.string("up") == "estimate";
+    params.table_min_area = c.real("table_min_area");
     const auto& path = ctx.input("cloud");
     semap::PointCloud cloud = semap::read_pcd(path);
     // The normals of the scans were estimated per scan, where a sparse tilting scan often has

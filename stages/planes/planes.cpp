@@ -172,6 +172,8 @@ void label_planes(const PointCloud& cloud, std::vector<Candidate>& found, const 
     const double above_floor = c.height - floor_height;
     if (front_below >= 10) c.plane.label = Label::CounterTop;
     else if (floor >= 0 && above_floor >= params.table_min_height && above_floor <= params.table_max_height) c.plane.label = Label::Table;
+    else if (floor < 0 && params.estimate_up && c.plane.area >= params.table_min_area)
+      c.plane.label = Label::Table;
     else c.plane.label = Label::Shelf;
   }
 }
@@ -188,6 +190,16 @@ Eigen::Matrix3d main_axes(const PointCloud& cloud, const Params& params, std::ui
   for (int k = 1; k < 3; ++k)
     if (std::abs(axes[k].z()) > std::abs(axes[up].z())) up = k;
   Eigen::Vector3d up_axis = axes[up].z() >= 0 ? axes[up] : Eigen::Vector3d(-axes[up]);
+  if (params.estimate_up) {
+    // The largest plane's normal, towards the sensor from the cloud's middle.
+    up = 0;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    std::size_t finite = 0;
+    for (const auto& p : cloud.points)
+      if (p.allFinite()) centroid += p.cast<double>(), ++finite;
+    if (finite > 0) centroid /= double(finite);
+    up_axis = first.dot(cloud.sensor_origin.cast<double>() - centroid) >= 0 ? first : Eigen::Vector3d(-first);
+  }
   const Eigen::Vector3d& a = axes[(up + 1) % 3];
   const Eigen::Vector3d& b = axes[(up + 2) % 3];
   Eigen::Vector3d h1 = std::abs(a.x()) >= std::abs(b.x()) ? a : b;  // the one nearer the world's x

@@ -27,6 +27,11 @@ struct Params {
   double wall_ceiling_gap = 0.25;   // m: a wall reaches this close to the ceiling
   double counter_front_gap = 0.15;  // m: a counter top has a front's top edge this close below it
   double table_min_height = 0.5, table_max_height = 1.0;  // m above the floor
+  // A camera's cloud in its own frame: up is the largest plane's normal turned towards the sensor
+  // (a table or a floor seen from above), and with no floor in view an upward plane of
+  // table_min_area is a table (there is no height to tell it from a counter or a shelf).
+  bool estimate_up = false;
+  double table_min_area = 0.2;  // m^2
 };
 
 struct Report {

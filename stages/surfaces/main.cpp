@@ -29,35 +29,65 @@ const semap::StageSpec& spec() {
   using namespace semap;
   static const StageSpec s{
       "surfaces",
-      "horizontal surfaces per scan by iterative RANSAC and euclidean clustering, in the map frame, merged across scans (Trevor et al.)",
+      "horizontal surfaces per scan by iterative RANSAC and euclidean clustering, in the map frame, merged across "
+      "scans (Trevor et al.)",
       {{"clouds", "preprocessed_scans", "folder of scans (scan_NNN.pcd in each scan's frame), with poses", false},
        {"poses", "poses", "the scans' map-from-scan (semap-register's poses)", false},
        {"cloud", "cloud", "or one cloud, surfaces in its own frame", false}},
-      {{"surfaces", "surfaces", "HDF5: per surface height, normal, hull, areas, the scans it was seen in (and its points' indices in a single cloud)"},
-       {"surface_clouds", "surface_clouds", "folder: surface_NNN.pcd, each surface's points in the map frame", false, false, OutputKind::Folder},
+      {{"surfaces", "surfaces",
+        "HDF5: per surface height, normal, hull, areas, the scans it was seen in (and its points' indices in a single "
+        "cloud)"},
+       {"surface_clouds", "surface_clouds", "folder: surface_NNN.pcd, each surface's points in the map frame", false,
+        false, OutputKind::Folder},
        {"picture", "surfaces_picture", "PNG: top-down, one colour per surface over the scans' points", false}},
       {real_param("distance", 0.02, "m", "RANSAC inlier distance", 0.001, 1.0),
-       bool_param("noise_band", true, "the final inliers within five robust sigmas of the plane's own noise, at most distance"),
-       integer_param("iterations", 1000, "iterations", "RANSAC iterations at most per plane (fewer once 99.9 % sure)", 1, 10000000),
+       bool_param("noise_band", true,
+                  "the final inliers within five robust sigmas of the plane's own noise, at most distance"),
+       integer_param("iterations", 1000, "iterations", "RANSAC iterations at most per plane (fewer once 99.9 % sure)",
+                     1, 10000000),
        real_param("horizontal_deg", 10.0, "deg", "a plane this close to level is a surface", 0.1, 45.0),
-       real_param("normal_deg", 30.0, "deg", "where the cloud has normals, an inlier's normal lies this close to the plane's", 1.0, 90.0),
-       real_param("grazing_deg", 5.0, "deg", "points seen this flat onto the plane are inliers by distance alone (their normals are noise)", 0.0, 45.0),
-       real_param("cluster_tolerance", 0.10, "m", "a surface's points join within this (Trevor et al.: 10 cm)", 0.001, 10.0),
-       integer_param("min_points", 500, "points", "a plane and a surface need this many (Trevor et al.: 500)", 3, 100000000),
-       real_param("min_height", 0.3, "m", "surfaces lower than this are not reachable (the floor is not one)", -10.0, 10.0),
+       real_param("normal_deg", 30.0, "deg",
+                  "where the cloud has normals, an inlier's normal lies this close to the plane's", 1.0, 90.0),
+       real_param("grazing_deg", 5.0, "deg",
+                  "points seen this flat onto the plane are inliers by distance alone (their normals are noise)", 0.0,
+                  45.0),
+       real_param("cluster_tolerance", 0.10, "m", "a surface's points join within this (Trevor et al.: 10 cm)", 0.001,
+                  10.0),
+       integer_param("min_points", 500, "points", "a plane and a surface need this many (Trevor et al.: 500)", 3,
+                     100000000),
+       real_param("min_height", 0.3, "m", "surfaces lower than this are not reachable (the floor is not one)", -10.0,
+                  10.0),
        real_param("max_height", 2.2, "m", "nor higher than this (the ceiling)", -10.0, 10.0),
-       real_param("min_fill", 0.25, "share", "a surface covers this share of its hull with cluster_tolerance cells (a scan line along a wall does not)", 0.0, 1.0),
-       real_param("min_width", 0.10, "m", "a surface is this wide across (a band of points along a wall is not)", 0.0, 10.0),
-       bool_param("drop_wall_points", true, "a plane's points with the cloud going on straight above and below them are a wall's band, not a surface's"),
-       real_param("min_elevation_deg", 3.0, "deg", "a surface is seen from above, the sensor this far over it (not the laser's own height, not undersides)", 0.0, 89.0),
-       real_param("merge_distance", 0.05, "m", "surfaces of different scans with points this close, at heights this close, are one", 0.0, 1.0),
-       bool_param("join_fragments", true, "clusters below min_points (from fragment_min_points) join a surface of their height they touch, never stand alone"),
+       real_param(
+           "min_fill", 0.25, "share",
+           "a surface covers this share of its hull with cluster_tolerance cells (a scan line along a wall does not)",
+           0.0, 1.0),
+       real_param("min_width", 0.10, "m", "a surface is this wide across (a band of points along a wall is not)", 0.0,
+                  10.0),
+       bool_param(
+           "drop_wall_points", true,
+           "a plane's points with the cloud going on straight above and below them are a wall's band, not a surface's"),
+       real_param(
+           "min_elevation_deg", 3.0, "deg",
+           "a surface is seen from above, the sensor this far over it (not the laser's own height, not undersides)",
+           0.0, 89.0),
+       real_param("shadow_gap", 0.5, "m",
+                  "a camera cloud's pieces of one plane this close are one surface where the gap between them "
+                  "is shadow or what stands in front of the plane (an object on a table); 0 = off",
+                  0.0, 5.0),
+       real_param("merge_distance", 0.05, "m",
+                  "surfaces of different scans with points this close, at heights this close, are one", 0.0, 1.0),
+       bool_param("join_fragments", true,
+                  "clusters below min_points (from fragment_min_points) join a surface of their height they touch, "
+                  "never stand alone"),
        integer_param("fragment_min_points", 50, "points", "a fragment has this many points", 3, 100000000),
        real_param("fragment_height", 0.02, "m", "a fragment joins a surface this close to its height", 0.0, 1.0),
-       off_or_at_least(real_param("thin_voxel", 0.01, "m", "a merged surface keeps one point per voxel this size (0: all)", 0.0, 1.0), 0.001,
-                       "a laser's range noise is millimetres: a finer grid keeps every point, only slower"),
+       off_or_at_least(real_param("thin_voxel", 0.01, "m",
+                                  "a merged surface keeps one point per voxel this size (0: all)", 0.0, 1.0),
+                       0.001, "a laser's range noise is millimetres: a finer grid keeps every point, only slower"),
        choice_param("up", "z", {"z", "estimate"},
-                    "z: the map's z axis, heights above its floor; estimate: the normal of the cloud's largest plane towards the sensor "
+                    "z: the map's z axis, heights above its floor; estimate: the normal of the cloud's largest plane "
+                    "towards the sensor "
                     "(camera-frame clouds; no height band)")}};
   return s;
 }
@@ -109,6 +139,7 @@ int main(int argc, char** argv) {
     p.drop_wall_points = c.boolean("drop_wall_points");
     p.min_elevation_deg = c.real("min_elevation_deg");
     p.merge_distance = c.real("merge_distance");
+    p.shadow_gap = c.real("shadow_gap");
     p.thin_voxel = c.real("thin_voxel");
     p.join_fragments = c.boolean("join_fragments");
     p.fragment_min_points = std::size_t(c.integer("fragment_min_points"));

@@ -1,7 +1,6 @@
 #include "surfaces.hpp"
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,6 +13,7 @@
 #include "semap/common/geometry.hpp"
 #include "semap/common/kdtree.hpp"
 #include "semap/common/random.hpp"
+#include "semap/common/union_find.hpp"
 
 namespace semap::surfaces {
 
@@ -165,6 +165,79 @@ std::vector<std::vector<std::uint32_t>> thinned_clusters(const std::vector<Eigen
   return out;
 }
 
+// A camera's organized cloud: whether the gap between two pieces of one plane is what stands in
+// front of it, along the image line between their closest points. Each pixel on the line is one
+// of the pieces, no return (the shadow a Kinect casts beside an object) or a point nearer the
+// camera than the plane along its ray (the object). A pixel on or behind the plane that is not
+// the pieces' (the floor past a table's edge, another table) is a real gap.
+bool gap_is_occluded(const PointCloud& cloud, const Eigen::Vector4d& plane, const std::vector<std::uint32_t>& a,
+                     const std::vector<std::uint32_t>& b, const std::vector<int>& piece_of, double max_gap) {
+  // The closest points within a few millimetres: both pieces thinned to at most 4000 points.
+  std::vector<Eigen::Vector3f> a_points;
+  std::vector<std::uint32_t> a_index;
+  for (std::size_t k = 0; k < a.size(); k += std::max<std::size_t>(1, a.size() / 4000))
+    a_points.push_back(cloud.points[a[k]]), a_index.push_back(a[k]);
+  const KdTree tree(a_points);
+  std::vector<std::uint32_t> index;
+  std::vector<float> squared;
+  float best = std::numeric_limits<float>::infinity();
+  std::uint32_t from = 0, to = 0;
+  for (std::size_t k = 0; k < b.size(); k += std::max<std::size_t>(1, b.size() / 4000))
+    if (tree.knn(cloud.points[b[k]], 1, index, squared) == 1 && squared[0] < best)
+      best = squared[0], from = a_index[index[0]], to = b[k];
+  if (!(std::sqrt(double(best)) <= max_gap)) return false;
+  const int w = int(cloud.width);
+  const int x0 = int(from % cloud.width), y0 = int(from / cloud.width), x1 = int(to % cloud.width),
+            y1 = int(to / cloud.width);
+  const int steps = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
+  const Eigen::Vector3d sensor = cloud.sensor_origin.cast<double>(), normal = plane.head<3>();
+  const double sensor_side = normal.dot(sensor) + plane[3];
+  for (int k = 1; k < steps; ++k) {
+    const int x = x0 + int(std::lround(double(k) * (x1 - x0) / steps)),
+              y = y0 + int(std::lround(double(k) * (y1 - y0) / steps));
+    const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+    if (piece_of[i] >= 0 || !cloud.points[i].allFinite()) continue;
+    // In front: on the sensor's side of the plane by more than a noise band.
+    const double side = normal.dot(cloud.points[i].cast<double>()) + plane[3];
+    if (side * sensor_side > 0 && std::abs(side) > 0.01) continue;
+    return false;
+  }
+  return true;
+}
+
+// Pieces of one plane that a shadow split (gap_is_occluded) joined, largest first.
+std::vector<std::vector<std::uint32_t>> join_shadowed_pieces(const PointCloud& cloud, const Eigen::Vector4d& plane,
+                                                             std::vector<std::vector<std::uint32_t>> pieces,
+                                                             const Params& p) {
+  const bool organized = cloud.height > 1 && std::size_t(cloud.width) * cloud.height == cloud.size();
+  if (!organized || p.shadow_gap <= 0 || pieces.size() < 2) return pieces;
+  std::vector<std::size_t> candidates;  // pieces big enough to be part of a surface
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    if (pieces[k].size() >= p.fragment_min_points) candidates.push_back(k);
+  std::vector<int> piece_of(cloud.size(), -1);
+  for (auto k : candidates)
+    for (auto i : pieces[k]) piece_of[i] = int(k);
+  UnionFind sets(pieces.size());
+  for (std::size_t u = 0; u < candidates.size(); ++u)
+    for (std::size_t v = u + 1; v < candidates.size(); ++v) {
+      const std::size_t a = candidates[u], b = candidates[v];
+      if (sets.find(a) != sets.find(b) && gap_is_occluded(cloud, plane, pieces[a], pieces[b], piece_of, p.shadow_gap))
+        sets.join(a, b);
+    }
+  std::map<std::size_t, std::vector<std::uint32_t>> joined;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    auto& to = joined[sets.find(k)];
+    to.insert(to.end(), pieces[k].begin(), pieces[k].end());
+  }
+  std::vector<std::vector<std::uint32_t>> out;
+  for (auto& [first, members] : joined) {
+    std::sort(members.begin(), members.end());
+    out.push_back(std::move(members));
+  }
+  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.front() < y.front(); });
+  return out;
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector3f> organized_normals(const PointCloud& cloud, int pixels, double step) {
@@ -242,7 +315,8 @@ std::vector<Surface> scan_surfaces(const PointCloud& cloud, const Frame& frame, 
       std::vector<std::uint32_t> level;
       for (auto i : fit.inliers)
         if (!p.drop_wall_points || !walled(i)) level.push_back(i);
-      for (auto& cluster : thinned_clusters(cloud.points, level, p.cluster_tolerance)) {
+      for (auto& cluster :
+           join_shadowed_pieces(cloud, fit.plane, thinned_clusters(cloud.points, level, p.cluster_tolerance), p)) {
         // Below min_points: Trevor et al. drop it; kept as a fragment it may join a surface of
         // its height that passed the rule (an end of a counter a scan saw only a little of).
         const bool fragment = cluster.size() < p.min_points;
@@ -315,20 +389,20 @@ Eigen::Vector3d estimate_up(const PointCloud& cloud, const Params& p, std::uint6
 
 std::vector<Surface> merge_surfaces(std::vector<Surface> all, const Frame& frame, const Params& p) {
   const std::size_t n = all.size();
-  std::vector<std::size_t> root(n);
-  std::iota(root.begin(), root.end(), 0);
-  auto find = [&](std::size_t a) {
-    while (root[a] != a) a = root[a] = root[root[a]];
-    return a;
-  };
+  UnionFind sets(n);
   std::vector<Eigen::AlignedBox2d> boxes(n);
   for (std::size_t i = 0; i < n; ++i)
     for (const auto& q : all[i].hull) boxes[i].extend(q);
   std::vector<std::unique_ptr<KdTree>> trees(n);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
-      const double height_tolerance = all[i].fragment || all[j].fragment ? p.fragment_height : p.merge_distance;
-      if (find(i) == find(j) || std::abs(all[i].height - all[j].height) > height_tolerance) continue;
+      // merge_distance allows for registration error between scans; one scan's own surfaces differ
+      // by noise only, so they (and fragments) join within fragment_height: a box standing 3 cm
+      // tall on a table is not the table.
+      const bool same_scan = all[i].scans == all[j].scans;
+      const double height_tolerance =
+          all[i].fragment || all[j].fragment || same_scan ? p.fragment_height : p.merge_distance;
+      if (sets.find(i) == sets.find(j) || std::abs(all[i].height - all[j].height) > height_tolerance) continue;
       Eigen::AlignedBox2d grown = boxes[i];
       grown.extend(boxes[i].min() - Eigen::Vector2d::Constant(p.merge_distance)).extend(boxes[i].max() + Eigen::Vector2d::Constant(p.merge_distance));
       if (!grown.intersects(boxes[j])) continue;
@@ -338,13 +412,13 @@ std::vector<Surface> merge_surfaces(std::vector<Surface> all, const Frame& frame
       const std::size_t stride = std::max<std::size_t>(1, all[j].points.size() / 4000);
       for (std::size_t k = 0; k < all[j].points.size(); k += stride)
         if (trees[i]->knn(all[j].points[k], 1, index, squared) == 1 && squared[0] <= p.merge_distance * p.merge_distance) {
-          root[find(j)] = find(i);
+          sets.join(i, j);
           break;
         }
     }
   // Groups in the order of their first member; points thinned to one per voxel.
   std::map<std::size_t, std::vector<std::size_t>> groups;
-  for (std::size_t i = 0; i < n; ++i) groups[find(i)].push_back(i);
+  for (std::size_t i = 0; i < n; ++i) groups[sets.find(i)].push_back(i);
   std::vector<std::pair<std::size_t, Surface>> ordered;
   for (auto& [root_of_group, members] : groups) {
     if (std::all_of(members.begin(), members.end(), [&](std::size_t m) { return all[m].fragment; })) continue;

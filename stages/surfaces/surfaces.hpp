@@ -33,6 +33,8 @@ struct Params {
   double min_elevation_deg = 3;    // a surface is seen from above, the sensor at least this far over it: level
                                    // bands at the laser's own height (where every tilted line meets the side
                                    // walls, normals ill-defined) and undersides are not surfaces
+  double shadow_gap = 0.5;         // m: a camera cloud's pieces of one plane this close whose gap is shadow or
+                                   // what stands in front of the plane are one (0: off)
   double merge_distance = 0.05;    // m: surfaces with points this close (and heights this close) are one
   bool join_fragments = true;      // clusters below min_points join a surface they touch (never stand alone)
   std::size_t fragment_min_points = 50;  // a fragment has this many points at least
@@ -79,7 +81,8 @@ Eigen::Vector3d estimate_up(const PointCloud& cloud, const Params& params, std::
 std::vector<Eigen::Vector3f> organized_normals(const PointCloud& cloud, int pixels = 6, double step = 0.03);
 
 // Every scan's surfaces merged: connected where heights and points come within merge_distance
-// (fragments: within fragment_height); groups of fragments alone are dropped.
+// (fragments, and two surfaces of one scan: within fragment_height); groups of fragments alone are
+// dropped.
 std::vector<Surface> merge_surfaces(std::vector<Surface> all, const Frame& frame, const Params& params);
 
 // Hull and areas of a surface from its points.

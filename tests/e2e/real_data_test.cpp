@@ -2,11 +2,13 @@
 // points from a real scanner). Skips when the data mirror is not beside the checkout.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
 
+#include "semap/common/atomic_file.hpp"
 #include "semap/common/hdf5.hpp"
 #include "semap/common/pcd_io.hpp"
 #include "semap/common/raw_scan.hpp"
@@ -92,6 +94,57 @@ TEST_F(RealData, FindsTheTableOfTheMosdScenesAgainstItsLabels) {
   }
 }
 
+// A cluttered tuning scene (learn33, datasets/splits.toml) with a 16 cm strip of its table in
+// shadow across the whole table, wider than the 10 cm clustering: the pieces on either side are
+// one surface because the strip is shadow or what stands on the table, and the evaluation
+// reports a table that does split (shadow_gap = 0) as split.
+TEST_F(RealData, AMosdTableSplitByAShadowIsOneSurface) {
+  const auto scene = testing::mirror_file(
+      "PointCloudLibrary/data/5c26bdd0591ba150b91858b5c9fe5e91cb39ae86/segmentation/mOSD/learn/learn33.pcd");
+  if (scene.empty()) GTEST_SKIP() << "real-data mirror not found";
+  PointCloud cloud = read_pcd(scene);
+  // The table's plane (least squares over its labelled points) and the middle of its extent in x.
+  std::vector<float> xs;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> on_table;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (cloud.labels[i] >= 1 && cloud.labels[i] <= 9 && cloud.points[i].allFinite())
+      xs.push_back(cloud.points[i].x()), on_table.push_back(cloud.points[i].cast<double>()),
+          centroid += on_table.back();
+  centroid /= double(on_table.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& q : on_table) scatter += (q - centroid) * (q - centroid).transpose();
+  const Eigen::Vector3d normal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0);
+  std::nth_element(xs.begin(), xs.begin() + std::ptrdiff_t(xs.size() / 2), xs.end());
+  const float middle = xs[xs.size() / 2];
+  // In the strip, whatever lies on the table's plane (the table, the feet of what stands on it)
+  // is in shadow; what stands higher stays.
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (cloud.points[i].allFinite() && std::abs(cloud.points[i].x() - middle) < 0.08f &&
+        std::abs(normal.dot(cloud.points[i].cast<double>() - centroid)) < 0.02)
+      cloud.points[i] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()), cloud.labels[i] = 0;
+  const fs::path shadowed = dir / "learn33_shadowed.pcd";
+  write_file_atomically(shadowed, encode_pcd(cloud, PcdFormat::Binary));
+  auto table = [&](const std::string& shadow_gap) {
+    const fs::path surfaces = dir / ("s" + shadow_gap + ".h5"), metrics = dir / ("m" + shadow_gap + ".json");
+    auto r = testing::run({testing::bin("semap-surfaces").string(), "--config",
+                           (testing::source_dir() / "configs/mosd.toml").string(), "--set",
+                           "surfaces.shadow_gap=" + shadow_gap, "--in", "cloud=" + shadowed.string(), "--out",
+                           "surfaces=" + surfaces.string()});
+    EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+    r = testing::run({testing::bin("semap-evaluate").string(), "--in", "surfaces=" + surfaces.string(), "--in",
+                      "labelled=" + shadowed.string(), "--out", "report=" + (dir / "report.md").string(), "--out",
+                      "metrics=" + metrics.string()});
+    EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+    return nlohmann::json::parse(testing::read_text(metrics));
+  };
+  const auto joined = table("0.5"), split = table("0");
+  EXPECT_FALSE(joined.at("split").get<bool>());
+  EXPECT_GE(joined.at("iou").get<double>(), 0.99);
+  EXPECT_TRUE(split.at("split").get<bool>());
+  EXPECT_EQ(split.at("table_pieces").get<int>(), 2);
+  EXPECT_LT(split.at("iou").get<double>(), 0.8);
+}
 
 // The same room scans through semap-import (a PCD folder and a TUM poses file with the
 // tutorial's guess), as pipelines/room_scans.toml runs them: the dataset route registers them
@@ -150,6 +203,21 @@ TEST_F(RealData, AnMosdFrameAndPclsPlaneCloudRunAsSingleScanDatasets) {
       EXPECT_EQ(scan.images.size(), 1u);  // the Kinect's own pixels, intrinsics fitted
       EXPECT_NEAR(scan.images[0].fx, 525, 30);
       EXPECT_GT(*std::max_element(areas.begin(), areas.end()), 0.4);  // the table: measured 0.53 m2
+      // At the cloud's own resolution (a 1 cm map, not the laser maps' 3 cm): a plane labelled
+      // table, and the largest surface at the labelled table's height (measured 0.03 cm off).
+      const auto labels = planes.read<std::int32_t>("/label").data;
+      EXPECT_NE(std::find(labels.begin(), labels.end(), 4), labels.end());  // 4: table
+      const H5File surfaces = H5File::open_read(out / "surfaces.h5");
+      const auto heights = surfaces.read<double>("/height").data, normals = surfaces.read<double>("/normal").data;
+      const std::size_t k = std::size_t(std::max_element(areas.begin(), areas.end()) - areas.begin());
+      const Eigen::Vector3d normal(normals[3 * k], normals[3 * k + 1], normals[3 * k + 2]);
+      const PointCloud labelled = read_pcd(cloud);
+      std::vector<double> table;
+      for (std::size_t i = 0; i < labelled.size(); ++i)
+        if (labelled.labels[i] >= 1 && labelled.labels[i] <= 9 && labelled.points[i].allFinite())
+          table.push_back(normal.dot(labelled.points[i].cast<double>()));
+      std::nth_element(table.begin(), table.begin() + std::ptrdiff_t(table.size() / 2), table.end());
+      EXPECT_NEAR(heights[k], table[table.size() / 2], 0.01);
     } else {
       EXPECT_TRUE(scan.images.empty());
     }

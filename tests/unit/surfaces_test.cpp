@@ -1,12 +1,14 @@
 // Horizontal surfaces (Trevor et al.): what iterative RANSAC keeps and what its rules lose, the
 // wall bands it must not take for surfaces, merging across scans, and a camera-frame cloud
 // whose up direction is estimated.
+#include "surfaces.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "semap/common/random.hpp"
-#include "surfaces.hpp"
 
 namespace semap {
 namespace {
@@ -124,6 +126,71 @@ TEST(Surfaces, AFragmentJoinsTheSurfaceItTouchesAndAloneIsDropped) {
   const auto without = surfaces::merge_surfaces(plain, frame, p);
   ASSERT_EQ(without.size(), 2u);
   for (const auto& s : without) EXPECT_EQ(s.scans.size(), 1u);
+}
+
+// A box's top 4 cm over the table it stands on, beside it in one scan: two surfaces (one scan's
+// surfaces differ by noise only). The same heights from two scans are one surface: registration
+// may put one scan's table 4 cm off the other's.
+TEST(Surfaces, OneScansBoxTopIsNotItsTableTwoScansSurfacesAtThatHeightAreOne) {
+  Rng rng(5);
+  const surfaces::Frame frame;
+  const surfaces::Params p;
+  auto surface = [&](double x0, double x1, double z, int scan) {
+    PointCloud cloud;
+    add_level(cloud, x0, x1, 0.0, 0.5, z, 0.02, rng);
+    surfaces::Surface s;
+    s.points = cloud.points;
+    s.height = z;
+    s.scans = {scan};
+    surfaces::outline(s, frame);
+    return s;
+  };
+  EXPECT_EQ(surfaces::merge_surfaces({surface(0.0, 1.0, 0.75, 0), surface(1.02, 1.3, 0.79, 0)}, frame, p).size(), 2u);
+  EXPECT_EQ(surfaces::merge_surfaces({surface(0.0, 1.0, 0.75, 0), surface(1.02, 1.3, 0.79, 1)}, frame, p).size(), 1u);
+}
+
+// A camera's organized cloud of a 1 x 0.7 m table at 0.75 m, seen from 0.75 m over its near
+// edge, with a 15 cm band of its columns (wider than the 10 cm clustering) not table: `band`
+// says what the camera sees there instead.
+enum class Band { Shadow, ObjectInFront, FloorBehind };
+PointCloud table_with_band(Band band) {
+  PointCloud cloud;
+  cloud.width = 100;
+  cloud.height = 70;
+  cloud.sensor_origin = Eigen::Vector3f(0.f, 0.f, 1.5f);
+  Rng rng(3);
+  for (std::uint32_t r = 0; r < cloud.height; ++r)
+    for (std::uint32_t c = 0; c < cloud.width; ++c) {
+      const double x = -0.5 + 0.01 * c, y = 0.3 + 0.01 * r;
+      Eigen::Vector3f point(float(x), float(y), float(0.75 + rng.normal(0, 0.002)));
+      if (x >= -0.05 && x < 0.10) {
+        // On the ray to the table point: nothing, a box 15 cm over it, or the floor 0.75 m below.
+        const Eigen::Vector3f ray = point - cloud.sensor_origin;
+        if (band == Band::Shadow) point = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+        if (band == Band::ObjectInFront) point = cloud.sensor_origin + ray * float((1.5 - 0.9) / 0.75);
+        if (band == Band::FloorBehind) point = cloud.sensor_origin + ray * float(1.5 / 0.75);
+      }
+      cloud.points.push_back(point);
+    }
+  return cloud;
+}
+
+TEST(Surfaces, PiecesOfATableThatAShadowOrAnObjectSplitsAreOneSurfaceAGapToTheFloorIsNot) {
+  surfaces::Params p;
+  p.min_elevation_deg = 0;
+  const surfaces::Frame frame;
+  auto tables = [&](Band band, double shadow_gap) {
+    p.shadow_gap = shadow_gap;
+    surfaces::ScanReport report;
+    int count = 0;
+    for (const auto& s : surfaces::scan_surfaces(table_with_band(band), frame, p, 1, 0, report))
+      count += std::abs(s.height - 0.75) < 0.01;
+    return count;
+  };
+  EXPECT_EQ(tables(Band::Shadow, 0), 2);  // Trevor et al.'s clustering alone splits it
+  EXPECT_EQ(tables(Band::Shadow, 0.5), 1);
+  EXPECT_EQ(tables(Band::ObjectInFront, 0.5), 1);
+  EXPECT_EQ(tables(Band::FloorBehind, 0.5), 2);
 }
 
 }  // namespace
