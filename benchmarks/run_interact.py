@@ -20,13 +20,64 @@ IAS_MODEL = "data/real-ias-kitchen-model/christian-rauch/tum-ros-pkg-code/f38da8
 EXPECTED = {"drawer": "prismatic", "left_door": "revolute", "right_door": "revolute", "dishwasher": "revolute"}
 
 
+def real_runs_section(bin_dir):
+    """Section 4: every real PR2 run's joint type, at five seeds, and the doors' radius and axis spread."""
+    lines = ["## 4. Real PR2 runs (Sturm et al., IROS 2010)", "",
+              "Leave one mechanism out (datasets/splits.toml): each row is the test part of the fold that holds its mechanism out. The",
+              "fit has no parameter chosen on these runs (the spacing along the path is half the stated noise, the largest radius the",
+              "widest kitchen front), so every fold's test part is its row. Seeds: the type at seeds 0 to 4.", "",
+              "| mechanism | runs | type right | same type at every seed | radius m min / max | axes: largest angle from their mean, deg |",
+              "|---|---|---|---|---|---|"]
+    total = right_total = 0
+    for mechanism, expected in EXPECTED.items():
+        runs = sorted((ROOT / REAL / mechanism).glob("*.log"))
+        argv = [str(bin_dir / "semap-interact")]
+        for r in runs:
+            argv += ["--in", f"trajectory={r}"]
+        types_by_seed = []
+        for seed in range(5):
+            out = subprocess.run(argv + ["--out", f"articulation=/tmp/semap_{mechanism}.h5", "--seed", str(seed)], cwd=ROOT, capture_output=True,
+                                 text=True, check=True).stderr
+            fits = re.findall(r"\] \S+: (\w+) \(.*?axis (\S+) (\S+) (\S+), (?:radius (\S+) m)?", out)
+            types_by_seed.append([f[0] for f in fits])
+        stable = all(t == types_by_seed[0] for t in types_by_seed)
+        out = subprocess.run(argv + ["--out", f"articulation=/tmp/semap_{mechanism}.h5"], cwd=ROOT, capture_output=True, text=True, check=True).stderr
+        fits = re.findall(r"\] \S+: (\w+) \(.*?axis (\S+) (\S+) (\S+), (?:radius (\S+) m)?", out)
+        right = sum(1 for f in fits if f[0] == expected)
+        total += len(runs)
+        right_total += right
+        if expected == "revolute":
+            radii = [float(f[4]) for f in fits if f[4]]
+            axes = [[float(f[1]), float(f[2]), float(f[3])] for f in fits]
+            mean = [sum(a[k] for a in axes) for k in range(3)]
+            norm = math.sqrt(sum(v * v for v in mean))
+            mean = [v / norm for v in mean]
+            spread = max(math.degrees(math.acos(min(1.0, sum(a[k] * mean[k] for k in range(3))))) for a in axes)
+            lines.append(f"| {mechanism} | {len(runs)} | {right} / {len(runs)} | {'yes' if stable else 'no'} | {min(radii):.3f} / {max(radii):.3f} | "
+                         f"{spread:.1f} |")
+        else:
+            lines.append(f"| {mechanism} | {len(runs)} | {right} / {len(runs)} | {'yes' if stable else 'no'} | - | - |")
+    lines += ["", f"Joint type right for {right_total} of {total} real runs (target: every run)."]
+    return lines
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--build", default=str(ROOT / "build"))
     parser.add_argument("--repetitions", type=int, default=3)
+    parser.add_argument("--real-only", action="store_true", help="rerun section 4 (the real PR2 runs) only, keeping sections 1 to 3")
     args = parser.parse_args()
     bin_dir = Path(args.build) / "bin"
     fetch_data("real-pr2-trajectories", "real-ias-kitchen-model")
+    if args.real_only:
+        target = ROOT / "benchmarks/results/interact.md"
+        kept = target.read_text().split("## 4. Real PR2 runs")[0]
+        section = real_runs_section(bin_dir)
+        section.insert(2, f"Run {datetime.date.today().isoformat()} on {machine()} (`/usr/bin/python3 benchmarks/run_interact.py --real-only`).")
+        section.insert(3, "")
+        target.write_text(kept + "\n".join(section) + "\n")
+        print("\n".join(section))
+        return
     lines = ["# Articulation benchmarks (semap-interact)", "", f"- date: {datetime.date.today().isoformat()}", f"- machine: {machine()}",
              f"- command: `/usr/bin/python3 benchmarks/run_interact.py --repetitions {args.repetitions}`", "- medians of the repetitions", ""]
     rows = {b["run_name"].replace("/real_time", ""): b for b in benchmark_rows(bin_dir / "bench_interact", args.repetitions)}
@@ -86,30 +137,7 @@ def main():
         m = json.loads((ROOT / "runs/interaction_sweep" / variant / "evaluation.json").read_text())
         lines.append(f"| {label} | {m['type_right']} / {m['interactions']} | {m['type_wrong']} | {m['not_articulated']} | "
                      f"{m['axis_error_deg']['median']:.2f} / {m['axis_error_deg']['worst']:.2f} | {m['hinge_error_cm']['median']:.2f} / {m['hinge_error_cm']['worst']:.2f} |")
-    lines += ["", "## 4. Real PR2 runs (Sturm et al., IROS 2010)", "",
-              "| mechanism | runs | type right | radius m min / max | axes: largest angle from their mean, deg |", "|---|---|---|---|---|"]
-    total = right_total = 0
-    for mechanism, expected in EXPECTED.items():
-        runs = sorted((ROOT / REAL / mechanism).glob("*.log"))
-        argv = [str(bin_dir / "semap-interact")]
-        for r in runs:
-            argv += ["--in", f"trajectory={r}"]
-        out = subprocess.run(argv + ["--out", f"articulation=/tmp/semap_{mechanism}.h5"], cwd=ROOT, capture_output=True, text=True, check=True).stderr
-        fits = re.findall(r"\] \S+: (\w+) \(.*?axis (\S+) (\S+) (\S+), (?:radius (\S+) m)?", out)
-        right = sum(1 for f in fits if f[0] == expected)
-        total += len(runs)
-        right_total += right
-        if expected == "revolute":
-            radii = [float(f[4]) for f in fits if f[4]]
-            axes = [[float(f[1]), float(f[2]), float(f[3])] for f in fits]
-            mean = [sum(a[k] for a in axes) for k in range(3)]
-            norm = math.sqrt(sum(v * v for v in mean))
-            mean = [v / norm for v in mean]
-            spread = max(math.degrees(math.acos(min(1.0, sum(a[k] * mean[k] for k in range(3))))) for a in axes)
-            lines.append(f"| {mechanism} | {len(runs)} | {right} / {len(runs)} | {min(radii):.3f} / {max(radii):.3f} | {spread:.1f} |")
-        else:
-            lines.append(f"| {mechanism} | {len(runs)} | {right} / {len(runs)} | - | - |")
-    lines += ["", f"Joint type right for {right_total} of {total} real runs (target: every run)."]
+    lines += [""] + real_runs_section(bin_dir)
     (ROOT / "benchmarks/results/interact.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

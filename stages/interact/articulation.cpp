@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "semap/common/random.hpp"
@@ -62,14 +63,28 @@ std::vector<double> line_residuals(const std::vector<Eigen::Vector3d>& x, const 
   return r;
 }
 
+// RANSAC's samples: first the spread ones a path offers without chance (pairs half the path
+// apart, triples a third apart, each start in turn), then random ones. A trajectory has a few
+// hundred positions, so the spread samples come first and decide: the type does not change
+// with the seed (a random draw that could flip the winner made one real run's type seed-dependent).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> sample_pair(const std::vector<Eigen::Vector3d>& x, int it, Rng& rng) {
+  const std::size_t n = x.size(), i = std::size_t(it);
+  if (i < n / 2) return {x[i], x[i + n / 2]};
+  return {x[rng.below(n)], x[rng.below(n)]};
+}
+std::array<Eigen::Vector3d, 3> sample_triple(const std::vector<Eigen::Vector3d>& x, int it, Rng& rng) {
+  const std::size_t n = x.size(), i = std::size_t(it);
+  if (i < n / 3) return {x[i], x[i + n / 3], x[i + 2 * (n / 3)]};
+  return {x[rng.below(n)], x[rng.below(n)], x[rng.below(n)]};
+}
+
 ModelFit fit_prismatic(const std::vector<Eigen::Vector3d>& x, const Params& p, Rng& rng) {
   ModelFit fit;
   const double threshold = p.outlier_sigmas * p.sigma;
   std::size_t best_count = 0;
   Eigen::Vector3d best_a, best_direction;
   for (int it = 0, needed = p.iterations; it < std::min(p.iterations, needed); ++it) {
-    const auto& a = x[rng.below(x.size())];
-    const auto& b = x[rng.below(x.size())];
+    const auto& [a, b] = sample_pair(x, it, rng);
     if ((b - a).norm() < p.min_motion / 2) continue;
     const Eigen::Vector3d direction = (b - a).normalized();
     std::size_t count = 0;
@@ -174,7 +189,7 @@ ModelFit fit_revolute(const std::vector<Eigen::Vector3d>& x, const Params& p, Rn
   Circle circle;
   for (int it = 0, needed = p.iterations; it < std::min(p.iterations, needed); ++it) {
     Circle c;
-    const auto &a = x[rng.below(x.size())], &b = x[rng.below(x.size())], &d = x[rng.below(x.size())];
+    const auto& [a, b, d] = sample_triple(x, it, rng);
     if ((a - b).norm() < p.min_motion / 4 || (a - d).norm() < p.min_motion / 4 || (b - d).norm() < p.min_motion / 4) continue;
     if (!circle_through(a, b, d, c) || c.radius > p.max_radius) continue;
     std::size_t count = 0;
@@ -242,6 +257,17 @@ ModelFit fit_rigid(const std::vector<Eigen::Vector3d>& x, const Params& p) {
   return fit;
 }
 
+// The positions at least `spacing` apart along the path (each kept one that far from the last
+// kept): a gripper that pauses mid-motion, or a log recorded faster, does not weigh its models by
+// where it waited. One real door run rests for most of its samples halfway.
+std::vector<Eigen::Vector3d> spaced_along_path(const std::vector<Eigen::Vector3d>& positions, double spacing) {
+  std::vector<Eigen::Vector3d> kept = {positions.front()};
+  for (std::size_t i = 1; i < positions.size(); ++i)
+    if ((positions[i] - kept.back()).norm() >= spacing) kept.push_back(positions[i]);
+  if (kept.size() < 3) return positions;
+  return kept;
+}
+
 }  // namespace
 
 std::string to_string(JointType type) {
@@ -274,14 +300,32 @@ Articulation fit_articulation(const std::vector<Eigen::Vector3d>& positions, con
     out.why = "the gripper moved " + std::to_string(moved * 100).substr(0, 4) + " cm: too little to tell a door's arc from a drawer's line";
     return out;
   }
-  Rng rng(seed);
-  out.rigid = fit_rigid(positions, params);
-  out.prismatic = fit_prismatic(positions, params, rng);
-  out.revolute = fit_revolute(positions, params, rng);
+  // The random samples after the spread ones come from a stream fixed by the trajectory, not by
+  // `seed`: a joint's type is the data's, never the draw's.
+  (void)seed;
+  // The type from the positions spaced along the path (a pause does not vote); the chosen
+  // model's parameters from every position, whose many samples average the noise (the real
+  // doors' radii and axes spread as much as before spacing), unless that fit fails.
+  const std::vector<Eigen::Vector3d> path = spaced_along_path(positions, params.sigma / 2);
+  Rng rng(0x5eed0000u + path.size());
+  out.rigid = fit_rigid(path, params);
+  out.prismatic = fit_prismatic(path, params, rng);
+  out.revolute = fit_revolute(path, params, rng);
   out.type = JointType::Rigid;
   double best = out.rigid.bic;
   if (out.prismatic.valid && out.prismatic.bic < best) best = out.prismatic.bic, out.type = JointType::Prismatic;
   if (out.revolute.valid && out.revolute.bic < best) out.type = JointType::Revolute;
+  if (path.size() == positions.size()) return out;
+  Rng all_rng(0x5eed0000u + positions.size());
+  if (out.type == JointType::Prismatic) {
+    ModelFit all = fit_prismatic(positions, params, all_rng);
+    all.bic = out.prismatic.bic;  // the BICs compared stay those of the spaced path
+    if (all.valid && all.axis.dot(out.prismatic.axis) > std::cos(5 * M_PI / 180)) out.prismatic = all;
+  } else if (out.type == JointType::Revolute) {
+    ModelFit all = fit_revolute(positions, params, all_rng);
+    all.bic = out.revolute.bic;
+    if (all.valid && all.axis.dot(out.revolute.axis) > std::cos(5 * M_PI / 180)) out.revolute = all;
+  }
   return out;
 }
 

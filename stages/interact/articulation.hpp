@@ -36,11 +36,14 @@ struct Params {
   int iterations = 500;          // RANSAC samples per model
   double min_motion = 0.02;      // m: a trajectory moving less than this did not articulate
   double min_decisive_motion = 0.10;  // m: shorter, a door's arc cannot be told from a drawer's line
-  double max_radius = 2.0;       // m: larger circles are lines (no kitchen handle is 2 m from its hinge)
+  double max_radius = 1.0;            // m: larger circles are lines (kitchen fronts are at most 0.9 m wide)
 };
 
-// `positions` in any frame; `seed` drives the RANSAC. Never throws for bad trajectories: they
-// come back NotArticulated with the reason.
+// `positions` in any frame. The type is chosen on the positions at least sigma / 2 apart along
+// the path (pauses do not vote), the chosen model's parameters fitted to all of them; the BICs
+// are the spaced path's. The RANSAC's samples are fixed by the trajectory: `seed` is accepted for the stage
+// interface and changes nothing. Never throws for bad trajectories: they come back
+// NotArticulated with the reason.
 Articulation fit_articulation(const std::vector<Eigen::Vector3d>& positions, const Params& params, std::uint64_t seed);
 
 }  // namespace semap::interact

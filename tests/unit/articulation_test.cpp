@@ -103,6 +103,58 @@ TEST(Articulation, TheSameSeedGivesTheSameFit) {
   EXPECT_EQ(f.revolute.radius, g.revolute.radius);
 }
 
+// A drawer pulled 50 cm by a compliant arm whose path bows `bow` sideways at its middle (a
+// parabola), with 2 mm noise: the bow is the arm's, not a hinge's.
+std::vector<Eigen::Vector3d> bowed_drawer(double bow, Rng& rng) {
+  std::vector<Eigen::Vector3d> x;
+  for (double s = 0; s <= 0.5 + 1e-9; s += 0.002) {
+    const double t = s / 0.5;
+    x.push_back(Eigen::Vector3d(0.6 + s, 0.2 + 4 * bow * t * (1 - t), 0.7) +
+                Eigen::Vector3d(rng.normal(0, 0.002), rng.normal(0, 0.002), rng.normal(0, 0.002)));
+  }
+  return x;
+}
+
+// Held-out PR2 logs: sliding-cabinet and drawer runs bowed 2-5 cm were doors of 1-2 m radius.
+// A circle through such a bow is wider than any kitchen front (max_radius, 1 m): a line, at
+// every seed.
+TEST(Articulation, ADrawerThatACompliantArmBowedIsPrismaticAtEverySeed) {
+  for (const double bow : {0.02, 0.025}) {
+    Rng rng(11);
+    const auto x = bowed_drawer(bow, rng);
+    for (std::uint64_t seed = 0; seed < 8; ++seed)
+      EXPECT_EQ(fit_articulation(x, Params{}, seed).type, JointType::Prismatic) << bow << " " << seed;
+  }
+}
+
+// A door opened 90 degrees that rests for 400 samples halfway (a log whose gripper paused): the
+// pause does not make the rest of its arc a line.
+TEST(Articulation, ADoorRunThatPausesHalfwayIsRevolute) {
+  Rng rng(12);
+  auto x = door(0.38, M_PI / 2, 0.002, rng, {0, 0, 0.8});
+  const Eigen::Vector3d rest = x[x.size() / 2];
+  std::vector<Eigen::Vector3d> paused(x.begin(), x.begin() + std::ptrdiff_t(x.size() / 2));
+  for (int k = 0; k < 400; ++k)
+    paused.push_back(rest + Eigen::Vector3d(rng.normal(0, 0.002), rng.normal(0, 0.002), rng.normal(0, 0.002)));
+  paused.insert(paused.end(), x.begin() + std::ptrdiff_t(x.size() / 2), x.end());
+  const auto fit = fit_articulation(paused, Params{}, 1);
+  ASSERT_EQ(fit.type, JointType::Revolute);
+  EXPECT_NEAR(fit.revolute.radius, 0.38, 0.01);
+}
+
+// A log in a frame that is not z up (a camera's, a robot's base tilted): the same door is
+// revolute about its hinge turned the same way, at the same radius.
+TEST(Articulation, ADoorLoggedInAFrameRotatedOutOfZUpIsTheSameDoor) {
+  Rng rng(13);
+  const Eigen::Matrix3d turn = (Eigen::AngleAxisd(1.1, Eigen::Vector3d(1, 2, 0.5).normalized())).toRotationMatrix();
+  std::vector<Eigen::Vector3d> x = door(0.45, 1.3, 0.003, rng, {0.2, 0.1, 0.8});
+  for (auto& q : x) q = turn * q + Eigen::Vector3d(0.3, -1.0, 2.0);
+  const auto fit = fit_articulation(x, Params{}, 2);
+  ASSERT_EQ(fit.type, JointType::Revolute);
+  EXPECT_NEAR(fit.revolute.radius, 0.45, 0.01);
+  EXPECT_GT(std::abs(fit.revolute.axis.dot(turn * Eigen::Vector3d::UnitZ())), std::cos(2 * M_PI / 180));
+}
+
 }  // namespace
 }  // namespace semap::interact
 
