@@ -3,10 +3,10 @@
 // another lab, each to the end with its report.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
-
+#include "semap/common/image.hpp"
 #include "test_support.hpp"
 
 namespace semap {
@@ -44,6 +44,19 @@ TEST_F(UrdfSceneE2E, AGeneratedKitchenWrittenAsUrdfRunsTheWholeJob) {
   EXPECT_GT(map.at("containers").at("matched").get<int>(), 0);
   EXPECT_EQ(map.at("containers").at("type_right"), map.at("containers").at("type_known"));
   EXPECT_GT(map.at("handles").at("in_map").get<int>(), 0);
+  // Its four wall boards are its room: no second room around it, and the top-down picture shows
+  // the furniture from under its ceiling (with a second room's higher walls it showed the
+  // ceiling's inside, all white).
+  const json truth = json::parse(read_text(dir / "run/scene/truth.json"));
+  for (const auto& object : truth.at("objects"))
+    EXPECT_EQ(object.at("id").get<std::string>().rfind("room_wall", 0), std::string::npos);
+  const std::string png = read_text(dir / "run/scene/topdown.png");
+  const Image topdown = decode_png(std::vector<std::uint8_t>(png.begin(), png.end()), "topdown.png");
+  std::size_t white = 0;
+  for (int v = 0; v < topdown.height; ++v)
+    for (int u = 0; u < topdown.width; ++u)
+      white += topdown.at(u, v)[0] > 245 && topdown.at(u, v)[1] > 245 && topdown.at(u, v)[2] > 245;
+  EXPECT_LT(double(white), 0.5 * topdown.width * topdown.height);
 }
 
 // A mesh the URDF names but that is not there: one line naming the link and the mesh, the report
