@@ -34,15 +34,14 @@ def real_runs_section(bin_dir):
         argv = [str(bin_dir / "semap-interact")]
         for r in runs:
             argv += ["--in", f"trajectory={r}"]
-        types_by_seed = []
+        # The fits at seed 0 (the default) are the row's; seeds 1 to 4 only say whether the types stay.
+        fits_by_seed = []
         for seed in range(5):
             out = subprocess.run(argv + ["--out", f"articulation=/tmp/semap_{mechanism}.h5", "--seed", str(seed)], cwd=ROOT, capture_output=True,
                                  text=True, check=True).stderr
-            fits = re.findall(r"\] \S+: (\w+) \(.*?axis (\S+) (\S+) (\S+), (?:radius (\S+) m)?", out)
-            types_by_seed.append([f[0] for f in fits])
-        stable = all(t == types_by_seed[0] for t in types_by_seed)
-        out = subprocess.run(argv + ["--out", f"articulation=/tmp/semap_{mechanism}.h5"], cwd=ROOT, capture_output=True, text=True, check=True).stderr
-        fits = re.findall(r"\] \S+: (\w+) \(.*?axis (\S+) (\S+) (\S+), (?:radius (\S+) m)?", out)
+            fits_by_seed.append(re.findall(r"\] \S+: (\w+) \(.*?axis (\S+) (\S+) (\S+), (?:radius (\S+) m)?", out))
+        fits = fits_by_seed[0]
+        stable = all([f[0] for f in other] == [f[0] for f in fits] for other in fits_by_seed)
         right = sum(1 for f in fits if f[0] == expected)
         total += len(runs)
         right_total += right

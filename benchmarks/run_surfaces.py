@@ -13,7 +13,6 @@ Usage: /usr/bin/python3 benchmarks/run_surfaces.py [--repetitions 3] [--mosd-onl
 import argparse
 import datetime
 import json
-import re
 import shutil
 import statistics
 import subprocess
@@ -25,6 +24,7 @@ import numpy as np
 import open3d as o3d
 
 from bench_common import ROOT, fetch_data, forced_step_timing, machine
+from eval_registration import dataset_values
 
 IAS = "data/real-ias-kitchen-model/christian-rauch/tum-ros-pkg-code/f38da8990102358c709aa39ea735f1e86236d4d4/kitchen_model/ias_kitchen_defs"
 MOSD = ROOT / "data/real-mosd/PointCloudLibrary/data/5c26bdd0591ba150b91858b5c9fe5e91cb39ae86/segmentation/mOSD/learn"
@@ -46,9 +46,7 @@ def evaluate(surfaces, run_dir, dataset):
 def open3d_job(run_dir):
     """The same job with Open3D's own functions: per scan, the largest plane (segment_plane, 2 cm,
     1000 iterations) until fewer than 500 inliers; level ones clustered by DBSCAN (10 cm)."""
-    poses_dump = subprocess.run(["h5dump", "-d", "/map_from_scan", "-y", "-w", "0", f"{run_dir}/registration/poses.h5"], capture_output=True, text=True).stdout
-    values = [float(v) for v in re.findall(r"-?\d+\.?\d*(?:e-?\d+)?", poses_dump[poses_dump.find("DATA {") + 6:])]
-    poses = np.array(values).reshape(-1, 4, 4)
+    poses = dataset_values(f"{run_dir}/registration/poses.h5", "/map_from_scan").reshape(-1, 4, 4)
     clouds = sorted(Path(run_dir, "preprocessed_scans").glob("scan_*.pcd"))
     loaded = [o3d.io.read_point_cloud(str(c)) for c in clouds]
     start = time.perf_counter()
@@ -124,12 +122,6 @@ def mosd_section():
     return lines
 
 
-def h5_values(path, name):
-    out = subprocess.run(["h5dump", "-d", name, "-y", "-w", "0", str(path)], capture_output=True, text=True, check=True).stdout
-    body = out[out.find("DATA {") + 6:]
-    return np.array([float(v) for v in re.findall(r"-?\d+\.?\d*(?:e-?\d+)?", body[:body.find("}")])])
-
-
 def real_cloud_section():
     """pipelines/real_cloud.toml on every learn scene: the planes' labels, and the largest surface's height against the
     labelled table points' median height and its points whose nearest cloud point is labelled an object."""
@@ -149,8 +141,8 @@ def real_cloud_section():
         start = time.perf_counter()
         run(BIN / "semap-run", "pipelines/real_cloud.toml", "--dataset", MOSD / f"{scene}.pcd", "--out", out)
         seconds = time.perf_counter() - start
-        labels = [names[int(v)] for v in h5_values(out / "planes.h5", "/label")]
-        counts, normals = h5_values(out / "surfaces.h5", "/points"), h5_values(out / "surfaces.h5", "/normal").reshape(-1, 3)
+        labels = [names[int(v)] for v in dataset_values(out / "planes.h5", "/label")]
+        counts, normals = dataset_values(out / "surfaces.h5", "/points"), dataset_values(out / "surfaces.h5", "/normal").reshape(-1, 3)
         k = int(np.argmax(counts))
         surface = np.asarray(o3d.io.read_point_cloud(str(out / f"surface_clouds/surface_{k:03d}.pcd")).points)
         t = o3d.t.io.read_point_cloud(str(MOSD / f"{scene}.pcd"))

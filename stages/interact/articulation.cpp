@@ -315,17 +315,13 @@ Articulation fit_articulation(const std::vector<Eigen::Vector3d>& positions, con
   double best = out.rigid.bic;
   if (out.prismatic.valid && out.prismatic.bic < best) best = out.prismatic.bic, out.type = JointType::Prismatic;
   if (out.revolute.valid && out.revolute.bic < best) out.type = JointType::Revolute;
-  if (path.size() == positions.size()) return out;
+  if (path.size() == positions.size() || out.type == JointType::Rigid) return out;
   Rng all_rng(0x5eed0000u + positions.size());
-  if (out.type == JointType::Prismatic) {
-    ModelFit all = fit_prismatic(positions, params, all_rng);
-    all.bic = out.prismatic.bic;  // the BICs compared stay those of the spaced path
-    if (all.valid && all.axis.dot(out.prismatic.axis) > std::cos(5 * M_PI / 180)) out.prismatic = all;
-  } else if (out.type == JointType::Revolute) {
-    ModelFit all = fit_revolute(positions, params, all_rng);
-    all.bic = out.revolute.bic;
-    if (all.valid && all.axis.dot(out.revolute.axis) > std::cos(5 * M_PI / 180)) out.revolute = all;
-  }
+  const bool prismatic = out.type == JointType::Prismatic;
+  ModelFit& chosen = prismatic ? out.prismatic : out.revolute;
+  ModelFit all = prismatic ? fit_prismatic(positions, params, all_rng) : fit_revolute(positions, params, all_rng);
+  all.bic = chosen.bic;  // the BICs compared stay those of the spaced path
+  if (all.valid && all.axis.dot(chosen.axis) > std::cos(5 * M_PI / 180)) chosen = all;
   return out;
 }
 

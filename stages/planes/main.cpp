@@ -15,8 +15,7 @@ const semap::StageSpec& spec() {
   static const StageSpec s{
       "planes",
       "main directions by RANSAC on the normal sphere, planes along them, labelled floor, ceiling, wall, counter_top, "
-      "table, "
-      "shelf, underside or front",
+      "table, shelf, underside or front",
       {{"cloud", "registered_cloud",
         "a registered cloud with normals (semap-register's cloud; any PCD: normals are estimated when missing)"}},
       {{"planes", "planes", "HDF5: axes; per plane coefficients, label, inlier indices, hull polygon"}},
@@ -43,8 +42,7 @@ const semap::StageSpec& spec() {
                     "past it) or at its extreme points"),
        real_param("edge_face_depth", 0.03, "m",
                   "a horizontal surface ends at the edge face seen facing out across an end this far below its top (a "
-                  "counter's front), "
-                  "else at a wall it reaches; 0: neither",
+                  "counter's front), else at a wall it reaches; 0: neither",
                   0.0, 0.5),
        integer_param("min_inliers", 500, "points", "a plane needs this many inliers before clustering", 3, 100000000),
        real_param("cluster_tolerance", 0.10, "m", "connected parts of a plane: points this close join", 0.001, 10.0),
@@ -60,8 +58,8 @@ const semap::StageSpec& spec() {
        real_param("table_max_height", 1.0, "m", "and at most this high", 0.0, 10.0),
        choice_param("up", "z", {"z", "estimate"},
                     "z: the main direction nearest the cloud's z is up; estimate: a camera's own frame, up is the "
-                    "largest plane's normal "
-                    "towards the sensor, and with no floor in view an upward plane of table_min_area is a table"),
+                    "largest plane's normal towards the sensor, and with no floor in view an upward plane of "
+                    "table_min_area is a table"),
        real_param("table_min_area", 0.2, "m2",
                   "up estimated and no floor in view: an upward plane this large is a table", 0.0, 1e6)}};
   return s;

@@ -205,7 +205,7 @@ bool gap_is_occluded(const PointCloud& cloud, const Eigen::Vector4d& plane, cons
   return true;
 }
 
-// Pieces of one plane that a shadow split (gap_is_occluded) joined, largest first.
+// Pieces of one plane that a shadow split (gap_is_occluded) joined, in the order of their first point.
 std::vector<std::vector<std::uint32_t>> join_shadowed_pieces(const PointCloud& cloud, const Eigen::Vector4d& plane,
                                                              std::vector<std::vector<std::uint32_t>> pieces,
                                                              const Params& p) {
