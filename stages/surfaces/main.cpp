@@ -45,6 +45,9 @@ const semap::StageSpec& spec() {
                   "the final inliers within five robust sigmas of the plane's own noise, at most distance"),
        integer_param("iterations", 1000, "iterations", "RANSAC iterations at most per plane (fewer once 99.9 % sure)",
                      1, 10000000),
+       real_param("sample_radius", 0.15, "m",
+                  "a RANSAC hypothesis's second and third points are drawn within this of its first (0: anywhere)", 0.0,
+                  10.0),
        real_param("horizontal_deg", 10.0, "deg", "a plane this close to level is a surface", 0.1, 45.0),
        real_param("normal_deg", 30.0, "deg",
                   "where the cloud has normals, an inlier's normal lies this close to the plane's", 1.0, 90.0),
@@ -126,6 +129,7 @@ int main(int argc, char** argv) {
     sf::Params p;
     p.distance = c.real("distance");
     p.iterations = int(c.integer("iterations"));
+    p.sample_radius = c.real("sample_radius");
     p.noise_band = c.boolean("noise_band");
     p.horizontal_deg = c.real("horizontal_deg");
     p.normal_deg = c.real("normal_deg");

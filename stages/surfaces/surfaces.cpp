@@ -29,24 +29,38 @@ namespace {
 struct PlaneFit {
   Eigen::Vector4d plane = Eigen::Vector4d::Zero();
   std::vector<std::uint32_t> inliers;
+  std::size_t drawn_inliers = 0;  // the winning hypothesis's inliers, scaled from the subset to the points
 };
 
 double plane_distance(const Eigen::Vector4d& plane, const Eigen::Vector3f& p) {
   return std::abs(plane.head<3>().dot(p.cast<double>()) + plane[3]);
 }
 
+double median(std::vector<double> v) { return median_and_mad(std::move(v)).median; }
+
 // The largest plane of `remaining`: RANSAC scored on an evenly spread subset of at most 4000
 // points, stopping once 99.9 % sure; then every inlier, a least-squares refit, every inlier again.
-PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>& remaining, const Params& p, Rng& rng) {
+// With `level` (gravity known), a plane within horizontal_deg of level is refitted level, at its
+// inliers' median height: a plane tilted by a few degrees slices through a table, a counter and
+// the drawers' tops at once and has more inliers than any of them, and a tilted refit of such a
+// slice stays tilted (the small test kitchen's table came out in pieces or whole on 3 points' noise).
+PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>& remaining, const Params& p, Rng& rng,
+                       const Eigen::Vector3d* level = nullptr) {
   PlaneFit fit;
   if (remaining.size() < 3) return fit;
   const bool normals = cloud.has_normals();
   const double cos_normal = std::cos(p.normal_deg * M_PI / 180);
   const double sin_grazing = std::sin(p.grazing_deg * M_PI / 180);
   const Eigen::Vector3d sensor = cloud.sensor_origin.cast<double>();
-  // Whether point i's normal agrees with a plane it lies within `distance` of.
+  const double cos_level = std::cos(p.horizontal_deg * M_PI / 180);
+  // Whether point i's normal agrees with a plane it lies within `distance` of. With `level`, a
+  // point whose normal is level is a surface's and no tilted plane's: a plane tilted past
+  // horizontal_deg that slices through a table would otherwise take the table's points with it.
   auto normal_agrees = [&](const Eigen::Vector4d& plane, std::uint32_t i) {
     if (!normals || !cloud.normals[i].allFinite()) return true;
+    if (level && std::abs(plane.head<3>().dot(*level)) < cos_level &&
+        std::abs(double(cloud.normals[i].cast<double>().dot(*level))) >= cos_level)
+      return false;
     if (std::abs(double(cloud.normals[i].cast<double>().dot(plane.head<3>()))) >= cos_normal) return true;
     // Seen at a grazing angle a point's normal is the scan lines' noise, not the surface's.
     const Eigen::Vector3d ray = cloud.points[i].cast<double>() - sensor;
@@ -63,13 +77,35 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
     const Eigen::Vector3d q = cloud.points[subset[k]].cast<double>();
     xs[k] = q.x(), ys[k] = q.y(), zs[k] = q.z();
   }
+  // Local sampling: the second and third points from the first's cell and its neighbours. Drawn
+  // anywhere, three points of a 700-point table among 10 000 come up once in 3000 draws, and the
+  // table is missed at random (1000 iterations); drawn near the first, once it lies on the table.
+  const bool local = p.sample_radius > 0;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+  if (local)
+    for (auto i : remaining) cells[voxel_key(cloud.points[i], p.sample_radius)].push_back(i);
+  std::vector<std::uint32_t> nearby;
+  auto draw_near = [&](std::uint32_t first) {
+    nearby.clear();
+    const Eigen::Vector3f q = cloud.points[first];
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Eigen::Vector3f offset = Eigen::Vector3f(float(dx), float(dy), float(dz)) * float(p.sample_radius);
+          const auto it = cells.find(voxel_key(q + offset, p.sample_radius));
+          if (it != cells.end()) nearby.insert(nearby.end(), it->second.begin(), it->second.end());
+        }
+  };
   std::size_t best = 0;
   Eigen::Vector4d best_plane = Eigen::Vector4d::Zero();
   double needed = p.iterations;
   for (int it = 0; it < p.iterations && it < needed; ++it) {
-    const Eigen::Vector3d a = cloud.points[remaining[rng.below(remaining.size())]].cast<double>();
-    const Eigen::Vector3d b = cloud.points[remaining[rng.below(remaining.size())]].cast<double>();
-    const Eigen::Vector3d c = cloud.points[remaining[rng.below(remaining.size())]].cast<double>();
+    const std::uint32_t first = remaining[rng.below(remaining.size())];
+    if (local) draw_near(first);
+    const auto& pool = local ? nearby : remaining;
+    const Eigen::Vector3d a = cloud.points[first].cast<double>();
+    const Eigen::Vector3d b = cloud.points[pool[rng.below(pool.size())]].cast<double>();
+    const Eigen::Vector3d c = cloud.points[pool[rng.below(pool.size())]].cast<double>();
     const Eigen::Vector3d n = (b - a).cross(c - a);
     if (n.norm() < 1e-9) continue;
     const Eigen::Vector4d plane(n.normalized().x(), n.normalized().y(), n.normalized().z(), -n.normalized().dot(a));
@@ -95,6 +131,7 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
     }
   }
   if (best == 0) return fit;
+  fit.drawn_inliers = best * remaining.size() / subset_size;
   double band = p.distance;
   for (int round = 0; round < 2; ++round) {
     std::vector<std::uint32_t> in;
@@ -105,7 +142,15 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
     if (round == 1) break;
     std::vector<Eigen::Vector3d> points;
     for (auto i : fit.inliers) points.push_back(cloud.points[i].cast<double>());
-    best_plane = fit_plane(points, best_plane.head<3>());
+    const double up_dot = level ? best_plane.head<3>().dot(*level) : 0.0;
+    if (level && std::abs(up_dot) >= cos_level) {
+      const Eigen::Vector3d normal = up_dot > 0 ? *level : Eigen::Vector3d(-*level);
+      std::vector<double> heights;
+      for (const auto& q : points) heights.push_back(normal.dot(q));
+      best_plane << normal, -median(heights);
+    } else {
+      best_plane = fit_plane(points, best_plane.head<3>());
+    }
     // The final band from the plane's own noise: five robust sigmas of the inliers' signed
     // distances, at most `distance` (what lies just above the surface, the foot of an object
     // standing on it, is not the surface's).
@@ -119,8 +164,6 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
   fit.plane = best_plane;
   return fit;
 }
-
-double median(std::vector<double> v) { return median_and_mad(std::move(v)).median; }
 
 // Narrower than `width` across its principal direction (between the 5th and 95th percentiles).
 bool narrow(const Surface& s, const Frame& frame, double width) {
@@ -300,9 +343,16 @@ std::vector<Surface> scan_surfaces(const PointCloud& cloud, const Frame& frame, 
     }
     return above && below;
   };
-  for (;;) {
-    PlaneFit fit = largest_plane(cloud, remaining, p, rng);
-    if (fit.inliers.size() < p.min_points) break;
+  // A draw whose best hypothesis held min_points but refits to fewer is a slice through several
+  // things, not the end: up to three fresh draws before the scan is done.
+  for (int misses = 0; misses < 3;) {
+    PlaneFit fit = largest_plane(cloud, remaining, p, rng, p.height_band ? &frame.up : nullptr);
+    if (fit.inliers.size() < p.min_points) {
+      if (fit.drawn_inliers < p.min_points) break;
+      ++misses;
+      continue;
+    }
+    misses = 0;
     ++report.planes;
     const double up_dot = fit.plane.head<3>().dot(frame.up);
     const double plane_height = std::abs(up_dot) > 1e-9 ? -fit.plane[3] / up_dot : 0.0;

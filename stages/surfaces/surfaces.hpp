@@ -17,6 +17,7 @@ struct Params {
   double distance = 0.02;          // m: RANSAC inlier distance
   bool noise_band = true;          // the final inliers within five robust sigmas of the plane's own noise (at most distance)
   int iterations = 1000;           // RANSAC iterations at most (fewer once 99.9 % sure of the largest plane)
+  double sample_radius = 0.15;     // m: a hypothesis's 2nd and 3rd points within this of its 1st (0: anywhere)
   double horizontal_deg = 10;      // a plane this close to level is a surface
   double normal_deg = 30;          // with normals: an inlier's normal within this of the plane's
   double grazing_deg = 5;          // points the sensor saw this close to the plane's own direction are judged by distance alone

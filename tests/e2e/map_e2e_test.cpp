@@ -87,6 +87,35 @@ TEST_F(MapE2E, TheTableAndTheCounterTopAreOneSurfaceEachAtTheirHeights) {
   EXPECT_FALSE(fs::exists(dir / "bad.h5"));
 }
 
+// The surfaces do not hang on the RANSAC draws: at seeds 0 to 5 the small job's table is one
+// surface every time, and its counter top in at least 5 of 6 (measured: 6 and 5; before local
+// draws and level refits, 4 and 3 of 6 on these scans).
+TEST_F(MapE2E, TheTableIsOneSurfaceWhateverTheSeed) {
+  int tables = 0, counters = 0;
+  for (int seed = 0; seed < 6; ++seed) {
+    const fs::path out = dir / ("seed" + std::to_string(seed));
+    const auto r =
+        run({bin("semap-surfaces").string(), "--config", (testing::source_dir() / "configs/quickstart.toml").string(),
+             "--set", "surfaces.min_points=200", "--in", "clouds=" + (small_run() / "preprocessed_scans").string(),
+             "--in", "poses=" + (small_run() / "registration/poses.h5").string(), "--out",
+             "surfaces=" + (out / "surfaces.h5").string(), "--seed", std::to_string(seed)});
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const auto e = run({bin("semap-evaluate").string(), "--in", "dataset=" + (small_run() / "kitchen-small").string(),
+                        "--in", "poses=" + (small_run() / "registration/poses.h5").string(), "--in",
+                        "surfaces=" + (out / "surfaces.h5").string(), "--out", "metrics=" + (out / "e.json").string(),
+                        "--out", "report=" + (out / "e.md").string()});
+    ASSERT_EQ(e.exit_code, 0) << e.stderr_text;
+    const json evaluation = json::parse(testing::read_text(out / "e.json"));
+    for (const auto& t : evaluation.at("per_truth_surface")) {
+      const bool whole = t.at("one_piece").get<bool>() && t.at("iou").get<double>() > 0.5;
+      tables += t.at("type") == "table" && whole;
+      counters += t.at("type") == "counter_top" && whole;
+    }
+  }
+  EXPECT_EQ(tables, 6);
+  EXPECT_GE(counters, 5);
+}
+
 // A scan of nothing but the floor: said so, a valid output with no surface.
 TEST_F(MapE2E, AScanOfOnlyTheFloorGivesAnEmptyValidSurfacesOutput) {
   PointCloud floor;
