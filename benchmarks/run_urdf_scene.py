@@ -111,10 +111,11 @@ def main():
             f = result[2]
             lines.append(f"| {name} | {f['truth']} | {f['opened']} | {f['registration']} | {f['handles']} | {f['knobs']} | {f['joints']} | "
                          f"{f['containers']} | {f['queries']} |")
-    lines += ["", "The generated kitchen's figures swing with where its 32 scan poses fall: no pose fits in the 0.96 m aisle between its "
-              "counter and its table (0.45 m clearance on the simulator's 10 cm floor grid), so its fronts are seen from 1.5 m or more. "
-              "Since its four wall boards are taken as its own room (no second room around it), the poses moved and 4 of its 9 handles "
-              "are found, against 9 of 9 (and 7 false) the day before.", ""]
+    lines += ["", "Scan poses are chosen on the simulator's 5 cm floor grid (a PR2 fits in a flat's 0.95 m aisles), the walls added "
+              "around a model stand right behind its own walls and behind furniture whose backs face them (no strip to park a robot "
+              "in), and each scan's registration starts from the last registered scan carried on by one leg's odometry. The day "
+              "before (10 cm grid, absolute odometry guesses) the apartment had 10 of 27 handles (12 observable) and 15 of 34 fronts "
+              "in the map. The generated kitchen's figures still swing with where its 32 random poses fall.", ""]
     target = ROOT / "benchmarks/results/urdf_scene.md"
     target.write_text("\n".join(lines))
     print(target.read_text())

@@ -189,7 +189,7 @@ int main(int argc, char** argv) {
     const sim::ScanParams scan = sim::scan_params(simulate);
     const sim::PathParams drive_params = sim::path_params(simulate);
     const bool slam_guess = c.string("guess") == "slam";
-    const sim::FloorGrid grid = sim::floor_grid(scene, 0.1);
+    const sim::FloorGrid grid = sim::floor_grid(scene);
     const auto fits = sim::clearance_mask(grid, simulate.real("clearance"));
     ex::CoverageParams cover;
     cover.spacing = c.real("coverage_spacing");

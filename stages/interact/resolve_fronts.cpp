@@ -104,10 +104,17 @@ std::vector<fronts::Hypothesis> resolve_fronts(const PointCloud& map, const plan
     if (handle < 0) {
       // The bar grasped may be missing from the map (one of a wide drawer's two, seen too
       // sparsely): the front that moved is measured, so the map's handle inside its closed
-      // outline, nearest the grasp, stands for it.
+      // outline, nearest the grasp, stands for it. Only a handle on a plane the outline lies on
+      // (within 5 cm): a parallel front across the aisle projects the outline onto the same
+      // rectangle (an IAS island drawer took the sink drawer opposite, 2.2 m away).
+      Eigen::Vector3d outline_centre = Eigen::Vector3d::Zero();
+      for (const auto& p : outline) outline_centre += map_from_stand * p;
+      if (!outline.empty()) outline_centre /= double(outline.size());
       nearest = 1e9;
       for (std::size_t k = 0; k < fixtures.handles.size(); ++k) {
         const auto& bar = fixtures.handles[k];
+        const Eigen::Vector4d& under = planes.planes[std::size_t(bar.front)].coefficients;
+        if (outline.empty() || std::abs(under.head<3>().dot(outline_centre) + under.w()) >= 0.05) continue;
         Eigen::Vector2d low, high;
         rectangle(planes.planes[std::size_t(bar.front)].frame(up), low, high);
         const Eigen::Vector2d q = planes.planes[std::size_t(bar.front)].frame(up).to_plane(bar.centre());

@@ -47,11 +47,10 @@ LocalResult align_sweeps(const PointCloud& scan, const PairwiseParams& params) {
   for (auto it = std::next(by_sweep.begin()); it != by_sweep.end(); ++it) {
     const PointCloud sweep = scan.subset(it->second);
     const PairResult pair = align_pair(aligned, sweep, Eigen::Isometry3d::Identity(), local);
-    const Eigen::Isometry3d correction = pair.converged ? pair.target_from_source : Eigen::Isometry3d::Identity();
-    if (pair.converged) {
-      ++result.aligned;
-      result.largest_correction_deg = std::max(result.largest_correction_deg, angle_deg(correction));
-    }
+    if (!pair.converged) continue;
+    const Eigen::Isometry3d& correction = pair.target_from_source;
+    ++result.aligned;
+    result.largest_correction_deg = std::max(result.largest_correction_deg, angle_deg(correction));
     result.scan_from_sweep[it->first] = correction;
     aligned.append(transformed(sweep, correction));
   }
@@ -60,11 +59,12 @@ LocalResult align_sweeps(const PointCloud& scan, const PairwiseParams& params) {
 
 PointCloud apply_sweep_corrections(const PointCloud& scan, const LocalResult& local) {
   if (local.scan_from_sweep.empty() || scan.flags.size() != scan.size()) return scan;
-  PointCloud out = scan;
+  std::vector<std::size_t> kept;
+  for (std::size_t i = 0; i < scan.size(); ++i)
+    if (local.scan_from_sweep.count(sweep_of(scan.flags[i]))) kept.push_back(i);
+  PointCloud out = kept.size() == scan.size() ? scan : scan.subset(kept);
   for (std::size_t i = 0; i < out.size(); ++i) {
-    const auto it = local.scan_from_sweep.find(sweep_of(out.flags[i]));
-    if (it == local.scan_from_sweep.end()) continue;
-    const Eigen::Isometry3f t = it->second.cast<float>();
+    const Eigen::Isometry3f t = local.scan_from_sweep.at(sweep_of(out.flags[i])).cast<float>();
     out.points[i] = t * out.points[i];
     if (out.has_normals()) out.normals[i] = t.linear() * out.normals[i];
   }
@@ -109,9 +109,23 @@ bool plausible(const Eigen::Isometry3d& result, std::size_t i, const std::vector
   return correction.translation().norm() <= max_translation && std::abs(Eigen::AngleAxisd(correction.linear()).angle()) <= max_yaw;
 }
 
-// Scan to map: each scan from its odometry guess against the scans registered before it; a
-// scan that did not converge gets a second try against the map of all the others. A result
-// that moves a scan implausibly far from its guess counts as not converged.
+// Where scan i starts: the registered scan nearest to it in the tour (`before_only`: among the
+// earlier ones) carried on by the odometry between the two. The drift of a long tour (80 cm over
+// the 32 poses of a flat) then does not enter a guess; only the odometry of one leg does.
+Eigen::Isometry3d guess_for(std::size_t i, const std::vector<Eigen::Isometry3d>& odometry,
+                            const std::vector<ScanResult>& results, bool before_only) {
+  for (std::size_t d = 1; d <= odometry.size(); ++d) {
+    if (d <= i && results[i - d].to_map.converged)
+      return results[i - d].map_from_scan * odometry[i - d].inverse() * odometry[i];
+    if (!before_only && i + d < odometry.size() && results[i + d].to_map.converged)
+      return results[i + d].map_from_scan * odometry[i + d].inverse() * odometry[i];
+  }
+  return odometry[i];
+}
+
+// Scan to map: each scan from its guess against the scans registered before it; a scan that
+// did not converge gets a second try against the map of all the others. A result that moves a
+// scan implausibly far from its odometry counts as not converged.
 void register_to_map(const std::vector<PointCloud>& sampled, const std::vector<Eigen::Isometry3d>& odometry,
                      const RegisterParams& params, std::vector<ScanResult>& results) {
   VoxelSampler map(params.registration_voxel > 0 ? params.registration_voxel : 0.01);
@@ -122,7 +136,7 @@ void register_to_map(const std::vector<PointCloud>& sampled, const std::vector<E
       results[0].to_map.converged = true;
       results[0].to_map.target_from_source = odometry[0];
     } else {
-      results[i].to_map = align_pair(map.cloud(), sampled[i], odometry[i], params.pairwise);
+      results[i].to_map = align_pair(map.cloud(), sampled[i], guess_for(i, odometry, results, true), params.pairwise);
       results[i].to_map.converged = results[i].to_map.converged && plausible(results[i].to_map.target_from_source, i, odometry, params);
       if (results[i].to_map.converged) results[i].map_from_scan = results[i].to_map.target_from_source;
     }
@@ -131,7 +145,8 @@ void register_to_map(const std::vector<PointCloud>& sampled, const std::vector<E
     else retry.push_back(i);
   }
   for (const std::size_t i : retry) {
-    const PairResult again = align_pair(map.cloud(), sampled[i], odometry[i], params.pairwise);
+    const PairResult again =
+        align_pair(map.cloud(), sampled[i], guess_for(i, odometry, results, false), params.pairwise);
     if (!again.converged || !plausible(again.target_from_source, i, odometry, params)) continue;
     results[i].to_map = again;
     results[i].map_from_scan = again.target_from_source;

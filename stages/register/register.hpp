@@ -38,7 +38,7 @@ struct RegisterParams {
 struct LocalResult {
   std::size_t sweeps = 0, aligned = 0;  // sweeps in the scan; how many converged onto the others
   double largest_correction_deg = 0;    // the largest turn correction applied
-  std::map<std::uint32_t, Eigen::Isometry3d> scan_from_sweep;  // the correction of each sweep
+  std::map<std::uint32_t, Eigen::Isometry3d> scan_from_sweep;  // the correction of each aligned sweep
 };
 
 // The paper's local level: the robot turned in place between the sweeps of one pose by
@@ -46,7 +46,8 @@ struct LocalResult {
 // in yaw alone for the planar methods. A cloud without sweep bits, or with one sweep, gives
 // no corrections.
 LocalResult align_sweeps(const PointCloud& scan, const PairwiseParams& params);
-// Moves each sweep of `scan` by its correction.
+// Moves each sweep of `scan` by its correction; a sweep that did not align is left out (its
+// turn unchecked). Unchanged without corrections (no sweep bits, one sweep).
 PointCloud apply_sweep_corrections(const PointCloud& scan, const LocalResult& local);
 
 struct ScanResult {

@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "box_grid.hpp"
+#include "episodes.hpp"
 #include "semap/common/pointcloud.hpp"
 #include "urdf_scene.hpp"
 
@@ -466,17 +467,14 @@ void classify(Scene& scene) {
   }
 }
 
-void enclose_in_room(Scene& scene, double margin, double height) {
-  bool floor = false, ceiling = false;
-  const auto bounds = world_bounds(scene);
-  // A model with its own walls on all four sides (a flat's one mesh, or a kitchen's four boards) gets a
-  // floor and a ceiling under and over them, no second room. A side has a wall when one reaches
-  // within 30 cm of it along half its length.
-  std::array<bool, 4> sides = {false, false, false, false};  // x min, x max, y min, y max
+namespace {
+
+// Which of the model's four sides (x min, x max, y min, y max) have a wall of its own: one
+// within 30 cm of the side along half its length.
+std::array<bool, 4> sides_with_own_walls(const Scene& scene, const Eigen::AlignedBox3d& bounds) {
+  std::array<bool, 4> sides = {false, false, false, false};
   const auto poses = scene.world_from_link();
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
-    floor |= scene.links[l].type == ObjectType::Floor;
-    ceiling |= scene.links[l].type == ObjectType::Ceiling;
     if (scene.links[l].type != ObjectType::Wall) continue;
     const auto box = own_box(scene, poses, int(l));
     for (int axis = 0; axis < 2; ++axis) {
@@ -486,10 +484,53 @@ void enclose_in_room(Scene& scene, double margin, double height) {
       sides[2 * axis + 1] = sides[2 * axis + 1] || box.max()[axis] >= bounds.max()[axis] - 0.3;
     }
   }
-  const bool walls = std::all_of(sides.begin(), sides.end(), [](bool side) { return side; });
-  if (walls) margin = 0;
-  const Eigen::Vector2d lo = bounds.min().head<2>() - Eigen::Vector2d::Constant(margin);
-  const Eigen::Vector2d hi = bounds.max().head<2>() + Eigen::Vector2d::Constant(margin);
+  return sides;
+}
+
+// Whether the furniture along a side stands with its back to it: some front within a cabinet's
+// depth of the side opens away from it, and none opens towards it.
+bool backs_to_side(const Scene& scene, const Eigen::AlignedBox3d& bounds, int side) {
+  const int axis = side / 2;
+  const double outward = side % 2 ? 1.0 : -1.0, edge = side % 2 ? bounds.max()[axis] : bounds.min()[axis];
+  const auto poses = scene.world_from_link();
+  bool inward = false;
+  for (std::size_t l = 0; l < scene.links.size(); ++l) {
+    const ObjectType type = scene.links[l].type;
+    if (type != ObjectType::Drawer && type != ObjectType::Door) continue;
+    const auto box = own_box(scene, poses, int(l));
+    if (box.isEmpty() || std::abs(box.center()[axis] - edge) > 0.9) continue;
+    int joint = scene.links[l].parent_joint;
+    while (joint >= 0 && scene.joints[joint].type == JointType::Fixed)
+      joint = scene.links[scene.joints[joint].parent].parent_joint;
+    if (joint < 0) continue;
+    const double facing = outward * opening_direction(scene, joint, int(l), box.center())[axis];
+    if (facing > 0.7) return false;
+    inward = inward || facing < -0.7;
+  }
+  return inward;
+}
+
+}  // namespace
+
+void enclose_in_room(Scene& scene, double margin, double height) {
+  bool floor = false, ceiling = false;
+  for (const auto& link : scene.links) {
+    floor |= link.type == ObjectType::Floor;
+    ceiling |= link.type == ObjectType::Ceiling;
+  }
+  const auto bounds = world_bounds(scene);
+  // A model with its own walls on all four sides (a flat's one mesh, or a kitchen's four boards) gets a
+  // floor and a ceiling under and over them, no second room. Otherwise the added walls stand
+  // `margin` beyond the furniture, except right behind a side's own wall or behind furniture
+  // whose backs face the side: a robot is never parked in a strip behind the kitchen, where it
+  // sees only the added wall and the furniture's backs (scan matching there jumps between them).
+  const auto own = sides_with_own_walls(scene, bounds);
+  const bool walls = std::all_of(own.begin(), own.end(), [](bool side) { return side; });
+  std::array<double, 4> gap{};
+  for (int side = 0; side < 4; ++side)
+    gap[side] = walls || own[side] || backs_to_side(scene, bounds, side) ? 0.0 : margin;
+  const Eigen::Vector2d lo = bounds.min().head<2>() - Eigen::Vector2d(gap[0], gap[2]);
+  const Eigen::Vector2d hi = bounds.max().head<2>() + Eigen::Vector2d(gap[1], gap[3]);
   const double top = std::max(height, bounds.max().z() + 0.05), t = 0.1;
   const int root = scene.root();
   auto add = [&](const std::string& name, ObjectType type, const Eigen::Vector3d& centre, const Eigen::Vector3d& size, std::uint32_t rgb) {

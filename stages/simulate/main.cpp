@@ -54,7 +54,7 @@ std::vector<semap::simulate::Pose2> given_poses(const std::filesystem::path& pat
   namespace sim = semap::simulate;
   std::ifstream in(path);
   if (!in) throw semap::InputError(path.string(), "cannot be read");
-  const sim::FloorGrid grid = sim::floor_grid(scene, 0.1);
+  const sim::FloorGrid grid = sim::floor_grid(scene);
   const auto fits = sim::clearance_mask(grid, clearance);
   std::vector<sim::Pose2> poses;
   std::string line;
@@ -108,7 +108,7 @@ std::vector<semap::simulate::Episode> make_episodes(const semap::simulate::Scene
   one_sweep.laser.tilt_min_deg = plan.tilt_min_deg;
   one_sweep.laser.tilt_max_deg = plan.tilt_max_deg;
   one_sweep.laser.tilt_lines = plan.laser_lines;
-  const sim::FloorGrid grid = sim::floor_grid(scene, 0.1);
+  const sim::FloorGrid grid = sim::floor_grid(scene);
   const auto fits = sim::clearance_mask(grid, plan.clearance);
   const auto reachable = sim::reachable_from(grid, fits, {start.x, start.y});
   std::map<std::string, int> joint_index;

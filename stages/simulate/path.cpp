@@ -34,7 +34,7 @@ DrivenPath drive_through(const Scene& scene, const RayCaster& caster, const std:
   Rng rng(stream_seed(seed, 0xd71e));
   DrivenPath out;
   if (scan_poses.empty()) return out;
-  const FloorGrid grid = floor_grid(scene, 0.1);
+  const FloorGrid grid = floor_grid(scene);
   const auto mask = clearance_mask(grid, p.clearance);
   Pose2 truth = scan_poses.front(), odometry = scan_poses.front();
   // Odometry starts at the first pose's truth: its frame is the map frame.

@@ -216,7 +216,7 @@ std::vector<Eigen::Vector2d> plan_path(const FloorGrid& grid, const std::vector<
 }
 
 std::vector<Pose2> choose_scan_poses(const Scene& scene, int count, double clearance, std::uint64_t seed) {
-  const FloorGrid grid = floor_grid(scene, 0.1);
+  const FloorGrid grid = floor_grid(scene);
   const auto mask = clearance_mask(grid, clearance);
   std::vector<int> free_cells;
   for (std::size_t i = 0; i < mask.size(); ++i)

@@ -14,8 +14,12 @@ struct Pose2 {
   double x = 0, y = 0, yaw = 0;
 };
 
+// The navigation grid's cell: 5 cm, so that a clearance holds to within 2.5 cm and a PR2 fits in the
+// 0.95 m aisles of a real flat (10 cm cells closed them, and half the fronts had nowhere to stand).
+inline constexpr double kFloorCell = 0.05;
+
 struct FloorGrid {
-  double resolution = 0.1;
+  double resolution = kFloorCell;
   Eigen::Vector2d origin;  // world x, y of cell (0, 0)'s corner
   int nx = 0, ny = 0;
   std::vector<std::uint8_t> blocked;  // row-major, y rows
@@ -34,7 +38,7 @@ struct FloorGrid {
 };
 
 // Blocked cells: any geometry overlapping heights [0.05, robot_height] m.
-FloorGrid floor_grid(const Scene& scene, double resolution, double robot_height = 1.9);
+FloorGrid floor_grid(const Scene& scene, double resolution = kFloorCell, double robot_height = 1.9);
 
 // Cells whose centre is at least `clearance` from every blocked cell (where the robot fits).
 std::vector<std::uint8_t> clearance_mask(const FloorGrid& grid, double clearance);

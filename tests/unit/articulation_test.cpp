@@ -1,18 +1,20 @@
 // Articulation models from gripper trajectories: a drawer's line and a door's arc are told
 // apart by BIC with noise and slips; bad trajectories are refused with a reason; an opened
 // front resolves an ambiguous hypothesis.
+#include "articulation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <optional>
 
-#include "articulation.hpp"
-#include "temporal_difference.hpp"
 #include "fixtures.hpp"
 #include "planes.hpp"
 #include "resolve_fronts.hpp"
-#include "synthetic_room.hpp"
 #include "semap/common/random.hpp"
+#include "synthetic_room.hpp"
+#include "temporal_difference.hpp"
 
 namespace semap::interact {
 namespace {
@@ -195,6 +197,24 @@ std::pair<planes::PlaneSet, fixtures::FixtureSet> planes_and_fixtures(const test
   return {std::move(set), std::move(found)};
 }
 
+// The room's fronts found, then front 0 pulled and resolved: the hypotheses after, and the
+// opened one among them (or none).
+struct PulledFront {
+  ResolveReport report;
+  std::vector<fronts::Hypothesis> resolved;
+  std::optional<fronts::Hypothesis> opened;
+};
+PulledFront resolve_front_pulled(const testing::SyntheticRoom& room, const planes::PlaneSet& set,
+                                 const fixtures::FixtureSet& found) {
+  fronts::Report report;
+  const auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
+  PulledFront out;
+  out.resolved = resolve_fronts(room.cloud, set, found, hypotheses, {front_pulled(room)}, out.report);
+  for (const auto& h : out.resolved)
+    if (h.why.rfind("opened", 0) == 0) out.opened = h;
+  return out;
+}
+
 TEST(ResolveFronts, AnOpenedFrontReplacesTheAmbiguousRegion) {
   const auto room = testing::one_colour_room();
   const auto [set, found] = planes_and_fixtures(room);
@@ -222,16 +242,38 @@ TEST(ResolveFronts, AFrontWhoseGraspedBarTheMapMissedResolvesByItsOtherBar) {
   ASSERT_NE(bar, found.handles.end());
   const Eigen::Vector3d shift = room.world_from_room.linear() * Eigen::Vector3d(0.3, 0, 0);  // the drawer's other bar, 30 cm along
   bar->a += shift, bar->b += shift;
-  fronts::Report report;
-  const auto hypotheses = fronts::find_fronts(room.cloud, set, found, fronts::Params{}, report);
-  ResolveReport rr;
-  const auto resolved = resolve_fronts(room.cloud, set, found, hypotheses, {front_pulled(room)}, rr);
-  EXPECT_EQ(rr.resolved, 1u) << (rr.notes.empty() ? "" : rr.notes[0]);
-  ASSERT_EQ(rr.handle.size(), 1u);
-  EXPECT_EQ(rr.handle[0], int(bar - found.handles.begin()));
-  const auto opened = std::find_if(resolved.begin(), resolved.end(), [](const fronts::Hypothesis& h) { return h.why.rfind("opened", 0) == 0; });
-  ASSERT_NE(opened, resolved.end());
-  EXPECT_NEAR(opened->width(), 1.0, 0.02);
+  const PulledFront pulled = resolve_front_pulled(room, set, found);
+  EXPECT_EQ(pulled.report.resolved, 1u) << (pulled.report.notes.empty() ? "" : pulled.report.notes[0]);
+  ASSERT_EQ(pulled.report.handle.size(), 1u);
+  EXPECT_EQ(pulled.report.handle[0], int(bar - found.handles.begin()));
+  ASSERT_TRUE(pulled.opened.has_value());
+  EXPECT_NEAR(pulled.opened->width(), 1.0, 0.02);
+}
+
+// The bar grasped is missing from the map, and the only bar inside the outline's rectangle is
+// on a parallel front 2 m across the aisle (the IAS island's drawers face the sink's): that
+// bar is not this front's; the front resolves from the opening alone, on its own plane.
+TEST(ResolveFronts, ABarOnAParallelFrontAcrossTheAisleDoesNotStandForTheGraspedOne) {
+  const auto room = testing::one_colour_room();
+  auto [set, found] = planes_and_fixtures(room);
+  const Eigen::Vector3d grasped = room.world_from_room * room.handle_centre[0];
+  auto bar = std::find_if(found.handles.begin(), found.handles.end(),
+                          [&](const fixtures::Handle& h) { return (h.centre() - grasped).norm() < 0.02; });
+  ASSERT_NE(bar, found.handles.end());
+  const int own_plane = bar->front;
+  planes::Plane across = set.planes[std::size_t(own_plane)];
+  const Eigen::Vector3d shift = 2.0 * across.coefficients.head<3>();
+  across.coefficients.w() -= 2.0;
+  set.planes.push_back(across);
+  bar->front = int(set.planes.size()) - 1;
+  bar->a += shift, bar->b += shift;
+  const PulledFront pulled = resolve_front_pulled(room, set, found);
+  EXPECT_EQ(pulled.report.resolved, 1u) << (pulled.report.notes.empty() ? "" : pulled.report.notes[0]);
+  ASSERT_EQ(pulled.report.handle.size(), 1u);
+  EXPECT_EQ(pulled.report.handle[0], -1);
+  ASSERT_TRUE(pulled.opened.has_value());
+  EXPECT_EQ(pulled.opened->plane, own_plane);
+  EXPECT_NEAR(pulled.opened->width(), 1.0, 0.02);
 }
 
 // One colour region may hold the second bars of two wide drawers, neither pulled: once both

@@ -130,5 +130,30 @@ TEST(LocalStep, AligningSweepsUndoesTheTurnErrors) {
   EXPECT_LT(worst_after, worst_before / 3);
 }
 
+// A sweep that does not align onto the others (here moved 3 m away, as a turn logged wrong
+// would leave it) is left out of the scan: its turn is unchecked, and kept it would put a
+// ghost copy of the room into the registration and the map.
+TEST(LocalStep, ASweepThatDoesNotAlignIsLeftOutOfTheScan) {
+  const simulate::Scene scene = simulate::generate_kitchen({});
+  const simulate::RayCaster caster(scene);
+  simulate::ScanParams params;
+  params.images = false;
+  const auto scan = simulate::simulate_scan(caster, {2.4, 2.2, 0.4}, params, Eigen::Isometry3d::Identity(), 7, 3);
+  preprocess::Params pp;
+  pp.voxel_size = 0.03;
+  preprocess::Report report;
+  PointCloud cloud = preprocess::run(simulate::merge_sweeps(scan, false), pp, report);
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (sweep_of(cloud.flags[i]) == 2) cloud.points[i].x() += 3.0f, ++moved;
+  ASSERT_GT(moved, 100u);
+  const LocalResult local = align_sweeps(cloud, PairwiseParams{});
+  EXPECT_EQ(local.sweeps, 4u);
+  EXPECT_EQ(local.aligned, 2u);
+  const PointCloud aligned = apply_sweep_corrections(cloud, local);
+  EXPECT_EQ(aligned.size(), cloud.size() - moved);
+  for (std::size_t i = 0; i < aligned.size(); ++i) ASSERT_NE(sweep_of(aligned.flags[i]), 2u);
+}
+
 }  // namespace
 }  // namespace semap::register_scans

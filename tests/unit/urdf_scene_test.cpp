@@ -346,6 +346,50 @@ TEST_F(UrdfTest, FourWallBoardsAreTheModelsOwnRoomTwoAreNot) {
   EXPECT_GE(scene_with_walls(2).find_link("room_wall_south"), 0);
 }
 
+// Walls added around a model leave no strip for the robot behind its kitchen: right behind the
+// model's own wall and behind a row of drawers that open away from the side; `margin` out on
+// the sides the robot may need (the IAS kitchen's scans from the strip behind its main wall
+// ended 6-20 cm off).
+TEST_F(UrdfTest, TheAddedRoomLeavesNoStripBehindTheModelsWallOrItsFurnituresBacks) {
+  auto walls_around = [&](bool drawer_faces_south) {
+    const std::string front_y = drawer_faces_south ? "-0.01" : "0.61", axis = drawer_faces_south ? "0 -1 0" : "0 1 0";
+    testing::write_text(
+        dir / "s.urdf",
+        "<robot name=\"s\"><link name=\"room\"/>"
+        "<link name=\"wall\"><visual><origin xyz=\"-0.05 1.75 1.35\"/><geometry><box size=\"0.1 3.5 2.7\"/>"
+        "</geometry></visual></link><joint name=\"w\" type=\"fixed\"><parent link=\"room\"/>"
+        "<child link=\"wall\"/></joint>"
+        "<link name=\"block\"><visual><origin xyz=\"2 0.3 0.45\"/><geometry><box size=\"1.2 0.6 0.9\"/>"
+        "</geometry></visual></link><joint name=\"b\" type=\"fixed\"><parent link=\"room\"/>"
+        "<child link=\"block\"/></joint>"
+        "<link name=\"drawer\"><visual><geometry><box size=\"0.5 0.02 0.2\"/></geometry></visual></link>"
+        "<joint name=\"d\" type=\"prismatic\"><parent link=\"block\"/><child link=\"drawer\"/>"
+        "<origin xyz=\"2 " +
+            front_y + " 0.6\"/><axis xyz=\"" + axis +
+            "\"/><limit lower=\"0\" upper=\"0.4\" effort=\"1\" velocity=\"1\"/></joint></robot>");
+    UrdfScene loaded = load_urdf_scene(dir / "s.urdf");
+    EXPECT_EQ(loaded.scene.links[std::size_t(loaded.scene.find_link("drawer"))].type, ObjectType::Drawer);
+    enclose_in_room(loaded.scene, 1.0, 2.75);
+    std::map<std::string, Eigen::Vector3d> centre;
+    for (const char* name : {"room_wall_west", "room_wall_south", "room_wall_north", "room_wall_east"}) {
+      const int link = loaded.scene.find_link(name);
+      EXPECT_GE(link, 0) << name;
+      if (link >= 0)
+        centre[name] = loaded.scene.joints[std::size_t(loaded.scene.links[std::size_t(link)].parent_joint)]
+                           .parent_from_joint.translation();
+    }
+    return centre;
+  };
+  const auto backs = walls_around(false);
+  EXPECT_NEAR(backs.at("room_wall_west").x(), -0.15, 1e-6);   // right behind the model's own wall
+  EXPECT_NEAR(backs.at("room_wall_south").y(), -0.05, 1e-6);  // right behind the drawers' block
+  EXPECT_NEAR(backs.at("room_wall_north").y(), 3.5 + 1.05, 1e-6);
+  EXPECT_NEAR(backs.at("room_wall_east").x(), 2.6 + 1.05, 1e-6);
+  // A drawer that opens towards the side needs room in front of it.
+  const auto facing = walls_around(true);
+  EXPECT_NEAR(facing.at("room_wall_south").y(), -0.02 - 1.05, 1e-6);
+}
+
 // The IAI apartment (another lab's model: Collada meshes, mesh handles, empty frames between
 // joints, its own walls), typed from structure: the counts are the model's own, by hand from its
 // joints and links (issue 31).
