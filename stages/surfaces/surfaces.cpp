@@ -40,10 +40,11 @@ double median(std::vector<double> v) { return median_and_mad(std::move(v)).media
 
 // The largest plane of `remaining`: RANSAC scored on an evenly spread subset of at most 4000
 // points, stopping once 99.9 % sure; then every inlier, a least-squares refit, every inlier again.
-// With `level` (gravity known), a plane within horizontal_deg of level is refitted level, at its
-// inliers' median height: a plane tilted by a few degrees slices through a table, a counter and
-// the drawers' tops at once and has more inliers than any of them, and a tilted refit of such a
-// slice stays tilted (the small test kitchen's table came out in pieces or whole on 3 points' noise).
+// With `level` (gravity known), a plane within horizontal_deg of level is first refitted level, at
+// its inliers' median height: a plane tilted by a few degrees slices through a table, a counter and
+// the drawers' tops at once and has more inliers than any of them, and a least-squares refit of
+// such a slice stays tilted (the small test kitchen's table came out in pieces or whole on 3
+// points' noise).
 PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>& remaining, const Params& p, Rng& rng,
                        const Eigen::Vector3d* level = nullptr) {
   PlaneFit fit;
@@ -133,24 +134,28 @@ PlaneFit largest_plane(const PointCloud& cloud, const std::vector<std::uint32_t>
   if (best == 0) return fit;
   fit.drawn_inliers = best * remaining.size() / subset_size;
   double band = p.distance;
-  for (int round = 0; round < 2; ++round) {
+  // Near level with gravity known: first the level plane at the inliers' median height picks the
+  // one surface the slice mostly holds; then a least-squares refit of that surface's points alone
+  // (a board seen from 5 m, just under the laser, is level only to the scan's own few mm).
+  const bool snap = level && std::abs(best_plane.head<3>().dot(*level)) >= cos_level;
+  const int rounds = snap ? 3 : 2;
+  for (int round = 0; round < rounds; ++round) {
     std::vector<std::uint32_t> in;
     for (auto i : remaining)
       if (plane_distance(best_plane, cloud.points[i]) <= band && normal_agrees(best_plane, i)) in.push_back(i);  // band <= distance
     if (in.size() < 3) break;
     fit.inliers = std::move(in);
-    if (round == 1) break;
+    if (round == rounds - 1) break;
     std::vector<Eigen::Vector3d> points;
     for (auto i : fit.inliers) points.push_back(cloud.points[i].cast<double>());
-    const double up_dot = level ? best_plane.head<3>().dot(*level) : 0.0;
-    if (level && std::abs(up_dot) >= cos_level) {
-      const Eigen::Vector3d normal = up_dot > 0 ? *level : Eigen::Vector3d(-*level);
+    if (snap && round == 0) {
+      const Eigen::Vector3d normal = best_plane.head<3>().dot(*level) > 0 ? *level : Eigen::Vector3d(-*level);
       std::vector<double> heights;
       for (const auto& q : points) heights.push_back(normal.dot(q));
       best_plane << normal, -median(heights);
-    } else {
-      best_plane = fit_plane(points, best_plane.head<3>());
+      continue;
     }
+    best_plane = fit_plane(points, best_plane.head<3>());
     // The final band from the plane's own noise: five robust sigmas of the inliers' signed
     // distances, at most `distance` (what lies just above the surface, the foot of an object
     // standing on it, is not the surface's).

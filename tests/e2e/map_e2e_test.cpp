@@ -88,7 +88,7 @@ TEST_F(MapE2E, TheTableAndTheCounterTopAreOneSurfaceEachAtTheirHeights) {
 }
 
 // The surfaces do not hang on the RANSAC draws: at seeds 0 to 5 the small job's table is one
-// surface every time, and its counter top in at least 5 of 6 (measured: 6 and 5; before local
+// surface every time, and its counter top in at least 5 of 6 (measured: 6 and 6; before local
 // draws and level refits, 4 and 3 of 6 on these scans).
 TEST_F(MapE2E, TheTableIsOneSurfaceWhateverTheSeed) {
   int tables = 0, counters = 0;
