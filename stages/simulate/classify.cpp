@@ -487,23 +487,37 @@ std::array<bool, 4> sides_with_own_walls(const Scene& scene, const Eigen::Aligne
   return sides;
 }
 
-// Whether the furniture along a side stands with its back to it: some front within a cabinet's
-// depth of the side opens away from it, and none opens towards it.
-bool backs_to_side(const Scene& scene, const Eigen::AlignedBox3d& bounds, int side) {
-  const int axis = side / 2;
-  const double outward = side % 2 ? 1.0 : -1.0, edge = side % 2 ? bounds.max()[axis] : bounds.min()[axis];
+// A front's box and the direction it opens in (its centre's first motion).
+struct FrontOpening {
+  Eigen::AlignedBox3d box;
+  Eigen::Vector3d direction;
+};
+
+std::vector<FrontOpening> front_openings(const Scene& scene) {
+  std::vector<FrontOpening> out;
   const auto poses = scene.world_from_link();
-  bool inward = false;
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
     const ObjectType type = scene.links[l].type;
     if (type != ObjectType::Drawer && type != ObjectType::Door) continue;
     const auto box = own_box(scene, poses, int(l));
-    if (box.isEmpty() || std::abs(box.center()[axis] - edge) > 0.9) continue;
     int joint = scene.links[l].parent_joint;
     while (joint >= 0 && scene.joints[joint].type == JointType::Fixed)
       joint = scene.links[scene.joints[joint].parent].parent_joint;
-    if (joint < 0) continue;
-    const double facing = outward * opening_direction(scene, joint, int(l), box.center())[axis];
+    if (box.isEmpty() || joint < 0) continue;
+    out.push_back({box, opening_direction(scene, joint, int(l), box.center())});
+  }
+  return out;
+}
+
+// Whether the furniture along a side stands with its back to it: some front within a cabinet's
+// depth of the side opens away from it, and none opens towards it.
+bool backs_to_side(const std::vector<FrontOpening>& fronts, const Eigen::AlignedBox3d& bounds, int side) {
+  const int axis = side / 2;
+  const double outward = side % 2 ? 1.0 : -1.0, edge = side % 2 ? bounds.max()[axis] : bounds.min()[axis];
+  bool inward = false;
+  for (const auto& front : fronts) {
+    if (std::abs(front.box.center()[axis] - edge) > 0.9) continue;
+    const double facing = outward * front.direction[axis];
     if (facing > 0.7) return false;
     inward = inward || facing < -0.7;
   }
@@ -527,8 +541,9 @@ void enclose_in_room(Scene& scene, double margin, double height) {
   const auto own = sides_with_own_walls(scene, bounds);
   const bool walls = std::all_of(own.begin(), own.end(), [](bool side) { return side; });
   std::array<double, 4> gap{};
+  const auto fronts = walls ? std::vector<FrontOpening>{} : front_openings(scene);
   for (int side = 0; side < 4; ++side)
-    gap[side] = walls || own[side] || backs_to_side(scene, bounds, side) ? 0.0 : margin;
+    gap[side] = walls || own[side] || backs_to_side(fronts, bounds, side) ? 0.0 : margin;
   const Eigen::Vector2d lo = bounds.min().head<2>() - Eigen::Vector2d(gap[0], gap[2]);
   const Eigen::Vector2d hi = bounds.max().head<2>() + Eigen::Vector2d(gap[1], gap[3]);
   const double top = std::max(height, bounds.max().z() + 0.05), t = 0.1;
