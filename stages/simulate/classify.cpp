@@ -327,7 +327,10 @@ ObjectType board_type(const Scene& scene, const std::vector<Eigen::Isometry3d>& 
 
 void classify(Scene& scene) {
   for (auto& link : scene.links) link.type = ObjectType::None, link.type_reason.clear();
-  const auto poses = scene.world_from_link();
+  // Boxes are taken in the model's own axes: a turned model's walls are thin boards there.
+  const Eigen::Isometry3d model_from_world = world_from_model(scene).inverse();
+  auto poses = scene.world_from_link();
+  for (auto& pose : poses) pose = model_from_world * pose;
   std::vector<std::vector<int>> fixed_children(scene.links.size());
   for (const auto& j : scene.joints)
     if (j.type == JointType::Fixed) fixed_children[j.parent].push_back(j.child);
@@ -408,7 +411,7 @@ void classify(Scene& scene) {
   std::vector<Eigen::AlignedBox3d> boxes(scene.links.size());
   for (std::size_t l = 0; l < scene.links.size(); ++l) boxes[l] = own_box(scene, poses, int(l));
   const BoxGrid grid(boxes);
-  const Eigen::AlignedBox3d scene_box = world_bounds(scene);
+  const Eigen::AlignedBox3d scene_box = world_bounds(scene, model_from_world);
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
     Link& link = scene.links[l];
     if (link.type != ObjectType::None || on_front[l] || link.visuals.empty() || boxes[l].isEmpty()) continue;
@@ -471,9 +474,9 @@ namespace {
 
 // Which of the model's four sides (x min, x max, y min, y max) have a wall of its own: one
 // within 30 cm of the side along half its length.
-std::array<bool, 4> sides_with_own_walls(const Scene& scene, const Eigen::AlignedBox3d& bounds) {
+std::array<bool, 4> sides_with_own_walls(const Scene& scene, const std::vector<Eigen::Isometry3d>& poses,
+                                         const Eigen::AlignedBox3d& bounds) {
   std::array<bool, 4> sides = {false, false, false, false};
-  const auto poses = scene.world_from_link();
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
     if (scene.links[l].type != ObjectType::Wall) continue;
     const auto box = own_box(scene, poses, int(l));
@@ -493,9 +496,10 @@ struct FrontOpening {
   Eigen::Vector3d direction;
 };
 
-std::vector<FrontOpening> front_openings(const Scene& scene) {
+// Both in the room's frame (`poses` are in it).
+std::vector<FrontOpening> front_openings(const Scene& scene, const std::vector<Eigen::Isometry3d>& poses,
+                                         const Eigen::Isometry3d& world_from_room) {
   std::vector<FrontOpening> out;
-  const auto poses = scene.world_from_link();
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
     const ObjectType type = scene.links[l].type;
     if (type != ObjectType::Drawer && type != ObjectType::Door) continue;
@@ -504,7 +508,8 @@ std::vector<FrontOpening> front_openings(const Scene& scene) {
     while (joint >= 0 && scene.joints[joint].type == JointType::Fixed)
       joint = scene.links[scene.joints[joint].parent].parent_joint;
     if (box.isEmpty() || joint < 0) continue;
-    out.push_back({box, opening_direction(scene, joint, int(l), box.center())});
+    out.push_back({box, world_from_room.linear().transpose() *
+                            opening_direction(scene, joint, int(l), world_from_room * box.center())});
   }
   return out;
 }
@@ -532,16 +537,20 @@ void enclose_in_room(Scene& scene, double margin, double height) {
     floor |= link.type == ObjectType::Floor;
     ceiling |= link.type == ObjectType::Ceiling;
   }
-  const auto bounds = world_bounds(scene);
+  // The room is laid out in the model's own axes (poses and bounds in that frame).
+  const Eigen::Isometry3d world_from_room = world_from_model(scene);
+  auto poses = scene.world_from_link();
+  for (auto& pose : poses) pose = world_from_room.inverse() * pose;
+  const auto bounds = world_bounds(scene, world_from_room.inverse());
   // A model with its own walls on all four sides (a flat's one mesh, or a kitchen's four boards) gets a
   // floor and a ceiling under and over them, no second room. Otherwise the added walls stand
   // `margin` beyond the furniture, except right behind a side's own wall or behind furniture
   // whose backs face the side: a robot is never parked in a strip behind the kitchen, where it
   // sees only the added wall and the furniture's backs (scan matching there jumps between them).
-  const auto own = sides_with_own_walls(scene, bounds);
+  const auto own = sides_with_own_walls(scene, poses, bounds);
   const bool walls = std::all_of(own.begin(), own.end(), [](bool side) { return side; });
   std::array<double, 4> gap{};
-  const auto fronts = walls ? std::vector<FrontOpening>{} : front_openings(scene);
+  const auto fronts = walls ? std::vector<FrontOpening>{} : front_openings(scene, poses, world_from_room);
   for (int side = 0; side < 4; ++side)
     gap[side] = walls || own[side] || backs_to_side(fronts, bounds, side) ? 0.0 : margin;
   const Eigen::Vector2d lo = bounds.min().head<2>() - Eigen::Vector2d(gap[0], gap[2]);
@@ -553,7 +562,7 @@ void enclose_in_room(Scene& scene, double margin, double height) {
     j.name = name + "_joint";
     j.parent = root;
     j.child = int(scene.links.size());
-    j.parent_from_joint = Eigen::Translation3d(centre);
+    j.parent_from_joint = world_from_room * Eigen::Translation3d(centre);
     Visual v;
     v.size = size;
     v.rgb = rgb;

@@ -6,6 +6,7 @@
 #include <queue>
 
 #include "box_grid.hpp"
+#include "semap/common/geometry.hpp"
 #include "semap/common/log.hpp"
 #include "semap/common/random.hpp"
 
@@ -20,14 +21,32 @@ Eigen::Isometry3d to_isometry(const Pose2& pose) {
 
 namespace {
 
-void block_box(FloorGrid& grid, const Eigen::AlignedBox3d& box) {
+// A box blocks the cells its footprint touches: the outline of its corners seen from above, not
+// its bounding box in the world's axes (a wall of a model turned 30 degrees would block the
+// room it stands around). A box along the world's axes blocks the cells its world box overlaps.
+void block_box(FloorGrid& grid, const Eigen::AlignedBox3d& world, const Eigen::AlignedBox3d& local,
+               const Eigen::Isometry3d& world_from_local) {
+  std::vector<Eigen::Vector2d> corners;
+  for (int c = 0; c < 8; ++c)
+    corners.push_back((world_from_local * local.corner(Eigen::AlignedBox3d::CornerType(c))).head<2>());
+  const std::vector<Eigen::Vector2d> footprint = convex_hull(corners);
+  const auto at_side = [&](double v, int axis) {
+    return std::abs(v - world.min()[axis]) < 1e-9 || std::abs(v - world.max()[axis]) < 1e-9;
+  };
+  const bool along_axes = std::all_of(footprint.begin(), footprint.end(),
+                                      [&](const Eigen::Vector2d& q) { return at_side(q.x(), 0) && at_side(q.y(), 1); });
   const double resolution = grid.resolution;
-  const int x0 = int(std::floor((box.min().x() - grid.origin.x()) / resolution));
-  const int x1 = int(std::ceil((box.max().x() - grid.origin.x()) / resolution));
-  const int y0 = int(std::floor((box.min().y() - grid.origin.y()) / resolution));
-  const int y1 = int(std::ceil((box.max().y() - grid.origin.y()) / resolution));
+  const int x0 = int(std::floor((world.min().x() - grid.origin.x()) / resolution));
+  const int x1 = int(std::ceil((world.max().x() - grid.origin.x()) / resolution));
+  const int y0 = int(std::floor((world.min().y() - grid.origin.y()) / resolution));
+  const int y1 = int(std::ceil((world.max().y() - grid.origin.y()) / resolution));
   for (int iy = std::max(0, y0); iy < std::min(grid.ny, y1); ++iy)
-    for (int ix = std::max(0, x0); ix < std::min(grid.nx, x1); ++ix) grid.blocked[std::size_t(iy) * grid.nx + ix] = 1;
+    for (int ix = std::max(0, x0); ix < std::min(grid.nx, x1); ++ix) {
+      const Eigen::Vector2d centre = grid.origin + resolution * Eigen::Vector2d(ix + 0.5, iy + 0.5);
+      // A turned footprint blocks the cells whose centre is within half a cell of each of its sides.
+      if (along_axes || footprint.size() < 3 || inside_convex(footprint, centre, resolution / 2))
+        grid.blocked[std::size_t(iy) * grid.nx + ix] = 1;
+    }
 }
 
 // A mesh blocks the cells its triangles cover from above, not its bounding box: one mesh of a
@@ -55,7 +74,11 @@ void block_mesh_triangles(FloorGrid& grid, const Visual& visual, const Eigen::Is
 FloorGrid floor_grid(const Scene& scene, double resolution, double robot_height) {
   const auto poses = scene.world_from_link();
   Eigen::AlignedBox3d floor_area;
-  std::vector<Eigen::AlignedBox3d> obstacles;
+  struct Obstacle {
+    Eigen::AlignedBox3d world, local;
+    Eigen::Isometry3d world_from_local;
+  };
+  std::vector<Obstacle> obstacles;
   std::vector<std::pair<const Visual*, Eigen::Isometry3d>> meshes;
   for (std::size_t l = 0; l < scene.links.size(); ++l) {
     for (const auto& v : scene.links[l].visuals) {
@@ -65,7 +88,7 @@ FloorGrid floor_grid(const Scene& scene, double resolution, double robot_height)
       if (v.shape == Shape::Mesh)
         meshes.emplace_back(&v, poses[l] * v.link_from_visual);
       else
-        obstacles.push_back(world);
+        obstacles.push_back({world, primitive_extent(v), poses[l] * v.link_from_visual});
     }
   }
   FloorGrid grid;
@@ -74,7 +97,7 @@ FloorGrid floor_grid(const Scene& scene, double resolution, double robot_height)
   grid.nx = std::max(1, int(std::ceil(floor_area.sizes().x() / resolution)));
   grid.ny = std::max(1, int(std::ceil(floor_area.sizes().y() / resolution)));
   grid.blocked.assign(std::size_t(grid.nx) * grid.ny, 0);
-  for (const auto& box : obstacles) block_box(grid, box);
+  for (const auto& o : obstacles) block_box(grid, o.world, o.local, o.world_from_local);
   for (const auto& [visual, pose] : meshes) block_mesh_triangles(grid, *visual, pose, robot_height);
   return grid;
 }

@@ -193,24 +193,49 @@ TriangleSoup tessellate(const Scene& scene, int cylinder_segments) {
   return soup;
 }
 
+Eigen::AlignedBox3d primitive_extent(const Visual& v) {
+  const Eigen::Vector3d half = v.shape == Shape::Box        ? Eigen::Vector3d(v.size / 2)
+                               : v.shape == Shape::Cylinder ? Eigen::Vector3d(v.size.x(), v.size.x(), v.size.y() / 2)
+                                                            : Eigen::Vector3d::Constant(v.size.x());
+  return Eigen::AlignedBox3d(-half, half);
+}
+
 Eigen::AlignedBox3d visual_bounds(const Visual& v) {
   Eigen::AlignedBox3d box;
   if (v.shape == Shape::Mesh) {
     for (const auto& p : v.vertices) box.extend(v.link_from_visual * p.cast<double>());
     return box;
   }
-  const Eigen::Vector3d half = v.shape == Shape::Box        ? Eigen::Vector3d(v.size / 2)
-                               : v.shape == Shape::Cylinder ? Eigen::Vector3d(v.size.x(), v.size.x(), v.size.y() / 2)
-                                                            : Eigen::Vector3d::Constant(v.size.x());
-  for (int i = 0; i < 8; ++i)
-    box.extend(v.link_from_visual * Eigen::Vector3d(i & 1 ? half.x() : -half.x(), i & 2 ? half.y() : -half.y(), i & 4 ? half.z() : -half.z()));
+  const Eigen::AlignedBox3d local = primitive_extent(v);
+  for (int i = 0; i < 8; ++i) box.extend(v.link_from_visual * local.corner(Eigen::AlignedBox3d::CornerType(i)));
   return box;
 }
 
-Eigen::AlignedBox3d world_bounds(const Scene& scene) {
+Eigen::AlignedBox3d world_bounds(const Scene& scene, const Eigen::Isometry3d& frame_from_world) {
   Eigen::AlignedBox3d box;
-  for (const auto& v : tessellate(scene, 8).vertices) box.extend(v.cast<double>());
+  for (const auto& v : tessellate(scene, 8).vertices) box.extend(frame_from_world * v.cast<double>());
   return box;
+}
+
+double model_yaw(const Scene& scene) {
+  // Directions modulo 90 degrees: the mean of 4 x yaw over the faces, weighted by their area.
+  const TriangleSoup soup = tessellate(scene, 8);
+  double c = 0, s = 0;
+  for (const auto& t : soup.triangles) {
+    const Eigen::Vector3d a = soup.vertices[t[0]].cast<double>(), b = soup.vertices[t[1]].cast<double>(),
+                          d = soup.vertices[t[2]].cast<double>();
+    const Eigen::Vector3d n = (b - a).cross(d - a);
+    const double area = n.norm();
+    if (!(area > 0) || n.head<2>().norm() < 0.95 * area) continue;  // vertical faces only
+    const double yaw = std::atan2(n.y(), n.x());
+    c += area * std::cos(4 * yaw), s += area * std::sin(4 * yaw);
+  }
+  const double yaw = (c == 0 && s == 0) ? 0.0 : std::atan2(s, c) / 4;
+  return std::abs(yaw) < 0.5 * M_PI / 180 ? 0.0 : yaw;  // an aligned model stays exactly in the world's axes
+}
+
+Eigen::Isometry3d world_from_model(const Scene& scene) {
+  return Eigen::Isometry3d(Eigen::AngleAxisd(model_yaw(scene), Eigen::Vector3d::UnitZ()));
 }
 
 }  // namespace semap::simulate

@@ -81,11 +81,22 @@ struct Scene {
   void set_joint_value(const std::string& joint, double value);  // clamped to the limits
 };
 
+// A box, cylinder or sphere visual's extent in its own frame (not for meshes).
+Eigen::AlignedBox3d primitive_extent(const Visual& visual);
 // The visual's bounding box in its link's frame.
 Eigen::AlignedBox3d visual_bounds(const Visual& visual);
 
-// Axis-aligned box of the scene's geometry in the world (for the room outline, scan poses).
-Eigen::AlignedBox3d world_bounds(const Scene& scene);
+// Axis-aligned box of the scene's geometry in the world, or in another frame (for the room
+// outline, scan poses).
+Eigen::AlignedBox3d world_bounds(const Scene& scene,
+                                 const Eigen::Isometry3d& frame_from_world = Eigen::Isometry3d::Identity());
+
+// The yaw, within 45 degrees either way, that the model's vertical faces mostly face along (by
+// area, modulo 90 degrees): a kitchen laid out at 30 degrees in its map's frame has 30 degrees;
+// a model within half a degree of the world's axes has 0. Its boards and its room are judged
+// in that frame (world_from_model), not in the world's axes.
+double model_yaw(const Scene& scene);
+Eigen::Isometry3d world_from_model(const Scene& scene);
 
 // The world-frame triangles of every visual, with the link each came from.
 struct TriangleSoup {

@@ -144,13 +144,14 @@ void check_finite(const fs::path& file, const std::string& what, const Eigen::Is
 
 bool looks_like_xacro(const std::string& text) {
   return text.find("<macro") != std::string::npos || text.find("<xacro:") != std::string::npos ||
-         text.find("<include") != std::string::npos || text.find("${") != std::string::npos;
+         text.find("<include") != std::string::npos || text.find("${") != std::string::npos ||
+         text.find("$(") != std::string::npos;
 }
 
 }  // namespace
 
 Scene scene_from_urdf(const std::string& text, const fs::path& file, bool skip_missing_meshes,
-                      std::vector<SkippedVisual>* skipped) {
+                      std::vector<SkippedVisual>* skipped, std::vector<std::string>* warnings) {
   // urdfdom reports its parse errors through console_bridge, and drops a <visual> it cannot
   // read (a size of "nan") with an error but no failure: any error it reports is the scene's.
   struct FirstError : console_bridge::OutputHandler {
@@ -228,7 +229,18 @@ Scene scene_from_urdf(const std::string& text, const fs::path& file, bool skip_m
       case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
       case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
       case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
-      default: throw InputError(file.string(), "joint " + name + ": type " + std::to_string(int(j.type)) + " (floating or planar) is not supported");
+      case urdf::Joint::FLOATING:
+      case urdf::Joint::PLANAR:
+        // A scene is scanned in one configuration: the child stands at the joint's origin, as a
+        // model with no joint state is shown, and is no articulated part.
+        joint.type = JointType::Fixed;
+        if (warnings)
+          warnings->push_back(file.string() + ": joint " + name + " is " +
+                              (j.type == urdf::Joint::FLOATING ? "floating" : "planar") +
+                              ": its child stands at the joint's origin and is not articulated");
+        break;
+      default:
+        throw InputError(file.string(), "joint " + name + " has no known type");
     }
     if (!index.count(j.parent_link_name) || !index.count(j.child_link_name))
       throw InputError(file.string(), "joint " + name + " names a link that does not exist");
@@ -276,7 +288,7 @@ UrdfScene load_urdf_scene(const fs::path& file, bool skip_missing_meshes) {
   } else {
     out.urdf = text;
   }
-  out.scene = scene_from_urdf(out.urdf, file, skip_missing_meshes, &out.skipped);
+  out.scene = scene_from_urdf(out.urdf, file, skip_missing_meshes, &out.skipped, &out.warnings);
   classify(out.scene);
   return out;
 }

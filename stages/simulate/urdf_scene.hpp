@@ -23,11 +23,12 @@ struct UrdfScene {
   std::vector<SkippedVisual> skipped;
 };
 
-// Throws InputError naming the file: malformed XML or URDF, unknown joint types (floating,
-// planar), cycles, missing meshes (unless `skip_missing_meshes`: then they are listed).
+// Throws InputError naming the file: malformed XML or URDF, cycles, missing meshes (unless
+// `skip_missing_meshes`: then they are listed). A floating or planar joint holds its child at
+// the joint's origin, as a fixed one (`warnings` says so).
 UrdfScene load_urdf_scene(const std::filesystem::path& file, bool skip_missing_meshes = false);
 Scene scene_from_urdf(const std::string& urdf, const std::filesystem::path& file, bool skip_missing_meshes = false,
-                      std::vector<SkippedVisual>* skipped = nullptr);
+                      std::vector<SkippedVisual>* skipped = nullptr, std::vector<std::string>* warnings = nullptr);
 
 // The scene as URDF text (boxes, cylinders, spheres and meshes with their colours; joints with
 // their origins, axes and limits): a generated kitchen through the URDF path types as any lab's

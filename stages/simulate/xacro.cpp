@@ -3,9 +3,11 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
+#include <optional>
+#include <sstream>
 
 #include "semap/common/error.hpp"
 
@@ -14,116 +16,6 @@ namespace fs = std::filesystem;
 using Scope = std::map<std::string, std::string>;
 
 namespace {
-
-// Recursive-descent arithmetic: expression = term {(+|-) term}; term = factor {(*|/) factor};
-// factor = [-|+] (number | name | '(' expression ')').
-class Parser {
- public:
-  Parser(const std::string& text, const Scope& scope, int& unbalanced) : text_(text), scope_(scope), unbalanced_(unbalanced) {}
-  double parse() {
-    double v = expression();
-    skip();
-    while (pos_ < text_.size() && text_[pos_] == ')') {  // the model's stray ')'
-      ++unbalanced_;
-      ++pos_;
-      skip();
-    }
-    if (pos_ != text_.size()) fail("unexpected '" + text_.substr(pos_, 1) + "'");
-    return v;
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& why) const { throw InputError("", "expression ${" + text_ + "}: " + why); }
-  void skip() { while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_; }
-  double expression() {
-    double v = term();
-    while (true) {
-      skip();
-      if (pos_ < text_.size() && (text_[pos_] == '+' || text_[pos_] == '-')) {
-        const char op = text_[pos_++];
-        const double rhs = term();
-        v = op == '+' ? v + rhs : v - rhs;
-      } else {
-        return v;
-      }
-    }
-  }
-  double term() {
-    double v = factor();
-    while (true) {
-      skip();
-      if (pos_ < text_.size() && (text_[pos_] == '*' || text_[pos_] == '/')) {
-        const char op = text_[pos_++];
-        const double rhs = factor();
-        if (op == '/' && rhs == 0) fail("division by zero");
-        v = op == '*' ? v * rhs : v / rhs;
-      } else {
-        return v;
-      }
-    }
-  }
-  double factor() {
-    skip();
-    if (pos_ >= text_.size()) fail("ends too early");
-    const char c = text_[pos_];
-    if (c == '-' || c == '+') {
-      ++pos_;
-      const double v = factor();
-      return c == '-' ? -v : v;
-    }
-    if (c == '(') {
-      ++pos_;
-      const double v = expression();
-      skip();
-      if (pos_ >= text_.size() || text_[pos_] != ')') fail("missing ')'");
-      ++pos_;
-      return v;
-    }
-    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
-      double v = 0;
-      const auto r = std::from_chars(text_.data() + pos_, text_.data() + text_.size(), v);
-      if (r.ec != std::errc()) fail("bad number");
-      pos_ = std::size_t(r.ptr - text_.data());
-      return v;
-    }
-    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
-      const std::size_t start = pos_;
-      while (pos_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_')) ++pos_;
-      const std::string name = text_.substr(start, pos_ - start);
-      const auto it = scope_.find(name);
-      if (it == scope_.end()) fail("unknown property '" + name + "'");
-      double v = 0;
-      const std::string& s = it->second;
-      const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-      if (r.ec != std::errc() || r.ptr != s.data() + s.size()) fail("property '" + name + "' = '" + s + "' is not a number");
-      return v;
-    }
-    fail("unexpected '" + std::string(1, c) + "'");
-  }
-
-  const std::string& text_;
-  const Scope& scope_;
-  int& unbalanced_;
-  std::size_t pos_ = 0;
-};
-
-std::string format_number(double v) {
-  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, r.ptr);
-}
-
-std::string strip_namespace(const char* name) {
-  const std::string n = name;
-  return n.rfind("xacro:", 0) == 0 ? n.substr(6) : n;
-}
-
-struct Macro {
-  std::vector<std::string> params;
-  const tinyxml2::XMLElement* body = nullptr;
-  std::size_t elements = 0;  // in its body: what one call adds
-};
 
 // The expansion's budget: macros or includes that call each other twice per level double the
 // tree at every level (and properties holding two copies of the one before, the text), so a
@@ -138,17 +30,64 @@ std::size_t count_elements(const tinyxml2::XMLNode* node) {
   return n;
 }
 
+std::string strip_namespace(const char* name) {
+  const std::string n = name;
+  return n.rfind("xacro:", 0) == 0 ? n.substr(6) : n;
+}
+
+// A macro parameter as params="" declares it: name, name:=default, name:=^ (the caller's value),
+// name:=^|default, *name (the call's next element) or **name (that element's content).
+struct Param {
+  std::string name;
+  int stars = 0;
+  std::optional<std::string> fallback;
+  bool from_caller = false;
+};
+
+Param parse_param(const std::string& word) {
+  Param p;
+  p.name = word;
+  while (p.stars < 2 && p.name.size() > 1 && p.name.front() == '*') p.name.erase(0, 1), ++p.stars;
+  if (const auto at = p.name.find(":="); at != std::string::npos) {
+    std::string value = p.name.substr(at + 2);
+    p.name.resize(at);
+    if (!value.empty() && value.front() == '^') {
+      p.from_caller = true;
+      value.erase(0, 1);
+      if (!value.empty() && value.front() == '|') p.fallback = value.substr(1);
+    } else {
+      p.fallback = value;
+    }
+  }
+  return p;
+}
+
+struct Macro {
+  std::vector<Param> params;
+  const tinyxml2::XMLElement* body = nullptr;  // in a document of its own
+  std::size_t elements = 0;                    // in its body: what one call adds
+};
+
+// What names mean where an element is evaluated: properties (text) and blocks (an element whose
+// children are what <insert_block> inserts). A macro's frame starts as a copy of its caller's,
+// as xacro's scopes see the caller's names.
+struct Frame {
+  Scope properties;
+  std::map<std::string, const tinyxml2::XMLElement*> blocks;
+  Frame* parent = nullptr;
+};
+
 class Expander {
  public:
-  Expander(const std::map<std::string, fs::path>& packages) : packages_(packages) {}
+  explicit Expander(const std::map<std::string, fs::path>& packages) : packages_(packages) {}
 
   XacroResult run(const fs::path& file) {
     root_doc_ = load(file);
     tinyxml2::XMLElement* robot = root_doc_->RootElement();
     produced_ = count_elements(robot);
-    inline_includes(robot, file, 0);
-    collect(robot, file);
-    expand_children(robot, global_, file, 0);
+    Frame global;
+    substitute_attributes(robot, global, file);
+    process(robot, global, file, 0);
     tinyxml2::XMLPrinter printer;
     root_doc_->Print(&printer);
     XacroResult result;
@@ -158,6 +97,12 @@ class Expander {
   }
 
  private:
+  [[noreturn]] static void fail(const fs::path& file, const tinyxml2::XMLElement* e, const std::string& why) {
+    throw InputError(file.string(), "line " + std::to_string(e->GetLineNum()) + ": " + why);
+  }
+  void warn(const std::string& warning) {
+    if (std::find(warnings_.begin(), warnings_.end(), warning) == warnings_.end()) warnings_.push_back(warning);
+  }
   void produce(std::size_t elements, const fs::path& file) {
     produced_ += elements;
     if (produced_ > kMaxElements)
@@ -180,156 +125,269 @@ class Expander {
     throw InputError(from.string(), "$(find " + name + "): package not found on ROS_PACKAGE_PATH or above the file");
   }
 
-  std::string resolve_finds(const std::string& text, const fs::path& from) const {
-    std::string out = text;
-    for (std::size_t at; (at = out.find("$(find ")) != std::string::npos;) {
-      const auto end = out.find(')', at);
-      if (end == std::string::npos) throw InputError(from.string(), "unterminated $(find ...)");
-      const std::string pkg = out.substr(at + 7, end - at - 7);
-      out.replace(at, end - at + 1, find_package(pkg, from).string());
+  // ---- Text: $(...) substitution arguments and ${...} expressions, left to right ----
+
+  std::string substitution_argument(const std::string& body, const fs::path& file) const {
+    const auto space = body.find(' ');
+    const std::string command = body.substr(0, space);
+    std::string rest = space == std::string::npos ? "" : body.substr(space + 1);
+    rest.erase(0, rest.find_first_not_of(' '));
+    if (command == "find") return find_package(rest, file).string();
+    if (command == "dirname") return fs::absolute(file).parent_path().string();
+    if (command == "arg") {
+      if (const auto it = args_.find(rest); it != args_.end()) return it->second;
+      throw InputError(file.string(),
+                       "$(arg " + rest + "): no <xacro:arg> gives it a default (semap passes no arguments)");
     }
-    return out;
+    if (command == "env" || command == "optenv") {
+      const auto name_end = rest.find(' ');
+      const std::string name = rest.substr(0, name_end);
+      if (const char* value = std::getenv(name.c_str())) return value;
+      if (command == "optenv") return name_end == std::string::npos ? "" : rest.substr(name_end + 1);
+      throw InputError(file.string(), "$(env " + name + "): the environment has no " + name);
+    }
+    throw InputError(file.string(), "$(" + body + "): semap's xacro has find, arg, env, optenv and dirname");
   }
 
-  // Replaces every <include> by the children of the included file's root, recursively.
-  void inline_includes(tinyxml2::XMLElement* parent, const fs::path& file, int depth) {
-    if (depth > 50) throw InputError(file.string(), "includes nested deeper than 50 (a cycle?)");
-    for (tinyxml2::XMLElement* e = parent->FirstChildElement(); e;) {
-      tinyxml2::XMLElement* next = e->NextSiblingElement();
-      if (strip_namespace(e->Name()) == "include") {
-        const char* name = e->Attribute("filename");
-        if (!name) throw InputError(file.string(), "line " + std::to_string(e->GetLineNum()) + ": <include> without filename");
-        fs::path included = resolve_finds(name, file);
-        if (included.is_relative()) included = file.parent_path() / included;
-        if (!fs::exists(included))
-          throw InputError(file.string(), "line " + std::to_string(e->GetLineNum()) + ": includes " + included.string() + ", which is not there");
-        auto doc = load(included);
-        tinyxml2::XMLElement* root = doc->RootElement();
-        inline_includes(root, included, depth + 1);
-        produce(count_elements(root), file);
-        tinyxml2::XMLNode* after = e;
-        for (const tinyxml2::XMLNode* child = root->FirstChild(); child; child = child->NextSibling())
-          after = parent->InsertAfterChild(after, child->DeepClone(parent->GetDocument()));  // same document as the parent
-        parent->DeleteChild(e);
-      }
-      e = next;
-    }
-  }
-
-  // Global properties and macros, removed from the tree (later definitions win, as in xacro).
-  void collect(tinyxml2::XMLElement* parent, const fs::path& file) {
-    for (tinyxml2::XMLElement* e = parent->FirstChildElement(); e;) {
-      tinyxml2::XMLElement* next = e->NextSiblingElement();
-      const std::string kind = strip_namespace(e->Name());
-      if (kind == "property") {
-        const char* name = e->Attribute("name");
-        const char* value = e->Attribute("value");
-        if (!name || !value) throw InputError(file.string(), "line " + std::to_string(e->GetLineNum()) + ": <property> needs name and value");
-        global_[name] = substitute(value, global_, file);
-        parent->DeleteChild(e);
-      } else if (kind == "macro") {
-        const char* name = e->Attribute("name");
-        if (!name) throw InputError(file.string(), "line " + std::to_string(e->GetLineNum()) + ": <macro> without name");
-        Macro m;
-        if (const char* params = e->Attribute("params")) {
-          std::string p = params;
-          for (std::size_t start = 0; start < p.size();) {
-            while (start < p.size() && std::isspace(static_cast<unsigned char>(p[start]))) ++start;
-            std::size_t end = start;
-            while (end < p.size() && !std::isspace(static_cast<unsigned char>(p[end]))) ++end;
-            if (end > start) m.params.push_back(p.substr(start, end - start));
-            start = end;
-          }
-        }
-        // Keep the body alive in a document of its own once it leaves the tree.
-        auto holder = std::make_unique<tinyxml2::XMLDocument>();
-        holder->InsertEndChild(e->DeepClone(holder.get()));
-        m.body = holder->RootElement();
-        m.elements = count_elements(m.body);
-        macro_docs_.push_back(std::move(holder));
-        macros_[name] = m;
-        parent->DeleteChild(e);
-      }
-      e = next;
-    }
-  }
-
-  std::string substitute(const std::string& text, const Scope& scope, const fs::path& file) {
+  std::string substitute(const std::string& text, const Frame& frame, const fs::path& file) {
     std::string out;
     for (std::size_t pos = 0; pos < text.size();) {
-      const auto at = text.find("${", pos);
-      if (at == std::string::npos) {
+      const auto at = text.find('$', pos);
+      if (at == std::string::npos || at + 1 >= text.size()) {
         out += text.substr(pos);
         break;
       }
       out += text.substr(pos, at - pos);
       if (out.size() > kMaxText) throw InputError(file.string(), "a property or attribute grows past 1 MiB of text (properties that repeat each other)");
-      // The closing brace is the first '}' (expressions hold no braces).
-      const auto end = text.find('}', at);
-      if (end == std::string::npos) throw InputError(file.string(), "unterminated ${ in '" + text + "'");
-      const std::string body = text.substr(at + 2, end - at - 2);
-      int unbalanced = 0;
-      try {
-        out += evaluate_expression(body, scope, unbalanced);
-      } catch (const InputError& e) {
-        throw InputError(file.string(), e.problem());
+      const char kind = text[at + 1];
+      if (kind == '$' && at + 2 < text.size() &&
+          (text[at + 2] == '{' || text[at + 2] == '(')) {  // $${ and $$( are literal
+        out += text.substr(at + 1, 2);
+        pos = at + 3;
+      } else if (kind == '{') {
+        // The closing brace is the first '}' (expressions hold no braces).
+        const auto end = text.find('}', at);
+        if (end == std::string::npos) throw InputError(file.string(), "unterminated ${ in '" + text + "'");
+        const std::string body = text.substr(at + 2, end - at - 2);
+        int unbalanced = 0;
+        try {
+          out += evaluate_expression(body, frame.properties, unbalanced);
+        } catch (const InputError& e) {
+          throw InputError(file.string(), e.problem());
+        }
+        if (unbalanced) warn(file.string() + ": ${" + body + "} has an unbalanced ')', ignored");
+        pos = end + 1;
+      } else if (kind == '(') {
+        std::size_t end = at + 2;
+        for (int depth = 1; end < text.size() && depth > 0; ++end)
+          depth += text[end] == '(' ? 1 : text[end] == ')' ? -1 : 0;
+        if (end > text.size() || text[end - 1] != ')')
+          throw InputError(file.string(), "unterminated $( in '" + text + "'");
+        out += substitution_argument(text.substr(at + 2, end - at - 3), file);
+        pos = end;
+      } else {
+        out += '$';
+        pos = at + 1;
       }
-      if (unbalanced) {
-        const std::string warning = file.string() + ": ${" + body + "} has an unbalanced ')', ignored";
-        if (std::find(warnings_.begin(), warnings_.end(), warning) == warnings_.end()) warnings_.push_back(warning);
-      }
-      pos = end + 1;
     }
     if (out.size() > kMaxText) throw InputError(file.string(), "a property or attribute grows past 1 MiB of text (properties that repeat each other)");
-    return resolve_finds(out, file);
+    return out;
   }
 
-  void substitute_attributes(tinyxml2::XMLElement* e, const Scope& scope, const fs::path& file) {
-    for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      const std::string value = a->Value();
-      if (value.find("${") != std::string::npos || value.find("$(find") != std::string::npos)
-        e->SetAttribute(a->Name(), substitute(value, scope, file).c_str());
-    }
+  void substitute_attributes(tinyxml2::XMLElement* e, const Frame& frame, const fs::path& file) {
+    for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a; a = a->Next())
+      if (std::string(a->Value()).find('$') != std::string::npos)
+        e->SetAttribute(a->Name(), substitute(a->Value(), frame, file).c_str());
   }
 
-  // Expands macro calls and expressions among `parent`'s children with `scope`.
-  void expand_children(tinyxml2::XMLElement* parent, const Scope& scope, const fs::path& file, int depth) {
-    if (depth > 100) throw InputError(file.string(), "macros nested deeper than 100 (recursion?)");
+  std::string attribute(const tinyxml2::XMLElement* e, const char* name, const Frame& frame, const fs::path& file) {
+    const char* value = e->Attribute(name);
+    return value ? substitute(value, frame, file) : std::string();
+  }
+
+  // ---- Elements, in document order as xacro evaluates them ----
+
+  // A new element, not in the tree, holding copies of `from`'s children (or of `from` itself).
+  tinyxml2::XMLElement* holder_of(const tinyxml2::XMLElement* from, bool itself = false) {
+    tinyxml2::XMLElement* holder = root_doc_->NewElement("expansion");
+    if (itself)
+      holder->InsertEndChild(from->DeepClone(root_doc_.get()));
+    else
+      for (const tinyxml2::XMLNode* c = from->FirstChild(); c; c = c->NextSibling())
+        holder->InsertEndChild(c->DeepClone(root_doc_.get()));
+    return holder;
+  }
+  // A copy kept for later (a block): in a document of its own, alive for the whole run.
+  const tinyxml2::XMLElement* keep(const tinyxml2::XMLElement* holder) {
+    auto doc = std::make_unique<tinyxml2::XMLDocument>();
+    doc->InsertEndChild(holder->DeepClone(doc.get()));
+    kept_.push_back(std::move(doc));
+    return kept_.back()->RootElement();
+  }
+  // Puts `holder`'s children where `e` is and removes `e` (and the holder).
+  void splice(tinyxml2::XMLElement* parent, tinyxml2::XMLElement* e, tinyxml2::XMLElement* holder) {
+    tinyxml2::XMLNode* after = e;
+    while (tinyxml2::XMLNode* c = holder->FirstChild()) after = parent->InsertAfterChild(after, c);
+    root_doc_->DeleteNode(holder);
+    parent->DeleteChild(e);
+  }
+
+  void process(tinyxml2::XMLElement* parent, Frame& frame, const fs::path& file, int depth) {
+    if (depth > 100) throw InputError(file.string(), "macros or includes nested deeper than 100 (recursion?)");
     for (tinyxml2::XMLElement* e = parent->FirstChildElement(); e;) {
       tinyxml2::XMLElement* next = e->NextSiblingElement();
-      const auto macro = macros_.find(strip_namespace(e->Name()));
-      if (macro == macros_.end()) {
-        substitute_attributes(e, scope, file);
-        expand_children(e, scope, file, depth);
-        e = next;
-        continue;
+      const std::string tag = strip_namespace(e->Name());
+      const bool namespaced = tag.size() != std::string(e->Name()).size();
+      if (tag == "include")
+        include(parent, e, frame, file, depth);
+      else if (tag == "property")
+        define_property(parent, e, frame, file);
+      else if (tag == "macro")
+        define_macro(parent, e, file);
+      else if (namespaced && tag == "arg")
+        define_arg(parent, e, frame, file);
+      else if (namespaced && (tag == "if" || tag == "unless"))
+        conditional(parent, e, tag == "if", frame, file, depth);
+      else if (namespaced && tag == "insert_block")
+        insert_block(parent, e, frame, file, depth);
+      else if (macros_.count(tag))
+        call(parent, e, macros_.at(tag), frame, file, depth);
+      else if (namespaced) {
+        warn(file.string() + ": line " + std::to_string(e->GetLineNum()) + ": <" + e->Name() +
+             "> is not supported and was left out");
+        parent->DeleteChild(e);
+      } else {
+        substitute_attributes(e, frame, file);
+        for (tinyxml2::XMLNode* c = e->FirstChild(); c; c = c->NextSibling())
+          if (tinyxml2::XMLText* t = c->ToText(); t && std::string(t->Value()).find('$') != std::string::npos)
+            t->SetValue(substitute(t->Value(), frame, file).c_str());
+        process(e, frame, file, depth);
       }
-      Scope inner = global_;
-      for (const auto& param : macro->second.params) {
-        const char* value = e->Attribute(param.c_str());
-        if (!value)
-          throw InputError(file.string(), "line " + std::to_string(e->GetLineNum()) + ": macro " + macro->first + " needs parameter " + param);
-        inner[param] = substitute(value, scope, file);
-      }
-      // The body's children replace the call, expanded in the macro's own scope.
-      produce(macro->second.elements, file);
-      tinyxml2::XMLElement* holder = root_doc_->NewElement("expansion");
-      for (const tinyxml2::XMLNode* child = macro->second.body->FirstChild(); child; child = child->NextSibling())
-        if (child->ToElement()) holder->InsertEndChild(child->DeepClone(root_doc_.get()));
-      expand_children(holder, inner, file, depth + 1);
-      tinyxml2::XMLNode* after = e;
-      while (tinyxml2::XMLElement* c = holder->FirstChildElement()) after = parent->InsertAfterChild(after, c);
-      root_doc_->DeleteNode(holder);
-      parent->DeleteChild(e);
       e = next;
     }
   }
 
-  std::map<std::string, fs::path> packages_;
+  void include(tinyxml2::XMLElement* parent, tinyxml2::XMLElement* e, Frame& frame, const fs::path& file, int depth) {
+    const std::string name = attribute(e, "filename", frame, file);
+    if (name.empty()) fail(file, e, "<include> without filename");
+    fs::path included = name;
+    if (included.is_relative()) included = file.parent_path() / included;
+    if (!fs::exists(included)) fail(file, e, "includes " + included.string() + ", which is not there");
+    const auto doc = load(included);
+    produce(count_elements(doc->RootElement()), file);
+    tinyxml2::XMLElement* holder = holder_of(doc->RootElement());
+    process(holder, frame, included, depth + 1);  // an included file's definitions are the includer's
+    splice(parent, e, holder);
+  }
+
+  void define_property(tinyxml2::XMLElement* parent, tinyxml2::XMLElement* e, Frame& frame, const fs::path& file) {
+    const char* name = e->Attribute("name");
+    if (!name) fail(file, e, "<property> without name");
+    const char* where = e->Attribute("scope");
+    auto set = [&](auto&& assign) {
+      assign(frame);
+      if (where && std::string(where) == "parent" && frame.parent) assign(*frame.parent);
+      if (where && std::string(where) == "global")
+        for (Frame* f = frame.parent; f; f = f->parent) assign(*f);
+    };
+    if (e->Attribute("value")) {
+      const std::string value = attribute(e, "value", frame, file);
+      set([&](Frame& f) { f.properties[name] = value; });
+    } else if (e->Attribute("default")) {
+      const std::string value = attribute(e, "default", frame, file);
+      set([&](Frame& f) { f.properties.try_emplace(name, value); });
+    } else if (e->FirstChildElement()) {
+      const tinyxml2::XMLElement* block = keep(holder_of(e));
+      set([&](Frame& f) { f.blocks[name] = block; });
+    } else {
+      fail(file, e, "<property> needs name and value");
+    }
+    parent->DeleteChild(e);
+  }
+
+  void define_macro(tinyxml2::XMLElement* parent, tinyxml2::XMLElement* e, const fs::path& file) {
+    const char* name = e->Attribute("name");
+    if (!name) fail(file, e, "<macro> without name");
+    Macro m;
+    std::istringstream words(e->Attribute("params") ? e->Attribute("params") : "");
+    for (std::string word; words >> word;) m.params.push_back(parse_param(word));
+    m.body = keep(e);
+    m.elements = count_elements(m.body);
+    macros_[strip_namespace(name)] = std::move(m);
+    parent->DeleteChild(e);
+  }
+
+  void define_arg(tinyxml2::XMLElement* parent, tinyxml2::XMLElement* e, Frame& frame, const fs::path& file) {
+    const char* name = e->Attribute("name");
+    if (!name) fail(file, e, "<xacro:arg> without name");
+    if (e->Attribute("default")) args_.try_emplace(name, attribute(e, "default", frame, file));
+    parent->DeleteChild(e);
+  }
+
+  void conditional(tinyxml2::XMLElement* parent, tinyxml2::XMLElement* e, bool when, Frame& frame, const fs::path& file,
+                   int depth) {
+    const std::string value = attribute(e, "value", frame, file);
+    const auto condition = xacro_condition(value);
+    if (!condition)
+      fail(file, e,
+           std::string("<xacro:") + (when ? "if" : "unless") + "> value '" + value + "' is neither true nor false");
+    if (*condition != when) {
+      parent->DeleteChild(e);
+      return;
+    }
+    tinyxml2::XMLElement* holder = holder_of(e);
+    process(holder, frame, file, depth + 1);
+    splice(parent, e, holder);
+  }
+
+  void insert_block(tinyxml2::XMLElement* parent, tinyxml2::XMLElement* e, Frame& frame, const fs::path& file,
+                    int depth) {
+    const std::string name = attribute(e, "name", frame, file);
+    const auto block = frame.blocks.find(name);
+    if (block == frame.blocks.end()) fail(file, e, "<xacro:insert_block name=\"" + name + "\">: no such block");
+    produce(count_elements(block->second), file);
+    tinyxml2::XMLElement* holder = holder_of(block->second);
+    process(holder, frame, file, depth + 1);
+    splice(parent, e, holder);
+  }
+
+  void call(tinyxml2::XMLElement* parent, tinyxml2::XMLElement* e, const Macro& m, Frame& caller, const fs::path& file,
+            int depth) {
+    Frame inner{caller.properties, caller.blocks, &caller};
+    // The call's content is evaluated where the call is; its elements are the block parameters.
+    tinyxml2::XMLElement* content = holder_of(e);
+    process(content, caller, file, depth + 1);
+    const tinyxml2::XMLElement* block = content->FirstChildElement();
+    const std::string macro = strip_namespace(e->Name());
+    for (const auto& param : m.params) {
+      if (param.stars) {
+        if (!block)
+          fail(file, e,
+               "macro " + macro + " needs a block for " + std::string(std::size_t(param.stars), '*') + param.name);
+        inner.blocks[param.name] = keep(param.stars == 1 ? holder_of(block, true) : holder_of(block));
+        block = block->NextSiblingElement();
+      } else if (const char* value = e->Attribute(param.name.c_str())) {
+        inner.properties[param.name] = substitute(value, caller, file);
+      } else if (param.from_caller && caller.properties.count(param.name)) {
+        inner.properties[param.name] = caller.properties.at(param.name);
+      } else if (param.fallback) {
+        inner.properties[param.name] = substitute(*param.fallback, caller, file);
+      } else {
+        fail(file, e, "macro " + macro + " needs parameter " + param.name);
+      }
+    }
+    root_doc_->DeleteNode(content);
+    produce(m.elements, file);
+    tinyxml2::XMLElement* holder = holder_of(m.body);
+    process(holder, inner, file, depth + 1);
+    splice(parent, e, holder);
+  }
+
+  const std::map<std::string, fs::path>& packages_;
   std::unique_ptr<tinyxml2::XMLDocument> root_doc_;
-  std::vector<std::unique_ptr<tinyxml2::XMLDocument>> macro_docs_;
+  std::vector<std::unique_ptr<tinyxml2::XMLDocument>> kept_;
   std::map<std::string, Macro> macros_;
-  Scope global_;
+  std::map<std::string, std::string> args_;
   std::vector<std::string> warnings_;
   std::size_t produced_ = 0;  // elements in the tree and added by expansion so far
 };
@@ -380,16 +438,6 @@ std::optional<fs::path> find_ros_package(const std::string& name, const fs::path
     if (dir == dir.root_path()) break;
   }
   return std::nullopt;
-}
-
-std::string evaluate_expression(const std::string& expression, const Scope& scope, int& unbalanced) {
-  // A lone name is substituted as text: "${rpy}" may be "0 0 1.57".
-  std::string trimmed = expression;
-  trimmed.erase(0, trimmed.find_first_not_of(" \t"));
-  trimmed.erase(trimmed.find_last_not_of(" \t") + 1);
-  if (const auto it = scope.find(trimmed); it != scope.end()) return it->second;
-  Parser parser(expression, scope, unbalanced);
-  return format_number(parser.parse());
 }
 
 XacroResult expand_xacro(const fs::path& file, const std::map<std::string, fs::path>& packages) {

@@ -1,9 +1,14 @@
 #pragma once
-// Expansion of the old-style xacro the IAS kitchen model (2011) is written in: un-namespaced
-// <include filename="$(find pkg)/..."/>, <property name value/>, <macro name params> with plain
-// parameters, and ${expr} arithmetic over numbers and properties (+ - * / parentheses, unary
-// minus). An unbalanced ')' (the model has one) is tolerated and reported. Newer, namespaced
-// xacro (xacro:macro, xacro:property, xacro:include) is read the same way.
+// Expansion of xacro, old and new: the IAS kitchen's un-namespaced <include>, <property> and
+// <macro> (2011), and xacro:include, xacro:property (value, default, a block; scope parent or
+// global), xacro:macro with params name, name:=default, name:=^, name:=^|default, *block and
+// **content, xacro:insert_block, xacro:if and xacro:unless, xacro:arg with its default, and
+// $(find pkg), $(arg name), $(env NAME), $(optenv NAME default), $(dirname). Elements are
+// evaluated in document order as xacro does, a macro's body in a scope that starts from its
+// caller's. ${...} holds Python's expressions over numbers, strings and booleans (arithmetic
+// with ** // %, comparisons, and/or/not, `a if c else b`) and math's functions and pi. An
+// unbalanced ')' (the IAS model has one) is tolerated and reported; another xacro: element is
+// left out with a warning.
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -31,5 +36,8 @@ std::optional<std::filesystem::path> find_ros_package(const std::string& name, c
 
 // Evaluates one ${...} body; exposed for tests. `unbalanced` counts tolerated ')'.
 std::string evaluate_expression(const std::string& expression, const std::map<std::string, std::string>& scope, int& unbalanced);
+
+// An <xacro:if> value as xacro reads it: true, True, 1, false, False, 0; nullopt for anything else.
+std::optional<bool> xacro_condition(const std::string& value);
 
 }  // namespace semap::simulate

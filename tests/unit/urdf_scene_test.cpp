@@ -8,8 +8,10 @@
 #include <map>
 
 #include "kitchen.hpp"
+#include "poses.hpp"
 #include "raycaster.hpp"
 #include "semap/common/error.hpp"
+#include "semap/common/geometry.hpp"
 #include "test_support.hpp"
 #include "truth.hpp"
 #include "xacro.hpp"
@@ -36,6 +38,26 @@ TEST(Xacro, ExpressionsFollowArithmeticAndTolerateTheStrayParenthesis) {
   EXPECT_THROW(evaluate_expression("a +", scope, unbalanced), InputError);
 }
 
+TEST(Xacro, ExpressionsArePythonsOverNumbersTextAndBooleans) {
+  const std::map<std::string, std::string> scope = {{"w", "0.6"}, {"side", "left"}, {"flag", "true"}, {"n", "3"}};
+  int unbalanced = 0;
+  EXPECT_EQ(evaluate_expression("w/2 if side == 'left' else -w/2", scope, unbalanced), "0.3");
+  EXPECT_EQ(evaluate_expression("w/2 if side == 'right' else -w/2", scope, unbalanced), "-0.3");
+  EXPECT_EQ(evaluate_expression("-2**2", scope, unbalanced), "-4");  // ** binds tighter than the sign
+  EXPECT_EQ(evaluate_expression("7 // 2 + 7 % 2", scope, unbalanced), "4");
+  EXPECT_EQ(evaluate_expression("radians(180) == pi", scope, unbalanced), "True");
+  EXPECT_EQ(evaluate_expression("math.cos(0) + max(1, n)", scope, unbalanced), "4");
+  EXPECT_EQ(evaluate_expression("flag and n > 2", scope, unbalanced), "True");
+  EXPECT_EQ(evaluate_expression("not flag or 0 < n < 2", scope, unbalanced), "False");
+  EXPECT_EQ(evaluate_expression("side + '_door'", scope, unbalanced), "left_door");
+  EXPECT_THROW(evaluate_expression("side * 2", scope, unbalanced), InputError);
+  EXPECT_THROW(evaluate_expression("w if n", scope, unbalanced), InputError);
+  EXPECT_THROW(evaluate_expression("nosuch(1)", scope, unbalanced), InputError);
+  EXPECT_EQ(xacro_condition("True"), std::optional<bool>(true));
+  EXPECT_EQ(xacro_condition("0"), std::optional<bool>(false));
+  EXPECT_EQ(xacro_condition("maybe"), std::nullopt);
+}
+
 class UrdfTest : public testing::TempDirTest {};
 
 TEST_F(UrdfTest, MacrosIncludesAndPropertiesExpand) {
@@ -54,6 +76,87 @@ TEST_F(UrdfTest, MacrosIncludesAndPropertiesExpand) {
   ASSERT_GE(b1, 0);
   EXPECT_NEAR(scene.world_from_link()[b1].translation().z(), 1.1, 1e-12);
   EXPECT_NEAR(scene.links[b1].visuals[0].size.y(), 0.8, 1e-12);
+}
+
+// A cabinet written as ROS 2 models write xacro: args with defaults, macro parameters with
+// defaults and from the caller, an origin block and a content block, conditionals, a property
+// inside a macro, includes with $(dirname). The expansion is what xacro makes of it.
+TEST_F(UrdfTest, NewStyleXacroExpandsAsXacroDoes) {
+  testing::write_text(
+      dir / "parts/cabinet.xacro",
+      "<robot xmlns:xacro=\"http://ros.org/wiki/xacro\">"
+      "<xacro:macro name=\"front\" params=\"name parent hinge:=left w:=^ *origin **visuals\">"
+      "<xacro:property name=\"half\" value=\"${w/2}\"/>"
+      "<joint name=\"${name}_joint\" type=\"revolute\"><parent link=\"${parent}\"/><child link=\"${name}\"/>"
+      "<xacro:insert_block name=\"origin\"/><axis xyz=\"0 0 ${1 if hinge == 'left' else -1}\"/>"
+      "<limit lower=\"0\" upper=\"${pi/2}\" effort=\"1\" velocity=\"1\"/></joint>"
+      "<link name=\"${name}\"><visual><origin xyz=\"0 ${half if hinge == 'left' else -half} 0\"/>"
+      "<geometry><box size=\"0.02 ${w} 0.7\"/></geometry></visual><xacro:insert_block name=\"visuals\"/></link>"
+      "</xacro:macro></robot>");
+  testing::write_text(
+      dir / "kitchen.urdf.xacro",
+      "<robot name=\"k\" xmlns:xacro=\"http://ros.org/wiki/xacro\">"
+      "<xacro:arg name=\"with_second\" default=\"true\"/><xacro:arg name=\"height\" default=\"0.1\"/>"
+      "<xacro:include filename=\"$(dirname)/parts/cabinet.xacro\"/>"
+      "<xacro:property name=\"w\" value=\"0.5\"/><xacro:property name=\"z\" value=\"$(arg height)\"/>"
+      "<xacro:property name=\"w\" default=\"9\"/>"  // a default does not replace a value
+      "<link name=\"body\"/>"
+      "<xacro:front name=\"door_a\" parent=\"body\"><origin xyz=\"0.3 0 ${z + 0.35}\"/>"
+      "<bundle><visual><geometry><sphere radius=\"0.01\"/></geometry></visual></bundle></xacro:front>"
+      "<xacro:if value=\"$(arg with_second)\">"
+      "<xacro:front name=\"door_b\" parent=\"body\" hinge=\"right\" w=\"0.4\"><origin xyz=\"0.3 1 ${z + 0.35}\"/>"
+      "<bundle/></xacro:front></xacro:if>"
+      "<xacro:unless value=\"$(arg with_second)\"><link name=\"never\"/></xacro:unless>"
+      "</robot>");
+  const UrdfScene loaded = load_urdf_scene(dir / "kitchen.urdf.xacro");
+  const Scene& scene = loaded.scene;
+  ASSERT_EQ(scene.links.size(), 3u);
+  EXPECT_LT(scene.find_link("never"), 0);
+  const int a = scene.find_link("door_a"), b = scene.find_link("door_b");
+  ASSERT_GE(a, 0);
+  ASSERT_GE(b, 0);
+  // w from the caller (0.5) for door_a, given (0.4) for door_b; the hinge's side flips the axis
+  // and which way the board hangs off it.
+  ASSERT_EQ(scene.links[a].visuals.size(), 2u);  // the content block's sphere too
+  ASSERT_EQ(scene.links[b].visuals.size(), 1u);
+  EXPECT_NEAR(scene.links[a].visuals[0].size.y(), 0.5, 1e-12);
+  EXPECT_NEAR(scene.links[b].visuals[0].size.y(), 0.4, 1e-12);
+  EXPECT_NEAR(scene.links[a].visuals[0].link_from_visual.translation().y(), 0.25, 1e-12);
+  EXPECT_NEAR(scene.links[b].visuals[0].link_from_visual.translation().y(), -0.2, 1e-12);
+  const Joint& ja = scene.joints[std::size_t(scene.links[a].parent_joint)];
+  const Joint& jb = scene.joints[std::size_t(scene.links[b].parent_joint)];
+  EXPECT_NEAR(ja.axis.z(), 1, 1e-12);
+  EXPECT_NEAR(jb.axis.z(), -1, 1e-12);
+  EXPECT_NEAR(ja.upper, M_PI / 2, 1e-9);
+  EXPECT_NEAR(scene.world_from_link()[b].translation().z(), 0.45, 1e-12);  // the arg's default
+  EXPECT_TRUE(loaded.warnings.empty());
+}
+
+TEST_F(UrdfTest, XacroMistakesAreInputErrorsThatSayWhat) {
+  auto problem = [&](const std::string& body) {
+    testing::write_text(dir / "m.urdf.xacro",
+                        "<robot name=\"m\" xmlns:xacro=\"http://ros.org/wiki/xacro\">" + body + "</robot>");
+    try {
+      load_urdf_scene(dir / "m.urdf.xacro");
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), (dir / "m.urdf.xacro").string());
+      return e.problem();
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(problem("<link name=\"$(arg nope)\"/>").find("$(arg nope)"), std::string::npos);
+  EXPECT_NE(problem("<xacro:if value=\"perhaps\"><link name=\"a\"/></xacro:if>").find("neither true nor false"),
+            std::string::npos);
+  EXPECT_NE(problem("<xacro:macro name=\"m\" params=\"*origin\"><link name=\"a\"/></xacro:macro><xacro:m/>")
+                .find("needs a block"),
+            std::string::npos);
+  EXPECT_NE(problem("<xacro:macro name=\"m\" params=\"\"><xacro:insert_block name=\"x\"/></xacro:macro><xacro:m/>")
+                .find("no such block"),
+            std::string::npos);
+  EXPECT_NE(problem("<xacro:macro name=\"m\" params=\"p\"><link name=\"${p}\"/></xacro:macro><xacro:m/>")
+                .find("needs parameter p"),
+            std::string::npos);
+  EXPECT_NE(problem("<link name=\"$(eval 1+1)\"/>").find("$(eval 1+1)"), std::string::npos);
 }
 
 TEST_F(UrdfTest, EveryGeometryAndJointTypeAndColour) {
@@ -218,6 +321,24 @@ TEST_F(UrdfTest, PackageUrlsResolveThroughRosPackagePathByThePackagesDeclaredNam
   EXPECT_TRUE(bounds.max().isApprox(Eigen::Vector3d(0.2, 0.1, 0.1), 1e-6)) << bounds.max().transpose();
 }
 
+TEST_F(UrdfTest, AFloatingOrPlanarJointHoldsItsChildAtTheJointsOrigin) {
+  testing::write_text(
+      dir / "f.urdf",
+      "<robot name=\"f\"><link name=\"a\"/><link name=\"cup\"><visual><geometry><box size=\"0.1 0.1 0.1\"/></geometry>"
+      "</visual></link><link name=\"tray\"/><joint name=\"free\" type=\"floating\"><parent link=\"a\"/><child "
+      "link=\"cup\"/>"
+      "<origin xyz=\"1 2 0.9\"/></joint><joint name=\"slide\" type=\"planar\"><parent link=\"a\"/><child "
+      "link=\"tray\"/>"
+      "<origin xyz=\"0 0 0.5\"/><axis xyz=\"0 0 1\"/></joint></robot>");
+  const UrdfScene loaded = load_urdf_scene(dir / "f.urdf");
+  const int cup = loaded.scene.find_link("cup");
+  ASSERT_GE(cup, 0);
+  EXPECT_NEAR((loaded.scene.world_from_link()[cup].translation() - Eigen::Vector3d(1, 2, 0.9)).norm(), 0, 1e-12);
+  for (const auto& j : loaded.scene.joints) EXPECT_EQ(j.type, JointType::Fixed);
+  ASSERT_EQ(loaded.warnings.size(), 2u);
+  EXPECT_NE(loaded.warnings[0].find("floating"), std::string::npos);
+}
+
 TEST_F(UrdfTest, BadScenesAreInputErrorsNamingTheFile) {
   auto message = [&](const std::string& text) {
     testing::write_text(dir / "bad.urdf", text);
@@ -230,9 +351,6 @@ TEST_F(UrdfTest, BadScenesAreInputErrorsNamingTheFile) {
     return std::string();
   };
   const std::string links = "<link name=\"a\"/><link name=\"b\"/>";
-  EXPECT_NE(message("<robot name=\"x\">" + links + "<joint name=\"f\" type=\"floating\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>")
-                .find("not supported"),
-            std::string::npos);
   EXPECT_FALSE(message("<robot name=\"x\">" + links +
                        "<joint name=\"j1\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>"
                        "<joint name=\"j2\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint></robot>")
@@ -533,6 +651,44 @@ TEST_F(UrdfTest, AGeneratedKitchenThroughUrdfIsTypedAsItsGeneratorTypedIt) {
     }
     EXPECT_GE(fronts, 8) << seed;
   }
+}
+
+// A kitchen laid out at 30 degrees in its map's frame (as a lab's model placed in its building
+// is): typed as when it is aligned, and its scan poses inside its own walls, not in the corners
+// between them and a room drawn along the world's axes.
+TEST_F(UrdfTest, AModelTurnedInItsFrameIsTypedAndScannedInItsOwnAxes) {
+  KitchenParams params;
+  params.seed = 3;
+  const Scene generated = generate_kitchen(params);
+  std::string urdf = scene_to_urdf(generated);
+  const std::size_t body = urdf.find('>', urdf.find("<robot")) + 1;
+  urdf.insert(body,
+              "<link name=\"map\"/><joint name=\"map_joint\" type=\"fixed\"><parent link=\"map\"/><child link=\"" +
+                  generated.links[std::size_t(generated.root())].name +
+                  "\"/><origin xyz=\"0.4 -0.3 0\" rpy=\"0 0 0.5236\"/></joint>");
+  testing::write_text(dir / "turned.urdf", urdf);
+  UrdfScene loaded = load_urdf_scene(dir / "turned.urdf");
+  EXPECT_NEAR(model_yaw(loaded.scene), 0.5236, 1e-3);
+  EXPECT_EQ(model_yaw(generated), 0.0);
+  for (const auto& link : generated.links) {
+    if (link.type == ObjectType::Appliance) continue;
+    EXPECT_EQ(to_string(loaded.scene.links[std::size_t(loaded.scene.find_link(link.name))].type), to_string(link.type))
+        << link.name;
+  }
+  Scene& scene = loaded.scene;
+  enclose_in_room(scene, 1.0, 2.7);
+  const int floor = scene.find_link("floor");
+  ASSERT_GE(floor, 0);
+  std::vector<Eigen::Vector2d> corners;
+  const Eigen::AlignedBox3d floor_box = primitive_extent(scene.links[std::size_t(floor)].visuals[0]);
+  const Eigen::Isometry3d world_from_floor =
+      scene.world_from_link()[std::size_t(floor)] * scene.links[std::size_t(floor)].visuals[0].link_from_visual;
+  for (int c = 0; c < 8; ++c)
+    corners.push_back((world_from_floor * floor_box.corner(Eigen::AlignedBox3d::CornerType(c))).head<2>());
+  const auto inside_walls = convex_hull(corners);
+  const auto poses = choose_scan_poses(scene, 12, 0.45, 1);
+  ASSERT_EQ(poses.size(), 12u);
+  for (const auto& p : poses) EXPECT_TRUE(inside_convex(inside_walls, Eigen::Vector2d(p.x, p.y))) << p.x << " " << p.y;
 }
 
 TEST_F(UrdfTest, IasExpansionPassesCheckUrdf) {
