@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -99,6 +100,22 @@ std::vector<std::string> sorted(std::vector<std::string> v) {
 }
 
 }  // namespace
+
+int surface_over(const sm::MapObject& truth, const std::vector<const sm::MapObject*>& surfaces) {
+  int best = -1;
+  double best_height = std::numeric_limits<double>::infinity(), best_area = 0;
+  const double top = (truth.pose * Eigen::Vector3d(0, 0, truth.extents.z() / 2)).z();
+  for (std::size_t k = 0; k < surfaces.size(); ++k) {
+    const auto& m = *surfaces[k];
+    const Eigen::Vector3d q = truth.pose.inverse() * m.pose.translation();
+    if (std::abs(q.x()) > truth.extents.x() / 2 || std::abs(q.y()) > truth.extents.y() / 2) continue;
+    const double height = std::abs((m.pose * Eigen::Vector3d(0, 0, m.extents.z() / 2)).z() - top);
+    const double area = m.extents.x() * m.extents.y();
+    if (height > best_height + 1e-9 || (std::abs(height - best_height) <= 1e-9 && area <= best_area)) continue;
+    best = int(k), best_height = height, best_area = area;
+  }
+  return best;
+}
 
 json map_metrics(const MapInputs& in) {
   sm::SemanticMap map = sm::read_semantic_map(in.map);
@@ -231,10 +248,13 @@ json map_metrics(const MapInputs& in) {
     const auto seen = top_points.find(t.name);
     row["top_face_points"] = seen == top_points.end() ? 0 : seen->second;
     row["observable"] = row["top_face_points"].get<std::size_t>() >= kObservableTopPoints;
-    for (const auto& ms : map_answers.surfaces) {
-      const auto& m = map.objects[std::size_t(ms.object)];
-      const Eigen::Vector3d q = t.pose.inverse() * m.pose.translation();
-      if (std::abs(q.x()) > t.extents.x() / 2 || std::abs(q.y()) > t.extents.y() / 2) continue;
+    std::vector<const sm::MapObject*> candidates;
+    for (const auto& ms : map_answers.surfaces) candidates.push_back(&map.objects[std::size_t(ms.object)]);
+    if (const int best = surface_over(t, candidates); best >= 0) {
+      const auto& ms = map_answers.surfaces[std::size_t(best)];
+      const auto& m = *candidates[std::size_t(best)];
+      const double height_error = (m.pose * Eigen::Vector3d(0, 0, m.extents.z() / 2)).z() -
+                                  (t.pose * Eigen::Vector3d(0, 0, t.extents.z() / 2)).z();
       Eigen::Vector2d true_size(t.extents.x(), t.extents.y()), size(m.extents.x(), m.extents.y());
       if (true_size.x() > true_size.y()) std::swap(true_size.x(), true_size.y());
       if (size.x() > size.y()) std::swap(size.x(), size.y());
@@ -242,7 +262,7 @@ json map_metrics(const MapInputs& in) {
       row["map_answer"] = ms.storage_below ? "CounterTop" : "Table";
       row["depth_error_cm"] = (size.x() - true_size.x()) * 100;
       row["width_error_cm"] = (size.y() - true_size.y()) * 100;
-      row["height_error_cm"] = ((m.pose * Eigen::Vector3d(0, 0, m.extents.z() / 2)).z() - (t.pose * Eigen::Vector3d(0, 0, t.extents.z() / 2)).z()) * 100;
+      row["height_error_cm"] = height_error * 100;
     }
     const bool equal = row.contains("map_answer") && row["map_answer"] == row["truth_answer"];
     surfaces_equal &= equal;

@@ -2,7 +2,6 @@
 // kitchenettes, snapped edges, what is missing), its file, the queries with subclass reasoning,
 // and the OWL export answering the same queries in SWI-Prolog.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <set>
@@ -10,6 +9,7 @@
 
 #include "assemble.hpp"
 #include "export.hpp"
+#include "map_metrics.hpp"
 #include "query.hpp"
 #include "semap/common/error.hpp"
 #include "semap/common/hdf5.hpp"
@@ -208,6 +208,29 @@ TEST(AssembleMap, WithoutInputsTheMapSaysWhatIsMissing) {
   const auto map = assemble_map(none, Params{});
   EXPECT_TRUE(map.objects.empty());
   EXPECT_EQ(map.missing.size(), 3u);
+}
+
+// The map surface a truth counter top is measured against: of those centred over it, the one at
+// its height, whatever the order (the last one over it was taken: a surface one scan saw 10 cm
+// above a generated kitchen's counter stood for the counter, 2.2 m short).
+TEST(MapEvaluation, ATruthSurfaceIsMatchedToTheMapSurfaceAtItsHeight) {
+  auto surface = [](const std::string& name, const Eigen::Vector3d& centre, const Eigen::Vector3d& extents) {
+    MapObject o;
+    o.name = name;
+    o.type = ObjectType::CounterTop;
+    o.pose.translation() = centre;
+    o.extents = extents;
+    return o;
+  };
+  const MapObject truth = surface("counter", {2.4, 0.3, 0.88}, {4.65, 0.62, 0.04});
+  const MapObject right = surface("counter_top_0", {2.37, 0.31, 0.885}, {0.62, 4.66, 0.03});
+  const MapObject high = surface("counter_top_2", {3.5, 0.27, 0.975}, {0.6, 2.45, 0.03});
+  const MapObject beside = surface("table_0", {2.6, 3.1, 0.9}, {0.8, 1.2, 0.03});
+  EXPECT_EQ(evaluate::surface_over(truth, {&right, &high, &beside}), 0);
+  EXPECT_EQ(evaluate::surface_over(truth, {&high, &beside, &right}), 2);
+  EXPECT_EQ(evaluate::surface_over(truth, {&beside}), -1);
+  const MapObject same_height_smaller = surface("piece", {1.0, 0.3, 0.885}, {0.5, 0.6, 0.03});
+  EXPECT_EQ(evaluate::surface_over(truth, {&same_height_smaller, &right}), 1);
 }
 
 TEST(SemanticMapFile, WritesAndReadsBackAndRefusesCycles) {
