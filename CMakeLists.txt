@@ -63,14 +63,14 @@ macro(semap_find_pcl)
   endif()
 endmacro()
 
-# Code version recorded in every artifact's provenance.
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE SEMAP_GIT_DESCRIBE
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SEMAP_GIT_DESCRIBE)
-  set(SEMAP_GIT_DESCRIBE "unknown")
-endif()
-set(SEMAP_CODE_VERSION "${PROJECT_VERSION}+${SEMAP_GIT_DESCRIBE}")
+# Code version recorded in every artifact's provenance: `git describe` at every build
+# (cmake/code_version.cmake rewrites the header only when it changes).
+set(SEMAP_CODE_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/semap_code_version.h)
+add_custom_target(semap_code_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION} -DOUT=${SEMAP_CODE_VERSION_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/cmake/code_version.cmake
+  BYPRODUCTS ${SEMAP_CODE_VERSION_HEADER}
+  COMMENT "semap code version")
 
 # semap_add_stage(NAME SOURCES...): library semap_<name> from the sources and the thin
 # executable semap-<name> from main.cpp in the same folder.

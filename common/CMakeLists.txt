@@ -22,8 +22,9 @@ add_library(semap_common STATIC
   src/threads.cpp
 )
 target_include_directories(semap_common PUBLIC include PRIVATE ${HDF5_INCLUDE_DIRS} ${LZF_INCLUDE_DIR})
-# Only provenance.cpp sees the version, so a new commit recompiles one file, not the library.
-set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS SEMAP_CODE_VERSION="${SEMAP_CODE_VERSION}")
+# Only provenance.cpp includes the version, so a new commit recompiles one file, not the library.
+add_dependencies(semap_common semap_code_version)
+target_include_directories(semap_common PRIVATE ${CMAKE_BINARY_DIR}/generated)
 # -Wno-restrict: GCC 12 false positive on string concatenation at -O3 (GCC bug 105329).
 target_compile_options(semap_common PRIVATE -Wall -Wextra -Wno-restrict)
 target_link_libraries(semap_common

@@ -8,10 +8,7 @@
 #include "semap/common/error.hpp"
 #include "semap/common/hash.hpp"
 #include "semap/common/hdf5.hpp"
-
-#ifndef SEMAP_CODE_VERSION
-#define SEMAP_CODE_VERSION "unknown"
-#endif
+#include "semap_code_version.h"  // generated at every build (cmake/code_version.cmake)
 
 namespace semap {
 namespace fs = std::filesystem;
