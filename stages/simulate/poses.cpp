@@ -30,11 +30,13 @@ void block_box(FloorGrid& grid, const Eigen::AlignedBox3d& world, const Eigen::A
   for (int c = 0; c < 8; ++c)
     corners.push_back((world_from_local * local.corner(Eigen::AlignedBox3d::CornerType(c))).head<2>());
   const std::vector<Eigen::Vector2d> footprint = convex_hull(corners);
-  const auto at_side = [&](double v, int axis) {
-    return std::abs(v - world.min()[axis]) < 1e-9 || std::abs(v - world.max()[axis]) < 1e-9;
-  };
-  const bool along_axes = std::all_of(footprint.begin(), footprint.end(),
-                                      [&](const Eigen::Vector2d& q) { return at_side(q.x(), 0) && at_side(q.y(), 1); });
+  // Along the axes when every side of its footprint is within half a degree of one (as model_yaw
+  // takes a model): the IAS model turns its island by 3.141 rad, 0.03 degrees off a half turn.
+  bool along_axes = true;
+  for (std::size_t k = 0; k < footprint.size() && along_axes; ++k) {
+    const Eigen::Vector2d side = (footprint[(k + 1) % footprint.size()] - footprint[k]).cwiseAbs();
+    along_axes = side.norm() < 1e-6 || std::atan2(side.minCoeff(), side.maxCoeff()) <= 0.5 * M_PI / 180;
+  }
   const double resolution = grid.resolution;
   const int x0 = int(std::floor((world.min().x() - grid.origin.x()) / resolution));
   const int x1 = int(std::ceil((world.max().x() - grid.origin.x()) / resolution));
