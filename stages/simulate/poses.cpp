@@ -35,7 +35,7 @@ void block_box(FloorGrid& grid, const Eigen::AlignedBox3d& world, const Eigen::A
   bool along_axes = true;
   for (std::size_t k = 0; k < footprint.size() && along_axes; ++k) {
     const Eigen::Vector2d side = (footprint[(k + 1) % footprint.size()] - footprint[k]).cwiseAbs();
-    along_axes = side.norm() < 1e-6 || std::atan2(side.minCoeff(), side.maxCoeff()) <= 0.5 * M_PI / 180;
+    along_axes = side.norm() < 1e-6 || std::atan2(side.minCoeff(), side.maxCoeff()) <= kAlongAxesRad;
   }
   const double resolution = grid.resolution;
   const int x0 = int(std::floor((world.min().x() - grid.origin.x()) / resolution));

@@ -231,7 +231,7 @@ double model_yaw(const Scene& scene) {
     c += area * std::cos(4 * yaw), s += area * std::sin(4 * yaw);
   }
   const double yaw = (c == 0 && s == 0) ? 0.0 : std::atan2(s, c) / 4;
-  return std::abs(yaw) < 0.5 * M_PI / 180 ? 0.0 : yaw;  // an aligned model stays exactly in the world's axes
+  return std::abs(yaw) < kAlongAxesRad ? 0.0 : yaw;  // an aligned model stays exactly in the world's axes
 }
 
 Eigen::Isometry3d world_from_model(const Scene& scene) {

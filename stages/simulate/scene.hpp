@@ -3,6 +3,7 @@
 // revolute and continuous joints (URDF's model). Generated kitchens and URDF scenes both
 // become a Scene; the truth (object types, boxes, joints) is derived from it.
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -95,6 +96,8 @@ Eigen::AlignedBox3d world_bounds(const Scene& scene,
 // area, modulo 90 degrees): a kitchen laid out at 30 degrees in its map's frame has 30 degrees;
 // a model within half a degree of the world's axes has 0. Its boards and its room are judged
 // in that frame (world_from_model), not in the world's axes.
+// Within this of the world's axes a model (model_yaw) or a box (the floor grid) is taken along them.
+inline constexpr double kAlongAxesRad = 0.5 * M_PI / 180;
 double model_yaw(const Scene& scene);
 Eigen::Isometry3d world_from_model(const Scene& scene);
 
