@@ -1,5 +1,6 @@
 #include "semap/common/pointcloud.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -74,36 +75,70 @@ struct VoxelSampler::Occupied {
   std::unordered_map<std::uint64_t, std::size_t> kept;  // voxel -> index of its point in cloud_
 };
 
-VoxelSampler::VoxelSampler(double voxel) : voxel_(voxel), occupied_(std::make_unique<Occupied>()) {
+VoxelSampler::VoxelSampler(double voxel, Keep keep)
+    : voxel_(voxel), keep_(keep), occupied_(std::make_unique<Occupied>()) {
   if (!(voxel > 0)) throw InternalError("voxel size must be positive");
 }
 VoxelSampler::~VoxelSampler() = default;
 
+namespace {
+
+// |cos| of the angle between a point's normal and its beam back to the sensor; 0 without a normal.
+float head_on(const PointCloud& cloud, std::size_t i) {
+  const Eigen::Vector3f beam = cloud.sensor_origin - cloud.points[i];
+  const float cosine = std::abs(cloud.normals[i].dot(beam)) / std::max(beam.norm(), 1e-6f);
+  return std::isfinite(cosine) ? cosine : 0.f;
+}
+
+// Overwrites point `to` of `into` with point `from` of `cloud`, every attribute but the count.
+void overwrite_point(PointCloud& into, std::size_t to, const PointCloud& cloud, std::size_t from) {
+  into.points[to] = cloud.points[from];
+  if (!into.rgb.empty()) into.rgb[to] = cloud.rgb[from];
+  if (!into.normals.empty()) into.normals[to] = cloud.normals[from];
+  if (!into.curvature.empty()) into.curvature[to] = cloud.curvature[from];
+  if (!into.labels.empty()) into.labels[to] = cloud.labels[from];
+  if (!into.flags.empty()) into.flags[to] = cloud.flags[from];
+}
+
+}  // namespace
+
 void VoxelSampler::add(const PointCloud& cloud) {
+  const bool by_incidence = keep_ == Keep::MostHeadOn;
+  if (by_incidence && !cloud.has_normals() && !cloud.empty())
+    throw InternalError("keeping the most head-on point needs normals");
   std::vector<std::size_t> keep;
   std::vector<std::uint32_t> kept_counts;
+  std::vector<float> kept_head_on;
   const std::size_t base = cloud_.size();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     if (!p.allFinite()) continue;
     const std::uint32_t weight = cloud.counts.empty() ? 1u : cloud.counts[i];
+    const float cosine = by_incidence ? head_on(cloud, i) : 0.f;
     const auto [at, inserted] = occupied_->kept.try_emplace(voxel_key(p, voxel_), base + keep.size());
     if (inserted) {
       keep.push_back(i);
       kept_counts.push_back(weight);
+      kept_head_on.push_back(cosine);
     } else if (at->second >= base) {
-      kept_counts[at->second - base] += weight;
+      const std::size_t k = at->second - base;
+      kept_counts[k] += weight;
+      if (cosine > kept_head_on[k]) keep[k] = i, kept_head_on[k] = cosine;
     } else {
       cloud_.counts[at->second] += weight;
+      if (by_incidence && cosine > head_on_[at->second])
+        overwrite_point(cloud_, at->second, cloud, i), head_on_[at->second] = cosine;
     }
   }
-  PointCloud part = cloud.subset(keep);
+  PointCloud part = cloud.subset(keep);  // in the voxels' order, which a later head-on point may have taken
   part.counts = std::move(kept_counts);
   cloud_.append(part);
+  if (by_incidence) head_on_.insert(head_on_.end(), kept_head_on.begin(), kept_head_on.end());
 }
 
 PointCloud VoxelSampler::take() {
   occupied_->kept.clear();
+  head_on_.clear();
   PointCloud out = std::move(cloud_);
   cloud_ = PointCloud();
   return out;

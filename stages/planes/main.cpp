@@ -49,6 +49,13 @@ const semap::StageSpec& spec() {
        integer_param("min_cluster", 500, "points", "points per connected part of a plane", 3, 100000000),
        real_param("min_fill", 0.25, "share", "a part must cover this share of its hull with cluster_tolerance cells",
                   0.0, 1.0),
+       real_param("scatter_reach", 0.10, "m",
+                  "a part parallel to a surface found before it, within this of it, mostly over its outline...", 0.0,
+                  1.0),
+       real_param("scatter_density", 0.25, "share",
+                  "...and of under this share of its measured points per m2 is its range noise (grazing beams), not a "
+                  "surface; scatter_reach 0: off",
+                  0.0, 1.0),
        real_param("min_floor_area", 1.0, "m2", "floor and ceiling are at least this large", 0.0, 1e6),
        real_param("wall_ceiling_gap", 0.25, "m", "a vertical plane reaching this close to the ceiling is a wall", 0.0,
                   10.0),
@@ -84,6 +91,8 @@ int main(int argc, char** argv) {
     params.cluster_tolerance = c.real("cluster_tolerance");
     params.min_cluster = std::size_t(c.integer("min_cluster"));
     params.min_fill = c.real("min_fill");
+    params.scatter_reach = c.real("scatter_reach");
+    params.scatter_density = c.real("scatter_density");
     params.min_floor_area = c.real("min_floor_area");
     params.wall_ceiling_gap = c.real("wall_ceiling_gap");
     params.counter_front_gap = c.real("counter_front_gap");
@@ -111,9 +120,12 @@ int main(int argc, char** argv) {
     set.normals_estimated = estimated;
     auto& log = semap::log();
     if (cloud.empty()) log.warn("{}: the cloud is empty; no planes", path.filename().string());
-    log.info("{} points ({} with a normal): {} planes of at least {} inliers, {} parts kept, {} parts under {} points and {} filling "
-             "under {} of their outline dropped", report.points, report.with_normal, report.candidate_planes, params.min_inliers, set.planes.size(),
-             report.small_parts, params.min_cluster, report.sparse_parts, params.min_fill);
+    log.info(
+        "{} points ({} with a normal): {} planes of at least {} inliers, {} parts kept, {} parts under {} points and "
+        "{} filling "
+        "under {} of their outline dropped, {} parts dropped as a surface's range noise",
+        report.points, report.with_normal, report.candidate_planes, params.min_inliers, set.planes.size(),
+        report.small_parts, params.min_cluster, report.sparse_parts, params.min_fill, report.scatter_parts);
     for (std::size_t i = 0; i < set.planes.size(); ++i) {
       const auto& p = set.planes[i];
       const int faces = i < report.face_ends.size() ? report.face_ends[i] : 0;

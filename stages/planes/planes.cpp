@@ -106,6 +106,7 @@ struct Candidate {
   double top = 0, bottom = 0;  // vertical planes: hull extent along up
   std::vector<Eigen::Vector2d> face;  // horizontal: the top face's points in (u, v), to trim the outline by
   std::vector<double> face_weight;    // and the measured points each stands for
+  int pool = -1;                      // the axis direction (and sign) it was found along
 };
 
 void label_planes(const PointCloud& cloud, std::vector<Candidate>& found, const Params& params, const Eigen::Vector3d& up, Report& report) {
@@ -209,6 +210,35 @@ Eigen::Matrix3d main_axes(const PointCloud& cloud, const Params& params, std::ui
   out.col(1) = up_axis.cross(h1).normalized();
   out.col(2) = up_axis;
   return out;
+}
+
+// Range noise at grazing incidence puts a sparse layer of points a few cm off a surface, which
+// the slabs find as a plane of its own once the surface's slab is taken; handles in front of
+// fronts would be its inliers. Such a part is parallel to the surface (the same pool), lies
+// mostly over its outline and has a small share of its measured density.
+bool scatter_of_a_found_surface(const PointCloud& cloud, const Candidate& part, int pool,
+                                const std::vector<Candidate>& found, const Eigen::Vector3d& up, const Params& params) {
+  if (params.scatter_reach <= 0) return false;
+  auto measured_density = [&](const Candidate& c) {
+    double measured = 0;
+    for (auto i : c.plane.inliers) measured += measured_points(cloud, i);
+    return measured / std::max(c.plane.area, 1e-9);
+  };
+  const double density = measured_density(part);
+  const Eigen::Vector3d normal = part.plane.coefficients.head<3>();
+  for (const auto& surface : found) {
+    if (surface.pool != pool) continue;
+    const Eigen::Vector4d& s = surface.plane.coefficients;
+    if (std::abs(s.head<3>().dot(part.plane.centroid) + s[3]) > params.scatter_reach || s.head<3>().dot(normal) < 0)
+      continue;
+    if (density >= params.scatter_density * measured_density(surface)) continue;
+    const PlaneFrame frame = surface.plane.frame(up);
+    std::size_t over = 0;
+    for (auto i : part.plane.inliers)
+      over += inside_convex(surface.plane.hull, frame.to_plane(cloud.points[i].cast<double>()), 0.0);
+    if (2 * over >= part.plane.inliers.size()) return true;
+  }
+  return false;
 }
 
 PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_t seed, Report& report) {
@@ -362,7 +392,12 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
         ++report.sparse_parts;
         continue;
       }
+      if (scatter_of_a_found_surface(cloud, c, pi, found, up, params)) {
+        ++report.scatter_parts;
+        continue;
+      }
       c.source = report.candidate_planes;
+      c.pool = pi;
       c.facing_up = k == 2 && pi % 2 == 0;
       c.facing_down = k == 2 && pi % 2 == 1;
       c.height = c.plane.centroid.dot(up);

@@ -23,6 +23,11 @@ struct Params {
   double cluster_tolerance = 0.10;  // m: connected parts of a plane
   std::size_t min_cluster = 500;    // points per connected part
   double min_fill = 0.25;           // share of the hull covered by cluster_tolerance cells
+  // A part parallel to a found surface, within scatter_reach of it, mostly over its outline and
+  // of under scatter_density times its measured points per m^2 is that surface's range noise
+  // (grazing beams), not a surface: its points stay free. 0: off.
+  double scatter_reach = 0.10;      // m
+  double scatter_density = 0.25;    // share of the surface's density
   double min_floor_area = 1.0;      // m^2: floor and ceiling are at least this large
   double wall_ceiling_gap = 0.25;   // m: a wall reaches this close to the ceiling
   double counter_front_gap = 0.15;  // m: a counter top has a front's top edge this close below it
@@ -39,6 +44,7 @@ struct Report {
   std::size_t candidate_planes = 0;  // windows with enough inliers before clustering
   std::size_t small_parts = 0;       // connected parts dropped for size
   std::size_t sparse_parts = 0;      // dropped for filling too little of their outline
+  std::size_t scatter_parts = 0;     // dropped as a surface's range noise beside it
   bool found_floor = false, found_ceiling = false;
   std::vector<int> face_ends;        // per plane: of a horizontal surface's four ends, those at a face (its edge's, a wall's)
 };

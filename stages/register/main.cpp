@@ -23,36 +23,54 @@ const semap::StageSpec& spec() {
   using namespace semap;
   static const StageSpec s{
       "register",
-      "register scans into one map frame: the sweeps of each pose, each scan to the map, then a pose graph over all pairs",
-      {{"clouds", "preprocessed_scans", "folder of preprocessed scans (normals, curvature): scan_NNN.pcd of a dataset, or any *.pcd"},
+      "register scans into one map frame: the sweeps of each pose, each scan to the map, then a pose graph over all "
+      "pairs",
+      {{"clouds", "preprocessed_scans",
+        "folder of preprocessed scans (normals, curvature): scan_NNN.pcd of a dataset, or any *.pcd"},
        {"dataset", "dataset", "the dataset folder: scans/scan_NNN.h5 give each scan's odometry", false},
        {"initial", "initial_guesses",
-        "initial map-from-scan per scan name: TOML (tables with translation and rotation = [axis, angle]), or an HDF5 of semap-slam's or semap-register's poses",
+        "initial map-from-scan per scan name: TOML (tables with translation and rotation = [axis, angle]), or an HDF5 "
+        "of semap-slam's or semap-register's poses",
         false}},
       {{"poses", "poses", "HDF5: map-from-scan per scan, the per-scan and per-pair results and the pose graph's"},
        {"cloud", "registered_cloud", "PCD: every registered scan in the map frame, one point per map voxel"}},
       {choice_param("method", "planar_icp", reg::method_names(),
                     "pairwise method: planar_icp (x, y, yaw; the paper's), icp, point_to_plane, gicp (PCL's, 6-DoF)"),
-       real_param("start_distance", 1.5, "m", "correspondence distance of the first iterations (about three times the odometry error)", 0.01, 10.0),
+       real_param("start_distance", 1.5, "m",
+                  "correspondence distance of the first iterations (about three times the odometry error)", 0.01, 10.0),
        real_param("overlap_radius", 0.10, "m", "final correspondence distance (the paper's r)", 0.005, 5.0),
-       real_param("height_band", 0.05, "m", "planar ICP: largest |dz| of a correspondence (the paper: 0.01 at full resolution)", 0.0001, 1.0),
-       real_param("curvature_band", 1.0, "", "planar ICP: largest |dcurvature| of a correspondence; 1 = no band (the paper: 0.01)", 0.0, 1.0),
-       real_param("max_normal_angle_deg", 180.0, "deg", "planar ICP: largest angle between a correspondence's normals; 180 = no test", 0.0, 180.0),
+       real_param("height_band", 0.05, "m",
+                  "planar ICP: largest |dz| of a correspondence (the paper: 0.01 at full resolution)", 0.0001, 1.0),
+       real_param("curvature_band", 1.0, "",
+                  "planar ICP: largest |dcurvature| of a correspondence; 1 = no band (the paper: 0.01)", 0.0, 1.0),
+       real_param("max_normal_angle_deg", 180.0, "deg",
+                  "planar ICP: largest angle between a correspondence's normals; 180 = no test", 0.0, 180.0),
        real_param("min_constraint_ratio", 0.0, "",
-                  "planar ICP: a horizontal direction the correspondences' normals support less than this share of the best one keeps its guess (walls along one direction only); 0 = off",
+                  "planar ICP: a horizontal direction the correspondences' normals support less than this share of the "
+                  "best one keeps its guess (walls along one direction only); 0 = off",
                   0.0, 1.0),
        integer_param("max_iterations", 100, "iterations", "per pair", 1, 10000),
-       real_param("min_fitness", 0.2, "", "a pair converged only if this share of its source ends within overlap_radius", 0.0, 1.0),
-       off_or_at_least(real_param("registration_voxel", 0.07, "m", "scans are registered sampled to one point per voxel; 0 = full scans", 0.0, 1.0),
+       real_param("min_fitness", 0.2, "",
+                  "a pair converged only if this share of its source ends within overlap_radius", 0.0, 1.0),
+       off_or_at_least(real_param("registration_voxel", 0.07, "m",
+                                  "scans are registered sampled to one point per voxel; 0 = full scans", 0.0, 1.0),
                        0.001, "a laser's range noise is millimetres: a finer grid is the full scan, only slower"),
        real_param("map_voxel", 0.03, "m", "the output map keeps one point per voxel of this size", 0.001, 1.0),
+       choice_param("map_point", "first", {"first", "most_head_on"},
+                    "a map voxel's point: the first scan's, or the one whose beam met its surface most nearly head on "
+                    "(range error grows with incidence; docs/registration.md has both measured)"),
        bool_param("local_step", true, "align the sweeps of each pose to each other before the pose is registered"),
        bool_param("pose_graph", true, "after scan to map, align overlapping pairs and solve a pose graph (Ceres)"),
-       real_param("min_overlap", 0.3, "", "share of 25 cm cells two scans must share to be aligned as a pair", 0.0, 1.0),
-       integer_param("max_pairs_per_scan", 4, "pairs", "earlier scans each scan is aligned with, best overlap first", 0, 1000),
-       real_param("odometry_sigma_xy", 0.05, "m", "error of each odometry pose per axis (pose graph, plausibility)", 0.0, 10.0),
-       real_param("odometry_sigma_yaw_deg", 2.0, "deg", "error of each odometry heading (pose graph, plausibility)", 0.0, 180.0),
-       real_param("max_correction_sigmas", 4.0, "", "a scan moved further from its guess than this many odometry errors did not converge; 0 = no check",
+       real_param("min_overlap", 0.3, "", "share of 25 cm cells two scans must share to be aligned as a pair", 0.0,
+                  1.0),
+       integer_param("max_pairs_per_scan", 4, "pairs", "earlier scans each scan is aligned with, best overlap first", 0,
+                     1000),
+       real_param("odometry_sigma_xy", 0.05, "m", "error of each odometry pose per axis (pose graph, plausibility)",
+                  0.0, 10.0),
+       real_param("odometry_sigma_yaw_deg", 2.0, "deg", "error of each odometry heading (pose graph, plausibility)",
+                  0.0, 180.0),
+       real_param("max_correction_sigmas", 4.0, "",
+                  "a scan moved further from its guess than this many odometry errors did not converge; 0 = no check",
                   0.0, 100.0),
        real_param("pair_sigma_xy", 0.01, "m", "pose graph: error of a converged pair per axis", 0.0001, 1.0),
        real_param("pair_sigma_yaw_deg", 0.2, "deg", "pose graph: error of a converged pair's heading", 0.001, 45.0)}};
@@ -124,6 +142,7 @@ int main(int argc, char** argv) {
     params.pairwise.min_fitness = c.real("min_fitness");
     params.registration_voxel = c.real("registration_voxel");
     params.map_voxel = c.real("map_voxel");
+    params.map_point_most_head_on = c.string("map_point") == "most_head_on";
     params.local_step = c.boolean("local_step");
     params.pose_graph = c.boolean("pose_graph");
     params.min_overlap = c.real("min_overlap");

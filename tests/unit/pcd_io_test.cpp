@@ -91,6 +91,33 @@ TEST(VoxelSampler, CountsThePointsEachKeptPointStandsFor) {
   EXPECT_EQ(voxel_sample(map, 1.0).counts, std::vector<std::uint32_t>{21});
 }
 
+// A laser's range error grows with the angle of incidence: the map's voxel keeps the point
+// seen most nearly head on (its normal against the beam from its cloud's sensor origin), from
+// whichever cloud, with all its attributes, and still counts every point it received.
+TEST(VoxelSampler, MostHeadOnKeepsEachVoxelsBestSeenPoint) {
+  auto cloud_from = [](const Eigen::Vector3f& origin, const std::vector<Eigen::Vector3f>& points, std::uint32_t rgb) {
+    PointCloud c;
+    c.sensor_origin = origin;
+    for (const auto& p : points) c.points.push_back(p), c.normals.emplace_back(0, 0, 1), c.rgb.push_back(rgb);
+    return c;
+  };
+  // A floor patch at z = 0, voxel [0, 0.1)^3: seen from 3 m away at 1 m height (grazing), then
+  // from straight above; the second cloud's own two points in one voxel, the more head-on later.
+  const PointCloud grazing = cloud_from({3, 0.05f, 1}, {{0.05f, 0.05f, 0.01f}}, 1);
+  const PointCloud above = cloud_from({0.05f, 0.05f, 1}, {{0.09f, 0.09f, 0.02f}, {0.05f, 0.05f, 0.03f}}, 2);
+  VoxelSampler first(0.1), head_on(0.1, VoxelSampler::Keep::MostHeadOn);
+  for (auto* s : {&first, &head_on}) s->add(grazing), s->add(above);
+  const PointCloud kept_first = first.take(), kept_head_on = head_on.take();
+  ASSERT_EQ(kept_head_on.size(), 1u);
+  EXPECT_EQ(kept_first.rgb[0], 1u);
+  EXPECT_EQ(kept_head_on.rgb[0], 2u);
+  EXPECT_EQ(kept_head_on.points[0], Eigen::Vector3f(0.05f, 0.05f, 0.03f));
+  EXPECT_EQ(kept_head_on.counts, std::vector<std::uint32_t>{3});
+  VoxelSampler again(0.1, VoxelSampler::Keep::MostHeadOn);  // within one cloud too
+  again.add(above);
+  EXPECT_EQ(again.take().points[0], Eigen::Vector3f(0.05f, 0.05f, 0.03f));
+}
+
 INSTANTIATE_TEST_SUITE_P(AllEncodings, PcdRoundTrip,
                          ::testing::Values(PcdFormat::Ascii, PcdFormat::Binary, PcdFormat::BinaryCompressed),
                          [](const auto& info) { return testing::format_name(info.param); });

@@ -29,7 +29,7 @@ struct PointCloud {
   bool has_normals() const { return !normals.empty(); }
   bool has_labels() const { return !labels.empty(); }
 
-  // Keeps the points whose index is in `keep` (ascending), with all their attributes; the
+  // Keeps the points whose index is in `keep`, in its order, with all their attributes; the
   // result is unorganized.
   PointCloud subset(const std::vector<std::size_t>& keep) const;
   // Throws InternalError if an attribute array's length differs from the point count.
@@ -53,9 +53,15 @@ std::uint64_t voxel_key(const Eigen::Vector3f& point, double voxel);
 // point counts the points its voxel received (`counts`), so that densities weighted by them are
 // the measured cloud's: a voxel a single stray point reached weighs one, not as much as a
 // voxel on the surface.
+//
+// `Keep::MostHeadOn` keeps instead the point whose beam met its surface most nearly head on
+// (the largest |normal . unit vector to its cloud's sensor origin|; the first on a tie; no normal
+// counts as grazing): a laser's range error grows with the angle of incidence, so the voxel
+// keeps its best measurement whichever scan came first. Needs normals.
 class VoxelSampler {
  public:
-  explicit VoxelSampler(double voxel);
+  enum class Keep { First, MostHeadOn };
+  explicit VoxelSampler(double voxel, Keep keep = Keep::First);
   ~VoxelSampler();
   void add(const PointCloud& cloud);  // non-finite points are skipped
   const PointCloud& cloud() const { return cloud_; }
@@ -63,6 +69,8 @@ class VoxelSampler {
 
  private:
   double voxel_;
+  Keep keep_;
+  std::vector<float> head_on_;  // MostHeadOn: per kept point, its beam's |cos| of incidence
   struct Occupied;
   std::unique_ptr<Occupied> occupied_;
   PointCloud cloud_;
