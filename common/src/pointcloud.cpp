@@ -1,6 +1,5 @@
 #include "semap/common/pointcloud.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -81,64 +80,39 @@ VoxelSampler::VoxelSampler(double voxel, Keep keep)
 }
 VoxelSampler::~VoxelSampler() = default;
 
-namespace {
-
-// |cos| of the angle between a point's normal and its beam back to the sensor; 0 without a normal.
-float head_on(const PointCloud& cloud, std::size_t i) {
-  const Eigen::Vector3f beam = cloud.sensor_origin - cloud.points[i];
-  const float cosine = std::abs(cloud.normals[i].dot(beam)) / std::max(beam.norm(), 1e-6f);
-  return std::isfinite(cosine) ? cosine : 0.f;
-}
-
-// Overwrites point `to` of `into` with point `from` of `cloud`, every attribute but the count.
-void overwrite_point(PointCloud& into, std::size_t to, const PointCloud& cloud, std::size_t from) {
-  into.points[to] = cloud.points[from];
-  if (!into.rgb.empty()) into.rgb[to] = cloud.rgb[from];
-  if (!into.normals.empty()) into.normals[to] = cloud.normals[from];
-  if (!into.curvature.empty()) into.curvature[to] = cloud.curvature[from];
-  if (!into.labels.empty()) into.labels[to] = cloud.labels[from];
-  if (!into.flags.empty()) into.flags[to] = cloud.flags[from];
-}
-
-}  // namespace
-
 void VoxelSampler::add(const PointCloud& cloud) {
-  const bool by_incidence = keep_ == Keep::MostHeadOn;
-  if (by_incidence && !cloud.has_normals() && !cloud.empty())
-    throw InternalError("keeping the most head-on point needs normals");
+  const bool mean = keep_ == Keep::Mean;
   std::vector<std::size_t> keep;
   std::vector<std::uint32_t> kept_counts;
-  std::vector<float> kept_head_on;
+  std::vector<Eigen::Vector3d> kept_sums;
   const std::size_t base = cloud_.size();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     if (!p.allFinite()) continue;
     const std::uint32_t weight = cloud.counts.empty() ? 1u : cloud.counts[i];
-    const float cosine = by_incidence ? head_on(cloud, i) : 0.f;
     const auto [at, inserted] = occupied_->kept.try_emplace(voxel_key(p, voxel_), base + keep.size());
     if (inserted) {
       keep.push_back(i);
       kept_counts.push_back(weight);
-      kept_head_on.push_back(cosine);
+      if (mean) kept_sums.push_back(p.cast<double>() * weight);
     } else if (at->second >= base) {
-      const std::size_t k = at->second - base;
-      kept_counts[k] += weight;
-      if (cosine > kept_head_on[k]) keep[k] = i, kept_head_on[k] = cosine;
+      kept_counts[at->second - base] += weight;
+      if (mean) kept_sums[at->second - base] += p.cast<double>() * weight;
     } else {
       cloud_.counts[at->second] += weight;
-      if (by_incidence && cosine > head_on_[at->second])
-        overwrite_point(cloud_, at->second, cloud, i), head_on_[at->second] = cosine;
+      if (mean) sums_[at->second] += p.cast<double>() * weight;
     }
   }
-  PointCloud part = cloud.subset(keep);  // in the voxels' order, which a later head-on point may have taken
+  PointCloud part = cloud.subset(keep);
   part.counts = std::move(kept_counts);
   cloud_.append(part);
-  if (by_incidence) head_on_.insert(head_on_.end(), kept_head_on.begin(), kept_head_on.end());
+  sums_.insert(sums_.end(), kept_sums.begin(), kept_sums.end());
 }
 
 PointCloud VoxelSampler::take() {
   occupied_->kept.clear();
-  head_on_.clear();
+  for (std::size_t i = 0; i < sums_.size(); ++i) cloud_.points[i] = (sums_[i] / double(cloud_.counts[i])).cast<float>();
+  sums_.clear();
   PointCloud out = std::move(cloud_);
   cloud_ = PointCloud();
   return out;

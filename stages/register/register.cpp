@@ -289,8 +289,7 @@ Registration register_poses(const std::vector<PointCloud>& scans, const std::vec
     solve_pose_graph(sampled, odometry, params, out);
     lap("pairs+graph");
   }
-  VoxelSampler map(params.map_voxel,
-                   params.map_point_most_head_on ? VoxelSampler::Keep::MostHeadOn : VoxelSampler::Keep::First);
+  VoxelSampler map(params.map_voxel, params.map_point_mean ? VoxelSampler::Keep::Mean : VoxelSampler::Keep::First);
   for (std::size_t i = 0; i < scans.size(); ++i)
     if (out.scans[i].registered) map.add(transformed(apply_sweep_corrections(scans[i], out.scans[i].local), out.scans[i].map_from_scan));
   out.map = map.take();

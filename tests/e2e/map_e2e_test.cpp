@@ -287,6 +287,7 @@ TEST_F(MapE2E, OpenedFrontsBecomeContainersWithTheirJoints) {
   std::map<std::string, json> by_name;
   for (const auto& o : map.at("objects")) by_name[o.at("name")] = o;
   int containers = 0, opened = 0;
+  std::vector<std::string> not_opened;  // their fronts
   for (const auto& [name, o] : by_name) {
     const std::string type = o.at("type");
     if (type != "Drawer" && type != "Cupboard" && type != "Oven" && type != "Dishwasher" && type != "Refrigerator") continue;
@@ -310,6 +311,7 @@ TEST_F(MapE2E, OpenedFrontsBecomeContainersWithTheirJoints) {
     // A front nobody opened has a container by its shape and no joint: none was learned.
     if (o.at("evidence").get<std::string>().find("not opened") != std::string::npos) {
       EXPECT_TRUE(joint.is_null()) << name;
+      not_opened.push_back(front);
       continue;
     }
     ++opened;
@@ -318,7 +320,11 @@ TEST_F(MapE2E, OpenedFrontsBecomeContainersWithTheirJoints) {
   }
   EXPECT_GE(opened, 3);
   // Fronts not opened are listed as missing: their joint and depth are unknown.
-  EXPECT_FALSE(map.at("missing").empty());
+  for (const auto& front : not_opened) {
+    bool listed = false;
+    for (const auto& m : map.at("missing")) listed |= m.get<std::string>().rfind(front + ": not opened", 0) == 0;
+    EXPECT_TRUE(listed) << front;
+  }
   // The map against the truth, matched by position and size: the opened containers on their
   // truth fronts, of the right type, front extents near it (measured on this sparse preset: 10
   // opened, 9 matched: unit2's 0.90 m drawer was measured 0.39 m wide from its opening, no match

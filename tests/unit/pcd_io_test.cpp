@@ -91,31 +91,30 @@ TEST(VoxelSampler, CountsThePointsEachKeptPointStandsFor) {
   EXPECT_EQ(voxel_sample(map, 1.0).counts, std::vector<std::uint32_t>{21});
 }
 
-// A laser's range error grows with the angle of incidence: the map's voxel keeps the point
-// seen most nearly head on (its normal against the beam from its cloud's sensor origin), from
-// whichever cloud, with all its attributes, and still counts every point it received.
-TEST(VoxelSampler, MostHeadOnKeepsEachVoxelsBestSeenPoint) {
-  auto cloud_from = [](const Eigen::Vector3f& origin, const std::vector<Eigen::Vector3f>& points, std::uint32_t rgb) {
-    PointCloud c;
-    c.sensor_origin = origin;
-    for (const auto& p : points) c.points.push_back(p), c.normals.emplace_back(0, 0, 1), c.rgb.push_back(rgb);
-    return c;
-  };
-  // A floor patch at z = 0, voxel [0, 0.1)^3: seen from 3 m away at 1 m height (grazing), then
-  // from straight above; the second cloud's own two points in one voxel, the more head-on later.
-  const PointCloud grazing = cloud_from({3, 0.05f, 1}, {{0.05f, 0.05f, 0.01f}}, 1);
-  const PointCloud above = cloud_from({0.05f, 0.05f, 1}, {{0.09f, 0.09f, 0.02f}, {0.05f, 0.05f, 0.03f}}, 2);
-  VoxelSampler first(0.1), head_on(0.1, VoxelSampler::Keep::MostHeadOn);
-  for (auto* s : {&first, &head_on}) s->add(grazing), s->add(above);
-  const PointCloud kept_first = first.take(), kept_head_on = head_on.take();
-  ASSERT_EQ(kept_head_on.size(), 1u);
-  EXPECT_EQ(kept_first.rgb[0], 1u);
-  EXPECT_EQ(kept_head_on.rgb[0], 2u);
-  EXPECT_EQ(kept_head_on.points[0], Eigen::Vector3f(0.05f, 0.05f, 0.03f));
-  EXPECT_EQ(kept_head_on.counts, std::vector<std::uint32_t>{3});
-  VoxelSampler again(0.1, VoxelSampler::Keep::MostHeadOn);  // within one cloud too
-  again.add(above);
-  EXPECT_EQ(again.take().points[0], Eigen::Vector3f(0.05f, 0.05f, 0.03f));
+// A map voxel seen by several sweeps and poses holds their measurements: with Keep::Mean its
+// point is their mean, weighted by the counts the clouds carry, across clouds and within one;
+// its colour and normal stay the first point's, and it still counts every point it received.
+TEST(VoxelSampler, MeanAveragesEachVoxelsMeasurements) {
+  PointCloud first, second;
+  first.points = {{0.01f, 0.01f, 0.010f}, {0.03f, 0.01f, 0.030f}, {0.5f, 0.5f, 0.5f}};
+  first.rgb = {1, 2, 3};
+  second.points = {{0.02f, 0.04f, 0.020f}};
+  second.rgb = {4};
+  second.counts = {2};
+  first.counts = {1, 1, 1};
+  VoxelSampler sampler(0.1, VoxelSampler::Keep::Mean);
+  sampler.add(first);
+  sampler.add(second);
+  const PointCloud map = sampler.take();
+  ASSERT_EQ(map.size(), 2u);
+  EXPECT_NEAR(map.points[0].x(), (0.01 + 0.03 + 2 * 0.02) / 4, 1e-6);
+  EXPECT_NEAR(map.points[0].y(), (0.01 + 0.01 + 2 * 0.04) / 4, 1e-6);
+  EXPECT_NEAR(map.points[0].z(), (0.010 + 0.030 + 2 * 0.020) / 4, 1e-6);
+  EXPECT_EQ(map.points[1], first.points[2]);
+  EXPECT_EQ(map.rgb, (std::vector<std::uint32_t>{1, 3}));
+  EXPECT_EQ(map.counts, (std::vector<std::uint32_t>{4, 1}));
+  sampler.add(second);  // the sampler starts empty again, sums and all
+  EXPECT_EQ(sampler.take().points[0], second.points[0]);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEncodings, PcdRoundTrip,

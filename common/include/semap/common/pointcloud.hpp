@@ -47,30 +47,29 @@ inline double measured_points(const PointCloud& cloud, std::size_t i) {
 // A voxel's key: 21 bits per axis, a million voxels either way of the origin (1 km at 1 mm).
 std::uint64_t voxel_key(const Eigen::Vector3f& point, double voxel);
 
-// One point per voxel, the first to arrive, with all its attributes: unlike a centroid grid
-// the kept points are measured ones (normals stay valid), the result does not blur as clouds
-// are added, and its size is bounded by the surface area, not the number of clouds. Each kept
+// One point per voxel, the first to arrive, with all its attributes: the kept points are
+// measured ones (normals stay valid), and the size is bounded by the surface area, not the
+// number of clouds. Each kept
 // point counts the points its voxel received (`counts`), so that densities weighted by them are
 // the measured cloud's: a voxel a single stray point reached weighs one, not as much as a
 // voxel on the surface.
 //
-// `Keep::MostHeadOn` keeps instead the point whose beam met its surface most nearly head on
-// (the largest |normal . unit vector to its cloud's sensor origin|; the first on a tie; no normal
-// counts as grazing): a laser's range error grows with the angle of incidence, so the voxel
-// keeps its best measurement whichever scan came first. Needs normals.
+// `Keep::Mean` puts the voxel's point at the mean of the points it received (weighted by their
+// counts) when the cloud is taken, its other attributes the first point's: the several sweeps
+// and poses that saw a surface average its range noise, which a single measurement keeps whole.
 class VoxelSampler {
  public:
-  enum class Keep { First, MostHeadOn };
+  enum class Keep { First, Mean };
   explicit VoxelSampler(double voxel, Keep keep = Keep::First);
   ~VoxelSampler();
   void add(const PointCloud& cloud);  // non-finite points are skipped
-  const PointCloud& cloud() const { return cloud_; }
+  const PointCloud& cloud() const { return cloud_; }  // Keep::First only: Mean's points move at take()
   PointCloud take();  // the sampled cloud; the sampler starts empty again
 
  private:
   double voxel_;
   Keep keep_;
-  std::vector<float> head_on_;  // MostHeadOn: per kept point, its beam's |cos| of incidence
+  std::vector<Eigen::Vector3d> sums_;  // Mean: per kept point, the count-weighted sum of its voxel's points
   struct Occupied;
   std::unique_ptr<Occupied> occupied_;
   PointCloud cloud_;
