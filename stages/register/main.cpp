@@ -56,9 +56,10 @@ const semap::StageSpec& spec() {
                                   "scans are registered sampled to one point per voxel; 0 = full scans", 0.0, 1.0),
                        0.001, "a laser's range noise is millimetres: a finer grid is the full scan, only slower"),
        real_param("map_voxel", 0.03, "m", "the output map keeps one point per voxel of this size", 0.001, 1.0),
-       choice_param("map_point", "mean", {"mean", "first"},
-                    "a map voxel's point: the mean of the points it received (the sweeps and poses that saw it average "
-                    "their range noise), or the first scan's point"),
+       choice_param(
+           "map_point", "first", {"first", "mean"},
+           "a map voxel's point: the first scan's point, or the mean of the points it received (the sweeps and "
+           "poses average their range noise, and surfaces' edges move in: docs/registration.md)"),
        bool_param("local_step", true, "align the sweeps of each pose to each other before the pose is registered"),
        bool_param("pose_graph", true, "after scan to map, align overlapping pairs and solve a pose graph (Ceres)"),
        real_param("min_overlap", 0.3, "", "share of 25 cm cells two scans must share to be aligned as a pair", 0.0,

@@ -22,7 +22,7 @@ struct RegisterParams {
   PairwiseParams pairwise;
   double registration_voxel = 0.07;  // m; 0 registers the full scans
   double map_voxel = 0.03;           // m: the output map keeps one point per voxel
-  bool map_point_mean = true;        // the voxel's point: the mean of its points, else the first scan's
+  bool map_point_mean = false;       // the voxel's point: the mean of its points, else the first scan's
   bool local_step = true;            // align the sweeps of each pose to each other first
   bool pose_graph = true;            // the global step after scan-to-map
   double min_overlap = 0.3;          // share of 25 cm cells two scans share to be aligned as a pair

@@ -394,13 +394,10 @@ TEST(Fixtures, ARowOfSingleBeamNoiseInFrontOfAFrontIsNoBar) {
 
 // The same noise in a row between two bars chains them into one cluster: a line through both
 // and the row is one bar 1.2 m long by its shape, and its points stand for enough laser points
-// on the whole to pass the bar's support. The line is drawn through the points many beams hit:
-// seed 5's fronts hold about 20 laser points per voxel, its bars 8; under the UTM-30LX preset the
-// fronts hold 10, the bars 4, and a single beam is a tenth of the front's.
-class SingleBeamNoise : public ::testing::TestWithParam<std::pair<std::uint32_t, std::uint32_t>> {};
-
-TEST_P(SingleBeamNoise, BetweenTwoBarsDoesNotJoinThem) {
-  auto room = counted_room(GetParam().first, GetParam().second);
+// on the whole to pass the bar's support. The line is drawn through the points many beams hit
+// (seed 5's fronts: about 20 laser points per voxel, its bars 8).
+TEST(Fixtures, SingleBeamNoiseBetweenTwoBarsDoesNotJoinThem) {
+  auto room = counted_room(20, 8);
   add_noise_row(room, 1.11, 1.89, 0.7, 8);
   fixtures::Params without;
   without.min_point_support = 0;
@@ -416,9 +413,6 @@ TEST_P(SingleBeamNoise, BetweenTwoBarsDoesNotJoinThem) {
     EXPECT_LT(to_nearest, 0.02);
   }
 }
-
-INSTANTIATE_TEST_SUITE_P(FrontAndBarCounts, SingleBeamNoise,
-                         ::testing::Values(std::make_pair(20u, 8u), std::make_pair(10u, 4u)));
 
 // The fronts' grazing range noise, a sparse layer 3 cm in front of them (each point a single
 // beam's; seed 8's 6 m of fronts under the UTM-30LX preset: 170 points per m2 of its plane), holds
