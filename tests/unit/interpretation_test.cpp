@@ -414,6 +414,27 @@ TEST(Fixtures, SingleBeamNoiseBetweenTwoBarsDoesNotJoinThem) {
   }
 }
 
+// A tilting laser's scan lines cross a front obliquely; its single beams' noise chained along one is a slanted bar,
+// while handles are mounted level or upright. A row as dense as the room's bars leaning 30 degrees is none; leaning 8
+// degrees (the error of a short bar's measured direction) it is a bar.
+TEST(Fixtures, ABarLeaningOffItsFrontsAxesIsNoHandle) {
+  const auto bars_of_a_row_leaning = [](double degrees, double max_tilt) {
+    auto room = counted_room(10, 4);
+    std::vector<Eigen::Vector3d> row;
+    for (double t = 0; t <= 0.2 + 1e-9; t += 0.01)
+      row.emplace_back(0.7 + t * std::cos(degrees * M_PI / 180), testing::SyntheticRoom::kFrontY + 0.04,
+                       0.35 + t * std::sin(degrees * M_PI / 180));
+    add_front_facing_points(room, row);
+    room.cloud.counts.resize(room.cloud.size(), 4);
+    fixtures::Params params;
+    params.max_handle_tilt_deg = max_tilt;
+    return handles_at_height(room_fixtures(room, params), room, 0.35 + 0.1 * std::sin(degrees * M_PI / 180));
+  };
+  EXPECT_EQ(bars_of_a_row_leaning(30, 90).size(), 1u);  // by its shape a bar
+  EXPECT_TRUE(bars_of_a_row_leaning(30, fixtures::Params{}.max_handle_tilt_deg).empty());
+  EXPECT_EQ(bars_of_a_row_leaning(8, fixtures::Params{}.max_handle_tilt_deg).size(), 1u);
+}
+
 // The fronts' grazing range noise, a sparse layer 3 cm in front of them (each point a single
 // beam's; seed 8's 6 m of fronts under the UTM-30LX preset: 170 points per m2 of its plane), holds
 // the bars too: as a plane it would take their points, and they are found through it, with none
