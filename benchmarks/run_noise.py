@@ -25,10 +25,13 @@ from bench_common import ROOT, fetch_data, machine  # noqa: E402
 
 IAS_MODEL = ROOT / ("data/real-ias-kitchen-model/christian-rauch/tum-ros-pkg-code/f38da8990102358c709aa39ea735f1e86236d4d4/"
                     "kitchen_model/ias_kitchen_defs")
+# Each sensor with its reading: the preset's scans lose their mixed points and grazing returns in
+# preprocess (as pipelines/blodow2011.toml has it), the ideal laser's keep them (as the sweeps).
 SENSORS = {
-    "ideal": ["simulate.sensor=ideal"],
-    "utm30lx": ["simulate.sensor=utm30lx"],
-    "utm30lx, twice the noise": ["simulate.sensor=utm30lx", "simulate.laser_range_sigma=0.02", "simulate.laser_range_sigma_per_m=0.001"],
+    "ideal": ["simulate.sensor=ideal", "preprocess.veiling_min_angle_deg=0"],
+    "utm30lx": ["simulate.sensor=utm30lx", "preprocess.veiling_min_angle_deg=10"],
+    "utm30lx, twice the noise": ["simulate.sensor=utm30lx", "simulate.laser_range_sigma=0.02", "simulate.laser_range_sigma_per_m=0.001",
+                                 "preprocess.veiling_min_angle_deg=10"],
 }
 
 
@@ -107,7 +110,8 @@ def main():
              f"- command: `/usr/bin/python3 benchmarks/run_noise.py --threads {args.threads}"
              f"{' --interpretation-only' if args.interpretation_only else ''}`",
              "- sensors: `ideal`; `utm30lx` (docs/simulator.md, \"The laser's artifacts\"); `utm30lx` with laser_range_sigma 2 cm "
-             "and 0.1 cm/m", "",
+             "and 0.1 cm/m; the preset's scans read with preprocess.veiling_min_angle_deg = 10 (as pipelines/blodow2011.toml), "
+             "the ideal laser's with 0", "",
              "Registration: median / worst error against the truth. Handles and knobs before opening, of the observable, with "
              "the false ones and the centre error median in the front plane. Fronts before opening: IoU 0.9 or more and extents "
              "within 2 cm. Joints: type right of the openings. The map: fronts of the observable with extents within 2 cm; "

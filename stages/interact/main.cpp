@@ -65,6 +65,10 @@ const semap::StageSpec& spec() {
        real_param("beam_tolerance", 0.2, "deg",
                   "...unless the scan before saw past it on beams this close to its own (one standpoint; 0: off)", 0.0,
                   5.0),
+       real_param("veiling_min_angle_deg", 10, "deg",
+                  "the scans before and after lose their mixed points first: a point lying behind a neighbouring "
+                  "return of its line on a segment within this angle of its beam (semap-preprocess's test; 0: off)",
+                  0.0, 45.0),
        real_param("min_common", 0.5, "share",
                   "scans before and after sharing fewer of their points are not of one standpoint", 0.0, 1.0),
        real_param("outlier_radius", 0.05, "m", "radius outlier removal of the difference: neighbourhood...", 0.001,
@@ -153,11 +157,15 @@ int main(int argc, char** argv) {
       if (nearest < 0) return estimate;
       return Eigen::Isometry3d(registration.map_from_scan[std::size_t(nearest)] * registration.odometry[std::size_t(nearest)].inverse() * estimate);
     };
-    // All sweeps of a raw scan in its scan frame.
-    auto scan_points = [](const semap::RawScan& scan) {
+    // All sweeps of a raw scan in its scan frame. A real laser's mixed points at depth edges (a
+    // range between the near edge and the surface behind) differ from scan to scan: left in,
+    // the difference of two scans is full of them and the front's cluster chains to the floor.
+    const double veiling_min_angle_deg = c.real("veiling_min_angle_deg");
+    auto scan_points = [&](const semap::RawScan& scan) {
       std::vector<Eigen::Vector3f> points;
       for (const auto& sweep : scan.sweeps)
-        for (const auto& p : sweep.points) points.push_back((sweep.base_from_sweep * p.cast<double>()).cast<float>());
+        for (const auto& p : in::unveiled_points(sweep.points, sweep.sensor_origin, veiling_min_angle_deg))
+          points.push_back((sweep.base_from_sweep * p.cast<double>()).cast<float>());
       return points;
     };
     auto& log = semap::log();

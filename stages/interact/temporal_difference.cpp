@@ -1,15 +1,17 @@
 #include "temporal_difference.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
+#include "preprocess.hpp"
 #include "semap/common/geometry.hpp"
 #include "semap/common/kdtree.hpp"
+#include "semap/common/pointcloud.hpp"
 
 namespace semap::interact {
 namespace {
@@ -21,6 +23,21 @@ double percentile(std::vector<double> v, double q) {
 }
 
 }  // namespace
+
+std::vector<Eigen::Vector3f> unveiled_points(const std::vector<Eigen::Vector3f>& beams, const Eigen::Vector3f& sensor,
+                                             double min_angle_deg) {
+  std::vector<Eigen::Vector3f> kept;
+  if (min_angle_deg <= 0) {
+    for (const auto& p : beams)
+      if (p.allFinite()) kept.push_back(p);
+    return kept;
+  }
+  PointCloud line;
+  line.points = beams;
+  line.sensor_origin = sensor;
+  for (auto i : preprocess::unveiled_indices(line, min_angle_deg)) kept.push_back(beams[i]);
+  return kept;
+}
 
 FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after, const Articulation& joint,
                            const std::vector<Eigen::Vector3d>& trajectory, const DiffParams& params,

@@ -42,6 +42,11 @@ struct FrontMeasure {
   Eigen::Vector3d upright = Eigen::Vector3d::Zero();
 };
 
+// A laser line's or sweep's points (in beam order, from `sensor`) without its mixed returns
+// at depth edges: semap-preprocess's veiling test at `min_angle_deg` (0: every finite point).
+std::vector<Eigen::Vector3f> unveiled_points(const std::vector<Eigen::Vector3f>& beams, const Eigen::Vector3f& sensor,
+                                             double min_angle_deg);
+
 // `after_sensor`: where the laser of the scan after was (its frame); given, the front's face
 // points are moved along their beams onto the face's plane before its outline is taken (range
 // noise runs along the beam, and the outline of noisy points grows with their number).

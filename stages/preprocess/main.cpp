@@ -25,8 +25,8 @@ const semap::StageSpec& spec() {
            0.001, "a laser's range noise is millimetres: a finer grid keeps every point, only slower"),
        real_param(
            "veiling_min_angle_deg", 0.0, "deg",
-           "drop a point whose segment to the next return of its line runs within this angle of its beam (veiling "
-           "at depth edges, grazing returns; the scans in beam order); 0 = off",
+           "drop a point lying behind a neighbouring return of its line on a segment within this angle of its beam "
+           "(mixed points at depth edges, grazing returns; the scans in beam order); 0 = off",
            0.0, 45.0),
        bool_param("remove_outliers", true, "statistical outlier removal on or off"),
        integer_param("outlier_mean_k", 20, "points", "neighbours whose mean distance is compared", 1, 1000),

@@ -157,20 +157,22 @@ std::vector<std::size_t> unveiled_indices(const PointCloud& scan, double min_ang
   const Eigen::Vector3f origin = scan.sensor_origin;
   const bool sweeps = scan.flags.size() == scan.size();
   auto finite = [&](std::size_t i) { return scan.points[i].allFinite(); };
-  // Whether the segment from i to its neighbour j runs along i's beam.
-  auto along_beam = [&](std::size_t i, std::size_t j) {
+  // Whether i lies behind its neighbour j along i's beam: the segment from j to i runs along the
+  // beam, away from the sensor. A near edge's last point lies before its neighbour and is a true
+  // point of its surface; a mixed return lies behind the edge, and so does the far surface's first.
+  auto behind_along_beam = [&](std::size_t i, std::size_t j) {
     if (!finite(j) || (sweeps && sweep_of(scan.flags[i]) != sweep_of(scan.flags[j]))) return false;
     const Eigen::Vector3f beam = (scan.points[i] - origin).normalized(), other = (scan.points[j] - origin).normalized();
     if (beam.dot(other) < cos_neighbour) return false;  // another line, or a gap of many beams
     const Eigen::Vector3f segment = scan.points[j] - scan.points[i];
     const float length = segment.norm();
-    return length > 0 && beam.cross(segment).norm() < sin_min * length;
+    return length > 0 && segment.dot(beam) < 0 && beam.cross(segment).norm() < sin_min * length;
   };
   std::vector<std::size_t> kept;
   kept.reserve(scan.size());
   for (std::size_t i = 0; i < scan.size(); ++i) {
     if (!finite(i)) continue;
-    const bool veils = (i > 0 && along_beam(i, i - 1)) || (i + 1 < scan.size() && along_beam(i, i + 1));
+    const bool veils = (i > 0 && behind_along_beam(i, i - 1)) || (i + 1 < scan.size() && behind_along_beam(i, i + 1));
     if (!veils) kept.push_back(i);
   }
   return kept;

@@ -39,9 +39,11 @@ struct Report {
 };
 
 // Indices of the points of a scan in beam order (a line's returns one after another, sweeps by
-// their flags) that do not veil an edge: neither segment to a neighbouring return of the same
-// line and sweep (its direction from the sensor within 1 degree) runs within `min_angle_deg` of
-// the point's beam. The beams are taken from the cloud's sensor origin.
+// their flags) that do not veil an edge: the point does not lie behind a neighbouring return of
+// the same line and sweep (its direction from the sensor within 1 degree) on a segment within
+// `min_angle_deg` of the point's beam. Mixed returns between a near edge and the surface behind
+// go, and the far surface's first point; the near edge's last point stays. The beams are taken
+// from the cloud's sensor origin.
 std::vector<std::size_t> unveiled_indices(const PointCloud& scan, double min_angle_deg);
 
 // Indices of points whose coordinates are all finite.

@@ -87,6 +87,36 @@ TEST_F(InteractE2E, ASimulatedKitchensFrontsAreMeasuredAgainstTheirJoints) {
   EXPECT_LT(metrics.at("width_error_cm").at("median").get<double>(), 5.0);
 }
 
+// The small kitchen under the UTM-30LX preset: each scan's mixed points at depth edges and its
+// grazing returns (range noise grown tenfold at 84 degrees) differ from the other scan's, so the
+// difference of before and after is full of them and the drawers by the side wall came out as
+// clusters a metre and a half tall. Without them (interact.veiling_min_angle_deg, on by default)
+// the fronts measure within 2 cm in the median (measured: width 0.9, height 1.3 cm; without:
+// 2.7, 8.5 cm).
+TEST_F(InteractE2E, ARealLasersMixedAndGrazingPointsDoNotSwallowTheFront) {
+  const auto sim =
+      run({bin("semap-simulate"), "--config", (testing::source_dir() / "configs/datasets/kitchen-small.toml").string(),
+           "--seed", "3", "--set", "simulate.sensor=utm30lx", "--out", "dataset=" + (dir / "ds").string()});
+  ASSERT_EQ(sim.exit_code, 0) << sim.stderr_text;
+  const auto errors = [&](const std::string& veiling) {
+    const auto a = dir / ("a" + veiling + ".h5"), m = dir / ("m" + veiling + ".json");
+    const auto r = run({bin("semap-interact"), "--set", "interact.veiling_min_angle_deg=" + veiling, "--in",
+                        "dataset=" + (dir / "ds").string(), "--out", "articulation=" + a.string()});
+    EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+    const auto e =
+        run({bin("semap-evaluate"), "--in", "articulation=" + a.string(), "--in", "dataset=" + (dir / "ds").string(),
+             "--out", "report=" + (dir / (veiling + ".md")).string(), "--out", "metrics=" + m.string()});
+    EXPECT_EQ(e.exit_code, 0) << e.stderr_text;
+    const auto metrics = nlohmann::json::parse(testing::read_text(m));
+    return std::pair{metrics.at("width_error_cm").at("median").get<double>(),
+                     metrics.at("height_error_cm").at("median").get<double>()};
+  };
+  const auto [width, height] = errors("10");
+  EXPECT_LT(std::abs(width), 2.0);
+  EXPECT_LT(std::abs(height), 2.0);
+  EXPECT_GT(std::abs(errors("0").second), 2.0);
+}
+
 // No episodes (no handle, nowhere to stand, interactions = 0): nothing to fit is no error. The
 // articulation is empty and says why, its evaluation has nothing to count, and the map still
 // assembles, its fronts typed by their shape (issue 31).

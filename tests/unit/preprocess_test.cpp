@@ -137,8 +137,9 @@ TEST(Preprocess, SameResultForOneAndTwoThreads) {
 }
 
 // One laser line across a depth edge: a board 1 m away on the left, a wall 3 m away on the right,
-// and two beams at the edge that returned between them (veiling). The veils go, and with them at
-// most the one true point on each side whose neighbour they are; every other point stays.
+// and two beams at the edge that returned between them (veiling). The veils go, and the wall's
+// first point behind them; the board's edge point, nearer than its neighbours, stays, and so does
+// every other point (a front's edge kept: its measured width is not cut by a beam).
 TEST(Preprocess, VeilingPointsAtADepthEdgeAreDropped) {
   PointCloud line;
   line.sensor_origin = Eigen::Vector3f::Zero();
@@ -156,9 +157,10 @@ TEST(Preprocess, VeilingPointsAtADepthEdgeAreDropped) {
   for (auto i : kept) is_kept[i] = true;
   EXPECT_FALSE(is_kept[edge]);
   EXPECT_FALSE(is_kept[edge + 1]);
+  EXPECT_FALSE(is_kept[edge + 2]);
   for (int b = 0; b < beams; ++b)
-    if (b < edge - 1 || b > edge + 2) EXPECT_TRUE(is_kept[std::size_t(b)]) << b;
-  EXPECT_GE(kept.size(), std::size_t(beams - 4));
+    if (b < edge || b > edge + 2) EXPECT_TRUE(is_kept[std::size_t(b)]) << b;
+  EXPECT_EQ(kept.size(), std::size_t(beams - 3));
   // Off, every point stays; on, run() reports what it dropped.
   pp::Params params;
   pp::Report report;
