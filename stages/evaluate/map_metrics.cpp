@@ -218,7 +218,9 @@ json map_metrics(const MapInputs& in) {
     else unobservable_fronts.push_back(truth[k].id);
   }
   // Handles on the right front.
-  int handles_in_map = 0, handles_right = 0, handles_truth = 0, handles_false = 0;
+  // Right: truth handles with a map handle on their front (the pieces of one long bar count once).
+  int handles_in_map = 0, handles_truth = 0, handles_false = 0;
+  std::set<const TruthBox*> handles_on_their_front;
   for (const auto& b : truth) handles_truth += b.type == "handle";
   for (const auto& o : map.objects) {
     if (o.type != sm::ObjectType::Handle) continue;
@@ -231,8 +233,10 @@ json map_metrics(const MapInputs& in) {
       continue;
     }
     ++handles_in_map;
-    if (o.parent >= 0 && front_match.count(o.parent) && front_match[o.parent]->id == nearest->parent) ++handles_right;
+    if (o.parent >= 0 && front_match.count(o.parent) && front_match[o.parent]->id == nearest->parent)
+      handles_on_their_front.insert(nearest);
   }
+  const int handles_right = int(handles_on_their_front.size());
   // Horizontal surfaces: each truth counter top and table, the map's surface whose centre lies
   // in its footprint.
   const auto map_answers = query::answer(map, "", query::Params{});

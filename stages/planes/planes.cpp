@@ -216,8 +216,8 @@ Eigen::Matrix3d main_axes(const PointCloud& cloud, const Params& params, std::ui
 // the slabs find as a plane of its own once the surface's slab is taken; handles in front of
 // fronts would be its inliers. Such a part is parallel to the surface (the same pool), lies
 // mostly over its outline and has a small share of its measured density.
-bool scatter_of_a_found_surface(const PointCloud& cloud, const Candidate& part, int pool,
-                                const std::vector<Candidate>& found, const Eigen::Vector3d& up, const Params& params) {
+bool scatter_of_a_found_surface(const PointCloud& cloud, const Candidate& part, const std::vector<Candidate>& found,
+                                const Eigen::Vector3d& up, const Params& params) {
   if (params.scatter_reach <= 0) return false;
   auto measured_density = [&](const Candidate& c) {
     double measured = 0;
@@ -225,12 +225,10 @@ bool scatter_of_a_found_surface(const PointCloud& cloud, const Candidate& part, 
     return measured / std::max(c.plane.area, 1e-9);
   };
   const double density = measured_density(part);
-  const Eigen::Vector3d normal = part.plane.coefficients.head<3>();
   for (const auto& surface : found) {
-    if (surface.pool != pool) continue;
+    if (surface.pool != part.pool) continue;  // one pool: parallel, facing the same way
     const Eigen::Vector4d& s = surface.plane.coefficients;
-    if (std::abs(s.head<3>().dot(part.plane.centroid) + s[3]) > params.scatter_reach || s.head<3>().dot(normal) < 0)
-      continue;
+    if (std::abs(s.head<3>().dot(part.plane.centroid) + s[3]) > params.scatter_reach) continue;
     if (density >= params.scatter_density * measured_density(surface)) continue;
     const PlaneFrame frame = surface.plane.frame(up);
     std::size_t over = 0;
@@ -392,12 +390,12 @@ PlaneSet find_planes(const PointCloud& cloud, const Params& params, std::uint64_
         ++report.sparse_parts;
         continue;
       }
-      if (scatter_of_a_found_surface(cloud, c, pi, found, up, params)) {
+      c.pool = pi;
+      if (scatter_of_a_found_surface(cloud, c, found, up, params)) {
         ++report.scatter_parts;
         continue;
       }
       c.source = report.candidate_planes;
-      c.pool = pi;
       c.facing_up = k == 2 && pi % 2 == 0;
       c.facing_down = k == 2 && pi % 2 == 1;
       c.height = c.plane.centroid.dot(up);
