@@ -131,8 +131,11 @@ def real_cloud_section():
              "import, colorize, preprocess, register (one scan: the map is the scan at 1 cm), planes and surfaces with the up",
              "direction estimated. Per scene: the planes' labels; the largest surface's height against the median height of the",
              "points labelled table (along the surface's normal); its points (1 cm thinned) whose nearest cloud point is labelled",
-             "an object; the whole job's time.", "",
-             "| scene | part | plane labels | surfaces | height error cm | object points | job s |", "|---|---|---|---|---|---|---|"]
+             "an object, and of those the ones above the table's band (higher over the labelled table's median height than 99 %",
+             "of the table's own points: an object's body; the others are where the objects stand, at the table's height, where",
+             "the labels' edges meet); the whole job's time.", "",
+             "| scene | part | plane labels | surfaces | height error cm | object points | above the band | job s |",
+             "|---|---|---|---|---|---|---|---|"]
     names = ["floor", "ceiling", "wall", "counter_top", "table", "shelf", "underside", "front"]
     summary = {"tuning": [], "test": []}
     for scene in split["tuning"] + split["test"]:
@@ -152,9 +155,16 @@ def real_cloud_section():
         error = np.median(surface @ normals[k]) - np.median(p[table] @ normals[k])
         tree = o3d.geometry.KDTreeFlann(o3d.geometry.PointCloud(o3d.utility.Vector3dVector(p[finite].astype(np.float64))))
         finite_labels = lab[finite]
-        objects = sum(int(finite_labels[tree.search_knn_vector_3d(q.astype(np.float64), 1)[1][0]] >= 10) for q in surface)
-        summary[part_of[scene]].append((scene, "table" in labels or "counter_top" in labels, abs(error), objects / len(surface)))
-        lines.append(f"| {scene} | {part_of[scene]} | {', '.join(labels)} | {len(counts)} | {100 * error:.2f} | {objects} of {len(surface)} | {seconds:.2f} |")
+        # An object point of the surface is above the table's band when it lies higher over the labelled table's median
+        # than the table's own points do (their 99th percentile): an object's body, not where it stands on the table.
+        table_heights = p[table] @ normals[k] - np.median(p[table] @ normals[k])
+        band = np.percentile(np.abs(table_heights), 99)
+        on_object = [q for q in surface if finite_labels[tree.search_knn_vector_3d(q.astype(np.float64), 1)[1][0]] >= 10]
+        objects = len(on_object)
+        above = sum(int(q @ normals[k] - np.median(p[table] @ normals[k]) > band) for q in on_object)
+        summary[part_of[scene]].append((scene, "table" in labels or "counter_top" in labels, abs(error), objects / len(surface), above))
+        lines.append(f"| {scene} | {part_of[scene]} | {', '.join(labels)} | {len(counts)} | {100 * error:.2f} | {objects} of {len(surface)} | "
+                     f"{above} | {seconds:.2f} |")
     lines.append("")
     for part, rows in summary.items():
         labelled = sum(r[1] for r in rows)
@@ -162,7 +172,8 @@ def real_cloud_section():
         worst = max(rows, key=lambda r: r[3])
         lines.append(f"- {part} part: a plane labelled table or counter top on {labelled} of {len(rows)}; the table's height within 1 cm on "
                      f"{within} of {len(rows)} (worst {100 * max(r[2] for r in rows):.2f} cm); object points in it at most "
-                     f"{100 * worst[3]:.1f} % ({worst[0]}), none on {sum(r[3] == 0 for r in rows)}.")
+                     f"{100 * worst[3]:.1f} % ({worst[0]}), none on {sum(r[3] == 0 for r in rows)}; above the table's band "
+                     f"{sum(r[4] for r in rows)} in all (none on {sum(r[4] == 0 for r in rows)} of {len(rows)}).")
     lines.append("")
     return lines
 

@@ -65,7 +65,7 @@ const semap::StageSpec& spec() {
        real_param("beam_tolerance", 0.2, "deg",
                   "...unless the scan before saw past it on beams this close to its own (one standpoint; 0: off)", 0.0,
                   5.0),
-       real_param("veiling_min_angle_deg", 10, "deg",
+       real_param("veiling_min_angle_deg", 0, "deg",
                   "the scans before and after lose their mixed points first: a point lying behind a neighbouring "
                   "return of its line on a segment within this angle of its beam (semap-preprocess's test; 0: off)",
                   0.0, 45.0),
