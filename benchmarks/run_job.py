@@ -82,7 +82,7 @@ def main():
         f"- date: {datetime.date.today().isoformat()}",
         f"- machine: {machine()}",
         f"- command: `/usr/bin/python3 benchmarks/run_job.py --repetitions {args.repetitions} --threads {args.threads}`",
-        f"- job: `build/bin/semap-run pipelines/blodow2011.toml` (26 scan poses of about 120 000 points, every handle opened); "
+        f"- job: `build/bin/semap-run pipelines/blodow2011.toml` (26 scan poses of about 120 000 points, the UTM-30LX preset, every handle opened); "
         f"the dataset simulated once ({simulate_wall:.1f} s, first run {first_wall:.1f} s end to end), then {args.repetitions} runs "
         "with every output but the dataset removed",
         "",

@@ -153,7 +153,8 @@ def real_cloud_section():
         finite = np.isfinite(p).all(1)
         table = finite & (lab >= 1) & (lab <= 9)
         error = np.median(surface @ normals[k]) - np.median(p[table] @ normals[k])
-        tree = o3d.geometry.KDTreeFlann(o3d.geometry.PointCloud(o3d.utility.Vector3dVector(p[finite].astype(np.float64))))
+        labelled = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(p[finite].astype(np.float64)))
+        tree = o3d.geometry.KDTreeFlann(labelled)  # holds no reference: the cloud must outlive it
         finite_labels = lab[finite]
         # An object point of the surface is above the table's band when it lies higher over the labelled table's median
         # than the table's own points do (their 99th percentile): an object's body, not where it stands on the table.
