@@ -65,10 +65,11 @@ const semap::StageSpec& spec() {
        real_param("beam_tolerance", 0.2, "deg",
                   "...unless the scan before saw past it on beams this close to its own (one standpoint; 0: off)", 0.0,
                   5.0),
-       real_param("veiling_min_angle_deg", 0, "deg",
-                  "the scans before and after lose their mixed points first: a point lying behind a neighbouring "
-                  "return of its line on a segment within this angle of its beam (semap-preprocess's test; 0: off)",
-                  0.0, 45.0),
+       real_param(
+           "veiling_min_angle_deg", 10, "deg",
+           "what is new is decided without mixed points and grazing returns: a point lying behind a neighbouring "
+           "return of its line on a segment within this angle of its beam (semap-preprocess's test; 0: off)",
+           0.0, 45.0),
        real_param("min_common", 0.5, "share",
                   "scans before and after sharing fewer of their points are not of one standpoint", 0.0, 1.0),
        real_param("outlier_radius", 0.05, "m", "radius outlier removal of the difference: neighbourhood...", 0.001,
@@ -157,14 +158,15 @@ int main(int argc, char** argv) {
       if (nearest < 0) return estimate;
       return Eigen::Isometry3d(registration.map_from_scan[std::size_t(nearest)] * registration.odometry[std::size_t(nearest)].inverse() * estimate);
     };
-    // All sweeps of a raw scan in its scan frame. A real laser's mixed points at depth edges (a
-    // range between the near edge and the surface behind) differ from scan to scan: left in,
-    // the difference of two scans is full of them and the front's cluster chains to the floor.
+    // All sweeps of a raw scan in its scan frame, without the points of the veiling test at
+    // min_angle_deg (0: all). A real laser's mixed points at depth edges and its grazing returns
+    // differ from scan to scan: left in, the difference of two scans is full of them and the
+    // front's cluster chains to the floor.
     const double veiling_min_angle_deg = c.real("veiling_min_angle_deg");
-    auto scan_points = [&](const semap::RawScan& scan) {
+    auto scan_points = [](const semap::RawScan& scan, double min_angle_deg) {
       std::vector<Eigen::Vector3f> points;
       for (const auto& sweep : scan.sweeps)
-        for (const auto& p : in::unveiled_points(sweep.points, sweep.sensor_origin, veiling_min_angle_deg))
+        for (const auto& p : in::unveiled_points(sweep.points, sweep.sensor_origin, min_angle_deg))
           points.push_back((sweep.base_from_sweep * p.cast<double>()).cast<float>());
       return points;
     };
@@ -179,12 +181,20 @@ int main(int argc, char** argv) {
       fronts.emplace_back();
       if (runs[r].second.filename() == "trajectory.h5" && fs::is_regular_file(episode / "before.h5") && fs::is_regular_file(episode / "after.h5")) {
         const semap::RawScan raw_before = semap::read_raw_scan(episode / "before.h5", false), raw_after = semap::read_raw_scan(episode / "after.h5", false);
-        const auto before = scan_points(raw_before);
+        const auto before = scan_points(raw_before, veiling_min_angle_deg);
         auto sensor_of = [](const semap::RawScan& scan) -> std::optional<Eigen::Vector3d> {
           if (scan.sweeps.size() != 1) return std::nullopt;
           return scan.sweeps[0].base_from_sweep * scan.sweeps[0].sensor_origin.cast<double>();
         };
-        fronts.back() = in::measure_front(before, scan_points(raw_after), f, positions, diff, sensor_of(raw_after), sensor_of(raw_before));
+        const auto after = scan_points(raw_after, veiling_min_angle_deg);
+        if (veiling_min_angle_deg > 0) {
+          const auto whole_before = scan_points(raw_before, 0), whole_after = scan_points(raw_after, 0);
+          fronts.back() = in::measure_front(before, after, f, positions, diff, sensor_of(raw_after),
+                                            sensor_of(raw_before), &whole_before, &whole_after);
+        } else {
+          fronts.back() =
+              in::measure_front(before, after, f, positions, diff, sensor_of(raw_after), sensor_of(raw_before));
+        }
         if (resolve)
           openings.push_back({runs[r].first, f, fronts.back(), positions, before,
                               map_from_odometry_near(semap::planar_isometry(raw_before.odometry_x, raw_before.odometry_y,

@@ -39,9 +39,12 @@ std::vector<Eigen::Vector3f> unveiled_points(const std::vector<Eigen::Vector3f>&
   return kept;
 }
 
-FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after, const Articulation& joint,
-                           const std::vector<Eigen::Vector3d>& trajectory, const DiffParams& params,
-                           const std::optional<Eigen::Vector3d>& after_sensor, const std::optional<Eigen::Vector3d>& before_sensor) {
+FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after,
+                           const Articulation& joint, const std::vector<Eigen::Vector3d>& trajectory,
+                           const DiffParams& params, const std::optional<Eigen::Vector3d>& after_sensor,
+                           const std::optional<Eigen::Vector3d>& before_sensor,
+                           const std::vector<Eigen::Vector3f>* whole_before,
+                           const std::vector<Eigen::Vector3f>* whole_after) {
   FrontMeasure out;
   if (joint.type != JointType::Prismatic && joint.type != JointType::Revolute) {
     out.why = "no joint to measure a front of";
@@ -112,6 +115,22 @@ FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std
   if (out.front.empty()) {
     out.why = "no cluster of the difference at the gripper's final position (the front is out of view or the scans do not overlap)";
     return out;
+  }
+  if (whole_before && whole_after) {
+    // One step out, not grown: grazing noise beside the front does not chain on.
+    std::vector<Eigen::Vector3f> cluster;
+    for (auto i : out.front) cluster.push_back(out.difference[i]);
+    const KdTree cluster_tree(cluster), whole_before_tree(*whole_before), unveiled_after_tree(after);
+    std::vector<std::uint32_t> index;
+    std::vector<float> d2;
+    const float reach = float(params.outlier_radius), radius2 = float(params.diff_radius * params.diff_radius);
+    for (const auto& p : *whole_after) {
+      if (cluster_tree.knn(p, 1, index, d2) == 0 || d2[0] > reach * reach) continue;
+      if (unveiled_after_tree.knn(p, 1, index, d2) == 1 && d2[0] == 0) continue;  // in the cluster's scan already
+      if (whole_before_tree.knn(p, 1, index, d2) == 1 && d2[0] <= radius2) continue;
+      out.front.push_back(std::uint32_t(out.difference.size()));
+      out.difference.push_back(p);
+    }
   }
   // The direction the front is seen along, and upright axes across it.
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();

@@ -52,9 +52,16 @@ std::vector<Eigen::Vector3f> unveiled_points(const std::vector<Eigen::Vector3f>&
 // noise runs along the beam, and the outline of noisy points grows with their number).
 // `before_sensor`: the laser of the scan before; given both (within 1 cm of each other: one
 // standpoint), an after-point the scan before saw past is new however near a before-point is.
-FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after, const Articulation& joint,
-                           const std::vector<Eigen::Vector3d>& trajectory, const DiffParams& params,
-                           const std::optional<Eigen::Vector3d>& after_sensor = std::nullopt,
-                           const std::optional<Eigen::Vector3d>& before_sensor = std::nullopt);
+// `whole_before`, `whole_after`: the scans before unveiled_points, when `before` and `after` are
+// their unveiled points. What is new and the front's cluster are decided without the mixed and
+// grazing returns (they differ between the scans by noise alone); the cluster then takes back the
+// points of the whole scan after near it that are new against the whole scan before (a door's
+// leaf seen edge-on is grazing returns).
+FrontMeasure measure_front(const std::vector<Eigen::Vector3f>& before, const std::vector<Eigen::Vector3f>& after,
+                           const Articulation& joint, const std::vector<Eigen::Vector3d>& trajectory,
+                           const DiffParams& params, const std::optional<Eigen::Vector3d>& after_sensor = std::nullopt,
+                           const std::optional<Eigen::Vector3d>& before_sensor = std::nullopt,
+                           const std::vector<Eigen::Vector3f>* whole_before = nullptr,
+                           const std::vector<Eigen::Vector3f>* whole_after = nullptr);
 
 }  // namespace semap::interact

@@ -90,9 +90,9 @@ TEST_F(InteractE2E, ASimulatedKitchensFrontsAreMeasuredAgainstTheirJoints) {
 // The small kitchen under the UTM-30LX preset: each scan's mixed points at depth edges and its
 // grazing returns (range noise grown tenfold at 84 degrees) differ from the other scan's, so the
 // difference of before and after is full of them and the drawers by the side wall came out as
-// clusters a metre and a half tall. Without them (interact.veiling_min_angle_deg = 10) the
-// fronts measure within 2 cm in the median (measured: width 0.9, height 1.3 cm; with them, the
-// stage's default: 2.7, 8.5 cm).
+// clusters a metre and a half tall. Deciding what is new without them (interact.veiling_min_angle_deg,
+// 10 by default) the fronts measure within 2 cm in the median (measured: width 1.6, height 1.6 cm;
+// with them: 2.7, 8.5 cm).
 TEST_F(InteractE2E, ARealLasersMixedAndGrazingPointsDoNotSwallowTheFront) {
   const auto sim =
       run({bin("semap-simulate"), "--config", (testing::source_dir() / "configs/datasets/kitchen-small.toml").string(),
