@@ -135,9 +135,7 @@ std::vector<Hypothesis> find_fronts(const PointCloud& cloud, const planes::Plane
         footprints.push_back({int(fixtures.handles.size() + k), c, c, fixtures.knobs[k].radius});
       }
     if (footprints.empty()) continue;
-    const PlaneTexture* texture = textures && textures->of_plane.at(f) >= 0
-                                      ? &textures->textures.at(std::size_t(textures->of_plane[f]))
-                                      : nullptr;
+    const PlaneTexture* texture = textures ? textures->planes.of(f) : nullptr;
     std::vector<Eigen::Vector3f> points;
     std::vector<float> intensity;
     std::vector<Eigen::Vector2d> in_plane;
@@ -175,7 +173,7 @@ std::vector<Hypothesis> find_fronts(const PointCloud& cloud, const planes::Plane
       h.high = Eigen::Vector2d::Constant(-1e9);
       for (auto m : next.region.members) h.low = h.low.cwiseMin(in_plane[m]), h.high = h.high.cwiseMax(in_plane[m]);
       TextureRectangle seen;
-      if (texture && front_rectangle(*texture, fp.a, fp.b, fp.radius, textures->params, seen)) {
+      if (texture && front_rectangle(*texture, fp.a, fp.b, fp.radius, textures->walk, seen)) {
         for (int side = 0; side < 4; ++side) {
           if (!seen.found[std::size_t(side)]) continue;
           const int axis = side / 2;

@@ -13,7 +13,7 @@
 #include "plane_set.hpp"
 #include "semap/common/image.hpp"
 #include "semap/common/pointcloud.hpp"
-#include "texture.hpp"
+#include "texture_walk.hpp"
 
 namespace semap {
 class KdTree;

@@ -56,79 +56,6 @@ const semap::StageSpec& spec() {
   return s;
 }
 
-// The camera's texture of every front plane with a fixture: each registered scan's images placed
-// in the map by its pose, the map's points off those planes (handles, objects) as occluders.
-semap::fronts::FrontTextures front_textures(const semap::PointCloud& cloud, const semap::planes::PlaneSet& planes,
-                                            const semap::fixtures::FixtureSet& fixtures, const fs::path& dataset,
-                                            const fs::path& poses_path, const semap::fronts::TextureParams& params) {
-  namespace fr = semap::fronts;
-  fr::FrontTextures out;
-  out.params = params;
-  out.of_plane.assign(planes.planes.size(), -1);
-  std::vector<char> on_front(cloud.size(), 0);
-  const Eigen::Vector3d up = planes.up();
-  for (std::size_t f = 0; f < planes.planes.size(); ++f) {
-    const auto on_plane = [&](const auto& fixture) { return fixture.front == int(f); };
-    if (std::none_of(fixtures.handles.begin(), fixtures.handles.end(), on_plane) &&
-        std::none_of(fixtures.knobs.begin(), fixtures.knobs.end(), on_plane))
-      continue;
-    const semap::PlaneFrame frame = planes.planes[f].frame(up);
-    Eigen::Vector2d low = Eigen::Vector2d::Constant(1e18), high = Eigen::Vector2d::Constant(-1e18);
-    for (const auto i : planes.planes[f].inliers) {
-      const Eigen::Vector2d q = frame.to_plane(cloud.points[i].cast<double>());
-      low = low.cwiseMin(q), high = high.cwiseMax(q);
-      on_front[i] = 1;
-    }
-    if (low.x() > high.x()) continue;
-    out.of_plane[f] = int(out.textures.size());
-    out.textures.push_back(fr::blank_texture(frame, low.array() - 0.05, high.array() + 0.05, params.cell));
-  }
-  if (out.textures.empty()) return out;
-  std::vector<Eigen::Vector3f> occluders;
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    if (!on_front[i] && cloud.points[i].allFinite()) occluders.push_back(cloud.points[i]);
-  const semap::ScanPoses poses = semap::read_scan_poses(poses_path);
-  std::size_t views = 0;
-  for (std::size_t i = 0; i < poses.names.size(); ++i) {
-    if (!poses.registered[i]) continue;
-    const fs::path scan_path = dataset / "scans" / (poses.names[i] + ".h5");
-    const semap::RawScan raw = semap::read_raw_scan(scan_path);
-    std::vector<fr::CameraView> scan_views(raw.images.size());
-    std::vector<char> sees(raw.images.size(), 0);
-    for (std::size_t j = 0; j < raw.images.size(); ++j) {
-      const auto& image = raw.images[j];
-      if (image.sweep < 0 || std::size_t(image.sweep) >= raw.sweeps.size())
-        throw semap::InputError(scan_path.string(), "image " + std::to_string(j) + " refers to sweep " +
-                                                        std::to_string(image.sweep) + ", which the scan lacks");
-      fr::CameraView& view = scan_views[j];
-      view.map_from_camera =
-          poses.map_from_scan[i] * raw.sweeps[std::size_t(image.sweep)].base_from_sweep * image.base_from_camera;
-      view.fx = image.fx, view.fy = image.fy, view.cx = image.cx, view.cy = image.cy;
-      view.image.width = image.width, view.image.height = image.height;
-      sees[j] = fr::view_sees_any(out.textures, view, params);
-    }
-    // Decoding side by side; the views join the textures in image order.
-    tbb::parallel_for(std::size_t(0), raw.images.size(), [&](std::size_t j) {
-      if (sees[j])
-        scan_views[j].image =
-            semap::decode_png(raw.images[j].png, scan_path.string() + ": /images/" + std::to_string(j) + "/png");
-    });
-    for (std::size_t j = 0; j < raw.images.size(); ++j) {
-      if (!sees[j]) continue;
-      if (scan_views[j].image.width != raw.images[j].width || scan_views[j].image.height != raw.images[j].height)
-        throw semap::InputError(scan_path.string(),
-                                "image " + std::to_string(j) + "'s PNG is not the size its header says");
-      fr::add_view(out.textures, scan_views[j], occluders, params);
-      ++views;
-    }
-  }
-  std::size_t cells = 0, seen = 0;
-  for (const auto& t : out.textures) cells += t.weight.size(), seen += t.seen_cells();
-  semap::log().info("texture of {} front planes from {} images: {} of {} cells of {:.0f} mm seen", out.textures.size(),
-                    views, seen, cells, params.cell * 1000);
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -187,12 +114,17 @@ int main(int argc, char** argv) {
       throw semap::InputError(cloud_path.string(), "the texture needs both --in dataset= and --in poses=");
     fr::FrontTextures textures;
     if (ctx.has_input("dataset")) {
-      fr::TextureParams texture;
+      semap::texture::TextureParams texture;
       texture.cell = c.real("texture_cell");
       texture.max_range = c.real("texture_max_range");
-      texture.min_step = c.real("texture_min_step");
       texture.occlusion_tolerance = c.real("texture_occlusion_tolerance");
-      textures = front_textures(cloud, planes, fixtures, ctx.input("dataset"), ctx.input("poses"), texture);
+      textures.walk.min_step = c.real("texture_min_step");
+      // The planes a fixture is on: the walks start from their fixtures.
+      std::vector<char> with_fixture(planes.planes.size(), 0);
+      for (const auto& h : fixtures.handles) with_fixture[std::size_t(h.front)] = 1;
+      for (const auto& k : fixtures.knobs) with_fixture[std::size_t(k.front)] = 1;
+      textures.planes = semap::texture::plane_textures(cloud, planes, with_fixture, ctx.input("dataset"),
+                                                       ctx.input("poses"), texture);
     }
     fr::Report report;
     const auto hypotheses =

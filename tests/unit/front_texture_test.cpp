@@ -1,16 +1,22 @@
 // The camera's texture of a front plane and the rectangle walked out in it from a fixture
-// (stages/fronts/texture.hpp), on a drawn image of a plane straight ahead; and find_fronts with a
-// texture of the synthetic room's same-coloured fronts.
+// (stages/camera_texture/camera_texture.hpp, stages/fronts/texture_walk.hpp), on a drawn image of a plane straight
+// ahead; and find_fronts with a texture of the synthetic room's same-coloured fronts.
 #include <gtest/gtest.h>
 
+#include "camera_texture.hpp"
 #include "fixtures.hpp"
 #include "fronts.hpp"
 #include "planes.hpp"
 #include "synthetic_room.hpp"
-#include "texture.hpp"
+#include "texture_walk.hpp"
 
 namespace semap::fronts {
 namespace {
+
+using texture::add_view;
+using texture::blank_texture;
+using texture::CameraView;
+using texture::TextureParams;
 
 // A camera 1.5 m in front of the plane y = 0 at height 0.5 m, looking at it (-y); its image
 // uniform grey with dark lines where the world has x = +-0.3 and z = 0.2 and 0.8.
@@ -55,7 +61,7 @@ TEST(FrontTexture, TheFrontEndsAtTheGapLinesAroundItsHandle) {
   const TexturedPlane s = textured_plane(true);
   ASSERT_GT(s.texture.seen_cells(), s.texture.weight.size() * 9 / 10);
   TextureRectangle rectangle;
-  ASSERT_TRUE(front_rectangle(s.texture, s.handle_a, s.handle_b, 0.01, TextureParams{}, rectangle));
+  ASSERT_TRUE(front_rectangle(s.texture, s.handle_a, s.handle_b, 0.01, WalkParams{}, rectangle));
   EXPECT_TRUE(rectangle.found[0] && rectangle.found[1] && rectangle.found[2] && rectangle.found[3]);
   const Eigen::Vector2d a = s.frame.to_plane({-0.3, 0, 0.2}), b = s.frame.to_plane({0.3, 0, 0.8});
   const Eigen::Vector2d low = a.cwiseMin(b), high = a.cwiseMax(b);
@@ -68,7 +74,7 @@ TEST(FrontTexture, TheFrontEndsAtTheGapLinesAroundItsHandle) {
 TEST(FrontTexture, WithoutAnEdgeNoSideIsFound) {
   const TexturedPlane s = textured_plane(false);
   TextureRectangle rectangle;
-  ASSERT_TRUE(front_rectangle(s.texture, s.handle_a, s.handle_b, 0.01, TextureParams{}, rectangle));
+  ASSERT_TRUE(front_rectangle(s.texture, s.handle_a, s.handle_b, 0.01, WalkParams{}, rectangle));
   EXPECT_FALSE(rectangle.found[0] || rectangle.found[1] || rectangle.found[2] || rectangle.found[3]);
 }
 
@@ -99,8 +105,8 @@ TEST(FrontTexture, TooFarAPlaneTakesNothingFromTheImage) {
 FrontTextures one_colour_room_texture(const testing::SyntheticRoom& room, const planes::PlaneSet& set, int front,
                                       double unseen_from_x, double unseen_to_x) {
   FrontTextures out;
-  out.of_plane.assign(set.planes.size(), -1);
-  out.of_plane[std::size_t(front)] = 0;
+  out.planes.of_plane.assign(set.planes.size(), -1);
+  out.planes.of_plane[std::size_t(front)] = 0;
   const PlaneFrame frame = set.planes[std::size_t(front)].frame(set.up());
   const Eigen::Isometry3d room_from_world = room.world_from_room.inverse();
   const double y = testing::SyntheticRoom::kFrontY;
@@ -119,7 +125,7 @@ FrontTextures one_colour_room_texture(const testing::SyntheticRoom& room, const 
         line |= std::abs(p.z() - z) < 0.005;
       t.weight[i] = 1, t.edge_sum[i] = line ? 20 : 0;
     }
-  out.textures.push_back(std::move(t));
+  out.planes.textures.push_back(std::move(t));
   return out;
 }
 
