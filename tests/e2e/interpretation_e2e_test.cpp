@@ -168,6 +168,13 @@ TEST_F(InterpretationE2E, BadInputsAreOneLineErrorsAndLeaveEarlierOutputs) {
                  "max_distance=0.01", "--out", "fixtures=" + (dir / "f3.h5").string()})
                 .exit_code,
             2);
+  // The images without the poses that place them.
+  const auto no_poses =
+      run({bin("semap-fixtures"), "--in", "cloud=" + cloud.string(), "--in", "planes=" + (dir / "planes.h5").string(),
+           "--in", "dataset=" + dir.string(), "--out", "fixtures=" + (dir / "f4.h5").string()});
+  EXPECT_EQ(no_poses.exit_code, 2);
+  EXPECT_NE(no_poses.stderr_text.find("poses"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "f4.h5"));
 }
 
 TEST_F(InterpretationE2E, PclsPlaneTestCloudGivesThePlanePclsTestExpects) {

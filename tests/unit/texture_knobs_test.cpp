@@ -1,0 +1,124 @@
+// Knobs from a front's camera texture (stages/fixtures/texture_knobs.hpp): drawn textures of a
+// steel panel with a black knob, a bar, a gap line; and the knob a rendered image shows.
+#include "texture_knobs.hpp"
+
+#include <gtest/gtest.h>
+
+#include "camera_texture.hpp"
+
+namespace semap::fixtures {
+namespace {
+
+constexpr double kPanel = 190, kBlack = 25;
+
+// The plane y = 0 facing +y, 1 m x 0.5 m from (u, v) = (-0.5, 0); every cell seen, steel grey but
+// where `paint` says otherwise.
+struct DrawnFront {
+  PlaneFrame frame{Eigen::Vector4d(0, 1, 0, 0), Eigen::Vector3d::UnitZ()};
+  planes::Plane plane;
+  texture::PlaneTexture texture;
+  template <class Paint>
+  explicit DrawnFront(Paint paint) {
+    plane.coefficients = Eigen::Vector4d(0, 1, 0, 0);
+    const Eigen::Vector2d low(-0.5, 0), high(0.5, 0.5);
+    plane.hull = {low, {high.x(), low.y()}, high, {low.x(), high.y()}};
+    if (polygon_area(plane.hull) < 0) std::reverse(plane.hull.begin(), plane.hull.end());
+    texture = texture::blank_texture(frame, low, high, 0.005);
+    for (int iv = 0; iv < texture.nv; ++iv)
+      for (int iu = 0; iu < texture.nu; ++iu) {
+        const std::size_t i = std::size_t(iv) * texture.nu + iu;
+        texture.weight[i] = 1;
+        texture.grey_sum[i] = paint(texture.low + texture.cell * Eigen::Vector2d(iu + 0.5, iv + 0.5));
+      }
+  }
+  std::vector<Knob> knobs(const std::vector<Handle>& handles = {}) const {
+    TextureKnobReport report;
+    return texture_knobs(texture, 0, plane, frame, PointCloud{}, handles, {}, TextureKnobParams{}, report);
+  }
+};
+
+const Eigen::Vector2d kKnobAt(0.1, 0.25);
+
+double knob_and(const Eigen::Vector2d& q, double other) { return (q - kKnobAt).norm() <= 0.02 ? kBlack : other; }
+
+TEST(TextureKnobs, ABlackDiscOnASteelPanelIsAKnobAtItsCentre) {
+  const DrawnFront front([](const Eigen::Vector2d& q) { return knob_and(q, kPanel); });
+  const auto knobs = front.knobs();
+  ASSERT_EQ(knobs.size(), 1u);
+  EXPECT_LT((front.frame.to_plane(knobs[0].centre) - kKnobAt).norm(), 0.005);
+  EXPECT_NEAR(knobs[0].radius, 0.02, 0.006);
+}
+
+TEST(TextureKnobs, ASteelKnobOnABlackPanelIsAKnobToo) {
+  const DrawnFront front([](const Eigen::Vector2d& q) { return (q - kKnobAt).norm() <= 0.02 ? kPanel : kBlack; });
+  EXPECT_EQ(front.knobs().size(), 1u);
+}
+
+TEST(TextureKnobs, ABarAGapLineAndAnotherFrontAreNoKnobs) {
+  const DrawnFront front([](const Eigen::Vector2d& q) {
+    if (std::abs(q.y() - 0.4) <= 0.01 && std::abs(q.x() + 0.2) <= 0.1) return kBlack;  // a 20 cm bar
+    if (std::abs(q.x() - 0.3) <= 0.002) return 60.0;                                   // a 4 mm gap line
+    if (q.x() > 0.4) return 120.0;                                                     // a darker front
+    return kPanel;
+  });
+  EXPECT_TRUE(front.knobs().empty());
+}
+
+TEST(TextureKnobs, ADiscOnABarsFootprintIsTheBarsEnd) {
+  const DrawnFront front([](const Eigen::Vector2d& q) { return knob_and(q, kPanel); });
+  Handle bar;
+  bar.a = front.frame.from_plane(kKnobAt + Eigen::Vector2d(0.03, 0)) + 0.04 * front.frame.normal;
+  bar.b = front.frame.from_plane(kKnobAt + Eigen::Vector2d(0.25, 0)) + 0.04 * front.frame.normal;
+  bar.radius = 0.01;
+  EXPECT_TRUE(front.knobs({bar}).empty());
+}
+
+TEST(TextureKnobs, ABlotchInASpeckledFrontIsNoKnob) {
+  // Speckle from cell to cell (granite, the images' noise) whose spread is as large as the blotch's contrast.
+  const DrawnFront front([](const Eigen::Vector2d& q) {
+    const long checker = std::lround(std::floor(q.x() / 0.005)) + std::lround(std::floor(q.y() / 0.005));
+    const double speckle = checker % 2 ? 150.0 : 230.0;
+    return (q - kKnobAt).norm() <= 0.02 ? 110.0 : speckle;
+  });
+  EXPECT_TRUE(front.knobs().empty());
+}
+
+// The knob's face 2.5 cm proud, seen by a camera 1 m off and 30 degrees to the side: in the
+// texture taken in the plane of its face, it is where it is.
+TEST(TextureKnobs, AKnobInARenderedImageIsFoundInTheTextureOfItsFace) {
+  const Eigen::Vector3d knob(0.1, 0.025, 0.25);  // the face's centre, world (y: out of the front)
+  texture::CameraView view;
+  const Eigen::Vector3d camera = knob + Eigen::Vector3d(0.5, 0.866, 0.0);
+  const Eigen::Vector3d forward = (knob - camera).normalized(),
+                        right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+  view.map_from_camera.linear().col(0) = right;
+  view.map_from_camera.linear().col(1) = forward.cross(right);
+  view.map_from_camera.linear().col(2) = forward;
+  view.map_from_camera.translation() = camera;
+  view.fx = view.fy = 525, view.cx = 319.5, view.cy = 239.5;
+  view.image = blank_image(640, 480, pack_rgb(190, 190, 190));
+  // The face's disc, drawn pixel by pixel where its rays meet the face's plane.
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const Eigen::Vector3d ray =
+          view.map_from_camera.linear() * Eigen::Vector3d((x - 319.5) / 525, (y - 239.5) / 525, 1);
+      const double t = (knob.y() - camera.y()) / ray.y();
+      const Eigen::Vector3d hit = camera + t * ray;
+      if ((hit - knob).norm() <= 0.02) {
+        const std::size_t px = (std::size_t(y) * 640 + x) * 3;
+        view.image.rgb[px] = view.image.rgb[px + 1] = view.image.rgb[px + 2] = 25;
+      }
+    }
+  DrawnFront front([](const Eigen::Vector2d&) { return 0.0; });
+  const PlaneFrame face(Eigen::Vector4d(0, 1, 0, -0.025), Eigen::Vector3d::UnitZ());
+  std::vector<texture::PlaneTexture> textures{texture::blank_texture(face, {-0.5, 0}, {0.5, 0.5}, 0.005)};
+  texture::add_view(textures, view, {}, texture::TextureParams{});
+  TextureKnobReport report;
+  const auto knobs =
+      texture_knobs(textures[0], 0, front.plane, front.frame, PointCloud{}, {}, {}, TextureKnobParams{}, report);
+  ASSERT_EQ(knobs.size(), 1u);
+  EXPECT_LT((front.frame.to_plane(knobs[0].centre) - front.frame.to_plane(knob)).norm(), 0.005);
+}
+
+}  // namespace
+}  // namespace semap::fixtures
