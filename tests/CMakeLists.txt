@@ -39,7 +39,7 @@ semap_add_test(unit_tests
   unit/pose_graph_test.cpp
   unit/interpretation_test.cpp
   unit/front_texture_test.cpp
-  unit/texture_knobs_test.cpp
+  unit/camera_fixtures_test.cpp
   unit/planes_test.cpp
   unit/articulation_test.cpp
   unit/map_test.cpp

@@ -187,14 +187,13 @@ int main(int argc, char** argv) {
           return scan.sweeps[0].base_from_sweep * scan.sweeps[0].sensor_origin.cast<double>();
         };
         const auto after = scan_points(raw_after, veiling_min_angle_deg);
-        if (veiling_min_angle_deg > 0) {
-          const auto whole_before = scan_points(raw_before, 0), whole_after = scan_points(raw_after, 0);
-          fronts.back() = in::measure_front(before, after, f, positions, diff, sensor_of(raw_after),
-                                            sensor_of(raw_before), &whole_before, &whole_after);
-        } else {
-          fronts.back() =
-              in::measure_front(before, after, f, positions, diff, sensor_of(raw_after), sensor_of(raw_before));
-        }
+        // With the veiling test, the whole scans too: the cluster takes their grazing returns back.
+        const bool veiled = veiling_min_angle_deg > 0;
+        const auto whole_before = veiled ? scan_points(raw_before, 0) : std::vector<Eigen::Vector3f>{};
+        const auto whole_after = veiled ? scan_points(raw_after, 0) : std::vector<Eigen::Vector3f>{};
+        fronts.back() =
+            in::measure_front(before, after, f, positions, diff, sensor_of(raw_after), sensor_of(raw_before),
+                              veiled ? &whole_before : nullptr, veiled ? &whole_after : nullptr);
         if (resolve)
           openings.push_back({runs[r].first, f, fronts.back(), positions, before,
                               map_from_odometry_near(semap::planar_isometry(raw_before.odometry_x, raw_before.odometry_y,

@@ -1,10 +1,10 @@
-// Knobs from a front's camera texture (stages/fixtures/texture_knobs.hpp): drawn textures of a
+// Knobs and bars from the camera (stages/fixtures/texture_knobs.hpp, texture_bars.hpp): drawn textures of a
 // steel panel with a black knob, a bar, a gap line; and the knob a rendered image shows.
-#include "texture_knobs.hpp"
-
 #include <gtest/gtest.h>
 
 #include "camera_texture.hpp"
+#include "texture_bars.hpp"
+#include "texture_knobs.hpp"
 
 namespace semap::fixtures {
 namespace {
@@ -118,6 +118,78 @@ TEST(TextureKnobs, AKnobInARenderedImageIsFoundInTheTextureOfItsFace) {
       texture_knobs(textures[0], 0, front.plane, front.frame, PointCloud{}, {}, {}, TextureKnobParams{}, report);
   ASSERT_EQ(knobs.size(), 1u);
   EXPECT_LT((front.frame.to_plane(knobs[0].centre) - front.frame.to_plane(knob)).norm(), 0.005);
+}
+
+}  // namespace
+}  // namespace semap::fixtures
+
+namespace semap::fixtures {
+namespace {
+
+// Bars on the plane y = 0 (facing +y) at z = 0.3, 4 cm in front; the strip painted by `paint` at
+// the bar's depth (a 1 cm steel bar: grey 230 on a 120 front where the paint says so).
+struct DrawnBars {
+  PlaneFrame front{Eigen::Vector4d(0, 1, 0, 0), Eigen::Vector3d::UnitZ()};
+  Handle bar(double x0, double x1) const {
+    Handle h;
+    h.front = 0;
+    h.a = Eigen::Vector3d(x0, 0.04, 0.3), h.b = Eigen::Vector3d(x1, 0.04, 0.3);
+    h.radius = 0.005;
+    return h;
+  }
+  template <class Paint>
+  std::vector<Handle> walked(std::vector<Handle> bars, Paint paint, BarWalkReport& report) const {
+    std::vector<texture::PlaneTexture> strips;
+    for (const auto& h : bars) {
+      auto strip = bar_strip(front, h, {-2, -2}, {2, 2}, BarWalkParams{}, 0.005);
+      for (int iv = 0; iv < strip.nv; ++iv)
+        for (int iu = 0; iu < strip.nu; ++iu) {
+          const std::size_t i = std::size_t(iv) * strip.nu + iu;
+          const Eigen::Vector3d p =
+              strip.frame.from_plane(strip.low + strip.cell * Eigen::Vector2d(iu + 0.5, iv + 0.5));
+          strip.weight[i] = 1;
+          strip.grey_sum[i] = std::abs(p.z() - 0.3) <= 0.005 && paint(p.x()) ? 230.0 : 120.0;
+        }
+      strips.push_back(std::move(strip));
+    }
+    std::vector<PlaneFrame> fronts(bars.size(), front);
+    walk_bars(bars, strips, fronts, PointCloud{}, BarWalkParams{}, report);
+    return bars;
+  }
+};
+
+TEST(TextureBars, PiecesOfABarTheImagesSeeWholeAreWalkedOutToOneBar) {
+  const DrawnBars scene;
+  BarWalkReport report;
+  // The laser saw [-0.4, -0.2] and [0.1, 0.3] of a bar from -0.5 to 0.5.
+  const auto bars = scene.walked(
+      {scene.bar(-0.4, -0.2), scene.bar(0.1, 0.3)}, [](double x) { return std::abs(x) <= 0.5; }, report);
+  ASSERT_EQ(bars.size(), 1u);
+  EXPECT_NEAR(std::min(bars[0].a.x(), bars[0].b.x()), -0.5, 0.01);
+  EXPECT_NEAR(std::max(bars[0].a.x(), bars[0].b.x()), 0.5, 0.01);
+  EXPECT_NEAR(bars[0].a.y(), 0.04, 1e-9);  // at the bar's depth
+}
+
+TEST(TextureBars, TwoCollinearBarsTheLaserJoinedAreSplitAtThePanelBetween) {
+  const DrawnBars scene;
+  BarWalkReport report;
+  // Bars [-0.5, -0.05] and [0.05, 0.5]; the laser's piece spans both.
+  const auto bars = scene.walked(
+      {scene.bar(-0.3, 0.3)}, [](double x) { return std::abs(x) >= 0.05 && std::abs(x) <= 0.5; }, report);
+  ASSERT_EQ(bars.size(), 2u);
+  EXPECT_EQ(report.split, 1u);
+  for (const auto& b : bars) EXPECT_NEAR(std::abs(b.b.x() - b.a.x()), 0.45, 0.015);
+}
+
+TEST(TextureBars, ABarTheImagesDoNotShowStaysAsTheLaserFoundIt) {
+  const DrawnBars scene;
+  BarWalkReport report;
+  const auto bars = scene.walked(
+      {scene.bar(-0.2, 0.2)}, [](double) { return false; }, report);
+  ASSERT_EQ(bars.size(), 1u);
+  EXPECT_DOUBLE_EQ(bars[0].a.x(), -0.2);
+  EXPECT_DOUBLE_EQ(bars[0].b.x(), 0.2);
+  EXPECT_EQ(report.walked, 0u);
 }
 
 }  // namespace
