@@ -194,3 +194,44 @@ TEST(TextureBars, ABarTheImagesDoNotShowStaysAsTheLaserFoundIt) {
 
 }  // namespace
 }  // namespace semap::fixtures
+
+namespace semap::fixtures {
+namespace {
+
+// A front's face texture (DrawnFront's plane) with a bright 30 cm bar at v = 0.3 and a dark gap
+// line across the whole front at v = 0.1; the map's points: the front's own noise in the prism
+// everywhere (one per 4 cm) and, with `bar_points`, the bar's 4 cm in front along it.
+std::vector<Handle> bars_on_a_drawn_front(bool bar_points, BarSearchReport& report) {
+  const DrawnFront front([](const Eigen::Vector2d& q) {
+    if (std::abs(q.y() - 0.3) <= 0.006 && std::abs(q.x()) <= 0.15) return 240.0;
+    if (std::abs(q.y() - 0.1) <= 0.003) return 60.0;
+    return 150.0;
+  });
+  PointCloud cloud;
+  for (double u = -0.48; u <= 0.48; u += 0.04)
+    for (double v = 0.02; v <= 0.48; v += 0.04)
+      cloud.points.push_back(front.frame.from_plane({u, v}).cast<float>() + 0.03f * front.frame.normal.cast<float>());
+  if (bar_points)
+    for (double u = -0.14; u <= 0.14; u += 0.02)
+      cloud.points.push_back((front.frame.from_plane({u, 0.3}) + 0.04 * front.frame.normal).cast<float>());
+  return texture_bars(front.texture, 0, front.frame, cloud, {}, BarSearchParams{}, report);
+}
+
+TEST(TextureBars, ABarTheLaserMissedIsFoundWhereTheMapsPointsStandBeforeIt) {
+  BarSearchReport report;
+  const auto bars = bars_on_a_drawn_front(true, report);
+  ASSERT_EQ(bars.size(), 1u);  // the bar, not the gap line
+  const PlaneFrame frame(Eigen::Vector4d(0, 1, 0, 0), Eigen::Vector3d::UnitZ());
+  EXPECT_NEAR(frame.to_plane(bars[0].centre()).y(), 0.3, 0.006);
+  EXPECT_NEAR(bars[0].length(), 0.30, 0.02);
+  EXPECT_NEAR(frame.distance(bars[0].a), 0.04, 1e-6);
+  EXPECT_GE(report.no_laser, 1u);  // the gap line
+}
+
+TEST(TextureBars, ABarOfTheImagesAloneIsNoHandle) {
+  BarSearchReport report;
+  EXPECT_TRUE(bars_on_a_drawn_front(false, report).empty());
+}
+
+}  // namespace
+}  // namespace semap::fixtures
