@@ -214,7 +214,7 @@ std::vector<Handle> bars_on_a_drawn_front(bool bar_points, BarSearchReport& repo
   if (bar_points)
     for (double u = -0.14; u <= 0.14; u += 0.02)
       cloud.points.push_back((front.frame.from_plane({u, 0.3}) + 0.04 * front.frame.normal).cast<float>());
-  return texture_bars(front.texture, 0, front.frame, cloud, {}, BarSearchParams{}, report);
+  return texture_bars(front.texture, 0, front.frame, cloud, {}, {}, BarSearchParams{}, report);
 }
 
 TEST(TextureBars, ABarTheLaserMissedIsFoundWhereTheMapsPointsStandBeforeIt) {
