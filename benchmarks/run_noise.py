@@ -8,6 +8,9 @@ blodow2011 with its simulate seed changed). Each run starts from a fresh folder.
 Writes benchmarks/results/noise.md.
 
 Usage: /usr/bin/python3 benchmarks/run_noise.py [--threads 2] [--out runs/noise] [--interpretation-only]
+       /usr/bin/python3 benchmarks/run_noise.py --fresh 10 11 12 13 [--out runs/fresh]
+With --fresh the main job (the UTM-30LX preset) runs on generated kitchens of those seeds, the test part
+that no rule was chosen on (datasets/splits.toml), and the table goes to benchmarks/results/fresh_kitchens.md.
 With --interpretation-only each run stops after evaluate_interpretation (registration, handles, knobs and
 fronts before opening; about a minute a run) and the table goes to benchmarks/results/noise_interpretation.md.
 Needs: make -f Makefile.data real-ias-kitchen-model.
@@ -74,17 +77,25 @@ def main():
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--out", default=str(ROOT / "runs/noise"))
     parser.add_argument("--interpretation-only", action="store_true", help="stop each run after evaluate_interpretation")
+    parser.add_argument("--fresh", type=int, nargs="+", metavar="SEED", help="only the preset, on these generated seeds")
     args = parser.parse_args()
-    fetch_data("real-ias-kitchen-model")
+    if args.fresh and args.out == str(ROOT / "runs/noise"):
+        args.out = str(ROOT / "runs/fresh")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    kitchens = [("default kitchen", ROOT / "pipelines/blodow2011.toml", []),
-                ("IAS kitchen", ROOT / "pipelines/ias_kitchen.toml", ["--dataset", str(IAS_MODEL)]),
-                ("generated, seed 8", seeded_pipeline(8, out), []),
-                ("generated, seed 9", seeded_pipeline(9, out), [])]
+    if args.fresh:
+        kitchens = [(f"generated, seed {seed}", seeded_pipeline(seed, out), []) for seed in args.fresh]
+        sensors = {"utm30lx": SENSORS["utm30lx"]}
+    else:
+        fetch_data("real-ias-kitchen-model")
+        kitchens = [("default kitchen", ROOT / "pipelines/blodow2011.toml", []),
+                    ("IAS kitchen", ROOT / "pipelines/ias_kitchen.toml", ["--dataset", str(IAS_MODEL)]),
+                    ("generated, seed 8", seeded_pipeline(8, out), []),
+                    ("generated, seed 9", seeded_pipeline(9, out), [])]
+        sensors = SENSORS
     rows = []
     for kitchen, pipeline, extra in kitchens:
-        for sensor, sets in SENSORS.items():
+        for sensor, sets in sensors.items():
             run = out / f"{kitchen}-{sensor}".replace(" ", "_").replace(",", "")
             shutil.rmtree(run, ignore_errors=True)
             argv = [str(ROOT / "build/bin/semap-run"), str(pipeline), "--out", str(run), "--threads", str(args.threads), *extra]
@@ -105,10 +116,13 @@ def main():
     columns = ["registration", "handles", "knobs", "fronts before opening"]
     if not args.interpretation_only:
         columns += ["joints", "fronts in the map within 2 cm", "handles in the map"]
-    lines = ["# The laser as it really is: every figure at three sensors", "",
+    title = ("# Held-out kitchens: the main job on generated seeds no rule was chosen on" if args.fresh
+             else "# The laser as it really is: every figure at three sensors")
+    flags = (" --interpretation-only" if args.interpretation_only else "") + (
+        " --fresh " + " ".join(map(str, args.fresh)) if args.fresh else "")
+    lines = [title, "",
              f"- date: {datetime.date.today().isoformat()}", f"- machine: {machine()}",
-             f"- command: `/usr/bin/python3 benchmarks/run_noise.py --threads {args.threads}"
-             f"{' --interpretation-only' if args.interpretation_only else ''}`",
+             f"- command: `/usr/bin/python3 benchmarks/run_noise.py --threads {args.threads}{flags}`",
              "- sensors: `ideal`; `utm30lx` (docs/simulator.md, \"The laser's artifacts\"); `utm30lx` with laser_range_sigma 2 cm "
              "and 0.1 cm/m; the preset's scans read with preprocess.veiling_min_angle_deg = 10 (as pipelines/blodow2011.toml), "
              "the ideal laser's with 0", "",
@@ -120,7 +134,7 @@ def main():
     for kitchen, sensor, f, code in rows:
         cells = [f[c] for c in columns] if f else [f"exit {code}"] * len(columns)
         lines.append(f"| {kitchen} | {sensor} | " + " | ".join(cells) + " |")
-    name = "noise_interpretation.md" if args.interpretation_only else "noise.md"
+    name = "fresh_kitchens.md" if args.fresh else "noise_interpretation.md" if args.interpretation_only else "noise.md"
     (ROOT / "benchmarks/results" / name).write_text("\n".join(lines) + "\n")
 
 
