@@ -218,6 +218,18 @@ TEST(Fixtures, AKnobSizedPieceOnAShortLeaningPiecesLineIsPartOfTheBar) {
   EXPECT_NEAR(bar[0].length(), 0.25, 0.03);
 }
 
+// An upright bar whose points lean 8 degrees (1.4 cm per 10 cm: a noisy scan's) is kept, upright about its
+// centre: a door's bar 3 cm from its gap leaning so reached over the gap in the camera's walk.
+TEST(Fixtures, ABarLeaningWithinTheToleranceIsPutUpright) {
+  const auto bar = panel_handles({{0.30, 0.60}}, {0.014});
+  ASSERT_EQ(bar.size(), 1u);
+  const auto room = testing::synthetic_room();
+  const Eigen::Vector3d a = room.world_from_room.inverse() * bar[0].a, b = room.world_from_room.inverse() * bar[0].b;
+  EXPECT_NEAR(a.y(), b.y(), 1e-6);
+  EXPECT_NEAR(0.5 * (a.y() + b.y()), 3.4 + 0.5 * 0.014 * 3, 0.005);
+  EXPECT_NEAR(std::abs(b.z() - a.z()), 0.30, 0.03);
+}
+
 // Points facing +y as the fronts, in the room's frame.
 void add_front_facing_points(testing::SyntheticRoom& room, const std::vector<Eigen::Vector3d>& at) {
   for (const auto& p : at) {
