@@ -154,7 +154,32 @@ ScanPoses read_scan_poses(const std::filesystem::path& path) {
       poses.odometry.push_back(rigid_from_row_major(std::vector<double>(guesses.begin() + long(16 * i), guesses.begin() + long(16 * i + 16)),
                                                     path.string() + " /odometry " + poses.names[i]));
   }
+  poses.scan_from_sweep.resize(poses.names.size());
+  if (file.exists("/local/scan_from_sweep")) {
+    const auto scans = file.read<std::int32_t>("/local/corrected_scan").data;
+    const auto sweeps = file.read<std::int32_t>("/local/corrected_sweep").data;
+    const auto corrections = file.read<double>("/local/scan_from_sweep").data;
+    if (sweeps.size() != scans.size() || corrections.size() != 16 * scans.size())
+      throw InputError(path.string(),
+                       "/local/corrected_scan, /local/corrected_sweep and /local/scan_from_sweep disagree in number");
+    for (std::size_t k = 0; k < scans.size(); ++k) {
+      if (scans[k] < 0 || std::size_t(scans[k]) >= poses.names.size())
+        throw InputError(path.string(), "/local/corrected_scan names a scan it does not have");
+      const std::vector<double> rows(corrections.begin() + long(16 * k), corrections.begin() + long(16 * k + 16));
+      poses.scan_from_sweep[std::size_t(scans[k])][sweeps[k]] =
+          rigid_from_row_major(rows, path.string() + " /local/scan_from_sweep");
+    }
+  }
   return poses;
+}
+
+bool ScanPoses::sweep_correction(std::size_t scan, int sweep, Eigen::Isometry3d& out) const {
+  out = Eigen::Isometry3d::Identity();
+  if (scan >= scan_from_sweep.size() || scan_from_sweep[scan].empty()) return true;
+  const auto it = scan_from_sweep[scan].find(sweep);
+  if (it == scan_from_sweep[scan].end()) return false;
+  out = it->second;
+  return true;
 }
 
 }  // namespace semap

@@ -26,9 +26,13 @@ std::size_t add_dataset_views(std::vector<PlaneTexture>& textures, const std::ve
       if (image.sweep < 0 || std::size_t(image.sweep) >= raw.sweeps.size())
         throw InputError(scan_path.string(), "image " + std::to_string(j) + " refers to sweep " +
                                                  std::to_string(image.sweep) + ", which the scan lacks");
+      // Placed by its sweep's registered correction: a turn between sweeps is odometry, up to a
+      // degree off (3.5 cm at 2 m); an image of a sweep the registration left out is not used.
+      Eigen::Isometry3d correction;
+      if (!poses.sweep_correction(i, image.sweep, correction)) continue;
       CameraView& view = scan_views[j];
-      view.map_from_camera =
-          poses.map_from_scan[i] * raw.sweeps[std::size_t(image.sweep)].base_from_sweep * image.base_from_camera;
+      view.map_from_camera = poses.map_from_scan[i] * correction *
+                             raw.sweeps[std::size_t(image.sweep)].base_from_sweep * image.base_from_camera;
       view.fx = image.fx, view.fy = image.fy, view.cx = image.cx, view.cy = image.cy;
       view.image.width = image.width, view.image.height = image.height;
       sees[j] = view_sees_any(textures, view, params);
@@ -85,11 +89,12 @@ std::vector<Eigen::Vector3f> off_plane_points(const PointCloud& cloud, const pla
 
 PlaneTextures plane_textures(const PointCloud& cloud, const planes::PlaneSet& planes, const std::vector<char>& wanted,
                              const std::filesystem::path& dataset, const std::filesystem::path& poses_path,
-                             const TextureParams& params) {
+                             const TextureParams& params, const std::vector<Eigen::Vector3f>& solids) {
   PlaneTextures out = blank_plane_textures(cloud, planes, wanted, 0.0, params.cell);
   if (out.textures.empty()) return out;
-  const std::size_t views =
-      add_dataset_views(out.textures, off_plane_points(cloud, planes, wanted), dataset, poses_path, params);
+  std::vector<Eigen::Vector3f> occluders = off_plane_points(cloud, planes, wanted);
+  occluders.insert(occluders.end(), solids.begin(), solids.end());
+  const std::size_t views = add_dataset_views(out.textures, occluders, dataset, poses_path, params);
   log_textures(out.textures, views, params);
   return out;
 }

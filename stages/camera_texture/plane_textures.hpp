@@ -38,9 +38,10 @@ std::vector<Eigen::Vector3f> off_plane_points(const PointCloud& cloud, const pla
 void log_textures(const std::vector<PlaneTexture>& textures, std::size_t views, const TextureParams& params);
 
 // The texture of each plane with `wanted[plane]` (blank_plane_textures at offset 0) from every
-// registered scan's images; the map's points off those planes occlude.
+// registered scan's images; the map's points off those planes occlude, and so do `solids` (map
+// frame: the bodies of what stands before the planes, where the map's points are sparse).
 PlaneTextures plane_textures(const PointCloud& cloud, const planes::PlaneSet& planes, const std::vector<char>& wanted,
                              const std::filesystem::path& dataset, const std::filesystem::path& poses,
-                             const TextureParams& params);
+                             const TextureParams& params, const std::vector<Eigen::Vector3f>& solids = {});
 
 }  // namespace semap::texture

@@ -67,6 +67,10 @@ struct Pending {
   bool cut = false;  // a side was stopped at a neighbour
 };
 
+// Fronts beside each other share a side at least this long (m): a colour region that reached a
+// neighbour's corner by a few millimetres is not beside it.
+constexpr double kMinSharedSide = 0.05;
+
 // Fronts tile their plane: a side the images did not end stops at the facing side, ended by the
 // images, of a neighbouring front beside it, where this front's fixture lies before that side
 // and the neighbour's beyond it. Read from the rectangles as they came, so the order of the
@@ -84,7 +88,8 @@ void stop_at_neighbours(std::vector<Pending>& fronts) {
       for (std::size_t b = 0; b < before.size(); ++b) {
         const Hypothesis& n = before[b].h;
         if (b == a || !(n.texture_sides & (1u << facing))) continue;
-        if (std::min(h.high[other], n.high[other]) <= std::max(h.low[other], n.low[other])) continue;  // not beside
+        if (std::min(h.high[other], n.high[other]) - std::max(h.low[other], n.low[other]) < kMinSharedSide)
+          continue;  // not beside
         const double edge = high ? n.low[axis] : n.high[axis];
         const double own = high ? fronts[a].footprint_high[axis] : fronts[a].footprint_low[axis];
         const double theirs = high ? before[b].footprint_low[axis] : before[b].footprint_high[axis];
@@ -107,6 +112,25 @@ std::vector<float> intensities(const PointCloud& cloud) {
 Region grow_region(const KdTree& tree, const std::vector<Eigen::Vector3f>& points, const std::vector<float>& intensity,
                    const std::vector<std::uint32_t>& seeds, const Params& params) {
   return grow(tree, points, intensity, seeds, params, nullptr);
+}
+
+std::vector<Eigen::Vector3f> fixture_bodies(const fixtures::FixtureSet& fixtures, const planes::PlaneSet& planes) {
+  constexpr double kStep = 0.005;  // m: the texture's cell
+  std::vector<Eigen::Vector3f> out;
+  for (const auto& h : fixtures.handles) {
+    const int steps = std::max(1, int(std::ceil((h.b - h.a).norm() / kStep)));
+    for (int k = 0; k <= steps; ++k) out.push_back((h.a + (h.b - h.a) * (double(k) / steps)).cast<float>());
+  }
+  const Eigen::Vector3d up = planes.up();
+  for (const auto& k : fixtures.knobs) {
+    const PlaneFrame frame = planes.planes[std::size_t(k.front)].frame(up);
+    const int n = int(std::floor(k.radius / kStep));
+    for (int i = -n; i <= n; ++i)
+      for (int j = -n; j <= n; ++j)
+        if (std::hypot(i, j) * kStep <= k.radius)
+          out.push_back((k.centre + kStep * (i * frame.u + j * frame.v)).cast<float>());
+  }
+  return out;
 }
 
 std::vector<Hypothesis> find_fronts(const PointCloud& cloud, const planes::PlaneSet& planes,

@@ -76,6 +76,12 @@ std::vector<Hypothesis> find_fronts(const PointCloud& cloud, const planes::Plane
                                     const fixtures::FixtureSet& fixtures, const Params& params, Report& report,
                                     const FrontTextures* textures = nullptr);
 
+// The fixtures' bodies as points for the texture's depth test (texture::plane_textures' solids):
+// a bar every 5 mm along its line, a knob over its face. The map's own points of a bar are sparse
+// (3 cm voxels, range noise); where they miss it, its image, which parallax moves off the bar
+// for a camera above or beside it, was a line in the texture that ended fronts.
+std::vector<Eigen::Vector3f> fixture_bodies(const fixtures::FixtureSet& fixtures, const planes::PlaneSet& planes);
+
 // The whole cloud cut into colour regions (each seeded at the first unassigned point): for
 // clouds without planes, e.g. checking the growing on real colour noise. Label per point,
 // regions ordered by their first point; labels 1.., 0 for points in regions under min_size.

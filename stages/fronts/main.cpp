@@ -123,8 +123,9 @@ int main(int argc, char** argv) {
       std::vector<char> with_fixture(planes.planes.size(), 0);
       for (const auto& h : fixtures.handles) with_fixture[std::size_t(h.front)] = 1;
       for (const auto& k : fixtures.knobs) with_fixture[std::size_t(k.front)] = 1;
-      textures.planes = semap::texture::plane_textures(cloud, planes, with_fixture, ctx.input("dataset"),
-                                                       ctx.input("poses"), texture);
+      textures.planes =
+          semap::texture::plane_textures(cloud, planes, with_fixture, ctx.input("dataset"), ctx.input("poses"), texture,
+                                         fr::fixture_bodies(fixtures, planes));
     }
     fr::Report report;
     const auto hypotheses =

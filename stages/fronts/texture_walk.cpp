@@ -72,17 +72,27 @@ bool front_rectangle(const PlaneTexture& t, const Eigen::Vector2d& a, const Eige
   auto column = [&](double u) { return int(std::floor((u - t.low.x()) / t.cell)); };
   auto row = [&](double v) { return int(std::floor((v - t.low.y()) / t.cell)); };
   // The front's own edge strength (its texture and the images' noise): the cells in a 3 cm ring
-  // around the footprint's box.
-  std::vector<double> ring;
+  // around the footprint's box, side by side (below, above, left, right). The quietest side's
+  // median: a gap line can run along one side (the IAS kitchen's drawers have their bars 2 cm
+  // under their top edge), a front's own texture shows on all four.
+  std::array<std::vector<double>, 4> sides;
   const int ring_cells = int(std::ceil(0.03 / t.cell));
   for (int iv = std::max(0, row(lo.y()) - ring_cells); iv <= std::min(t.nv - 1, row(hi.y()) + ring_cells); ++iv)
     for (int iu = std::max(0, column(lo.x()) - ring_cells); iu <= std::min(t.nu - 1, column(hi.x()) + ring_cells);
          ++iu) {
-      const bool inside = iu >= column(lo.x()) && iu <= column(hi.x()) && iv >= row(lo.y()) && iv <= row(hi.y());
-      if (!inside && t.seen(iu, iv)) ring.push_back(t.edge(iu, iv));
+      if (!t.seen(iu, iv)) continue;
+      const int side = iv < row(lo.y())      ? 0
+                       : iv > row(hi.y())    ? 1
+                       : iu < column(lo.x()) ? 2
+                       : iu > column(hi.x()) ? 3
+                                             : -1;
+      if (side >= 0) sides[std::size_t(side)].push_back(t.edge(iu, iv));
     }
-  if (ring.size() < 10) return false;
-  const double threshold = std::max(p.min_step, p.noise_factor * median_of(ring));
+  double own = std::numeric_limits<double>::infinity();
+  for (const auto& side : sides)
+    if (side.size() >= 10) own = std::min(own, median_of(side));
+  if (!std::isfinite(own)) return false;
+  const double threshold = std::max(p.min_step, p.noise_factor * own);
   const int max_unseen = std::max(1, int(std::lround(p.max_unseen / t.cell)));
   // Each pass walks one axis along a band of the other; the bands come from the pass before.
   const int margin = int(std::lround(0.02 / t.cell));

@@ -258,6 +258,20 @@ int main(int argc, char** argv) {
       file.write<std::int32_t>("/local/sweeps", sweeps, {n});
       file.write<std::int32_t>("/local/aligned", aligned, {n});
       file.write<double>("/local/largest_correction_deg", correction, {n});
+      // Each aligned sweep's correction (the images taken during a sweep are placed by it).
+      std::vector<std::int32_t> corrected_scan, corrected_sweep;
+      std::vector<double> scan_from_sweep;
+      for (std::size_t i = 0; i < n; ++i)
+        for (const auto& [sweep, correction_of_sweep] : result.scans[i].local.scan_from_sweep) {
+          corrected_scan.push_back(std::int32_t(i));
+          corrected_sweep.push_back(std::int32_t(sweep));
+          const auto rows = semap::matrix_row_major(correction_of_sweep);
+          scan_from_sweep.insert(scan_from_sweep.end(), rows.begin(), rows.end());
+        }
+      const std::uint64_t corrected = corrected_scan.size();
+      file.write<std::int32_t>("/local/corrected_scan", corrected_scan, {corrected});
+      file.write<std::int32_t>("/local/corrected_sweep", corrected_sweep, {corrected});
+      file.write<double>("/local/scan_from_sweep", scan_from_sweep, {corrected, 4, 4});
       std::vector<std::int32_t> target, source, loop, pair_converged, pair_iterations;
       std::vector<double> overlap, pair_fitness, pair_rmse, relative;
       for (const auto& p : result.pairs) {

@@ -90,6 +90,39 @@ TEST_F(RegisterE2E, PlanarIcpRecoversTheTruePosesFromNoisyOdometry) {
   EXPECT_TRUE(map.has_rgb() && map.has_normals());
 }
 
+// The camera's images are placed by their sweep's registered turn: each sweep's pose from
+// read_scan_poses' corrections is within 0.2 degrees of its true one (relative to the first scan's
+// first sweep), where the odometry's turns are 0.5 degrees off.
+TEST_F(RegisterE2E, EachSweepIsPlacedByItsRegisteredTurn) {
+  ASSERT_EQ(register_scans({}).exit_code, 0);
+  const ScanPoses poses = read_scan_poses(dir / "poses.h5");
+  std::vector<Eigen::Isometry3d> placed, odometry_placed, truth;
+  for (std::size_t i = 0; i < poses.names.size(); ++i) {
+    const RawScan raw = read_raw_scan(shared() / "ds/scans" / (poses.names[i] + ".h5"));
+    const H5File true_scan = H5File::open_read(shared() / "ds/truth" / (poses.names[i] + ".h5"));
+    const auto pose = true_scan.read<double>("/true_pose").data;
+    ASSERT_EQ(poses.scan_from_sweep[i].size(), raw.sweeps.size()) << poses.names[i];
+    for (std::size_t k = 0; k < raw.sweeps.size(); ++k) {
+      Eigen::Isometry3d correction;
+      ASSERT_TRUE(poses.sweep_correction(i, int(k), correction));
+      placed.push_back(poses.map_from_scan[i] * correction * raw.sweeps[k].base_from_sweep);
+      odometry_placed.push_back(poses.map_from_scan[i] * raw.sweeps[k].base_from_sweep);
+      const auto rows = true_scan.read<double>("/sweeps/" + std::to_string(k) + "/true_base_from_sweep").data;
+      truth.push_back(planar_isometry(pose[0], pose[1], pose[2]) * rigid_from_row_major(rows, "truth"));
+    }
+  }
+  auto worst_deg = [&](const std::vector<Eigen::Isometry3d>& estimate) {
+    double deg = 0;
+    for (std::size_t j = 1; j < estimate.size(); ++j) {
+      const Eigen::Isometry3d error = (truth[0].inverse() * truth[j]).inverse() * (estimate[0].inverse() * estimate[j]);
+      deg = std::max(deg, std::abs(Eigen::AngleAxisd(error.linear()).angle()) * 180 / M_PI);
+    }
+    return deg;
+  };
+  EXPECT_LT(worst_deg(placed), 0.2);
+  EXPECT_GT(worst_deg(odometry_placed), 0.3);
+}
+
 // Every method through the same interface, same inputs: all land near the truth.
 TEST_F(RegisterE2E, EveryMethodRegistersTheScans) {
   for (const std::string method : {"icp", "point_to_plane", "gicp"}) {

@@ -99,6 +99,58 @@ TEST(FrontTexture, TooFarAPlaneTakesNothingFromTheImage) {
   EXPECT_EQ(textures[0].seen_cells(), 0u);
 }
 
+// A drawer 0.6 x 0.3 m whose gap lines stand 5 grey levels over a front at 0.8, with a blurred line 6
+// levels strong along the whole ring above its bar and the bar's outline (2) below it: the front's
+// own strength is its quietest side's, so the gap lines (under three times the whole ring's median)
+// still end it.
+TEST(FrontTexture, ALineAlongOneSideOfTheBarDoesNotRaiseTheThreshold) {
+  const PlaneFrame frame(Eigen::Vector4d(0, 1, 0, 0), Eigen::Vector3d::UnitZ());
+  PlaneTexture t = blank_texture(frame, Eigen::Vector2d(-0.5, 0.0), Eigen::Vector2d(0.5, 0.5), 0.005);
+  const Eigen::Vector2d bar_a(-0.2, 0.25), bar_b(0.2, 0.25);
+  for (int iv = 0; iv < t.nv; ++iv)
+    for (int iu = 0; iu < t.nu; ++iu) {
+      const Eigen::Vector2d q = t.low + t.cell * Eigen::Vector2d(iu + 0.5, iv + 0.5);
+      double edge = 0.8;
+      if (std::abs(q.x()) < 0.25 && q.y() > 0.28 && q.y() < 0.31) edge = 6;  // the line above the bar
+      if (std::abs(q.x()) < 0.25 && q.y() > 0.19 && q.y() < 0.22) edge = 2;  // the bar's outline below
+      if (std::abs(std::abs(q.x()) - 0.3) < 0.003 || std::abs(q.y() - 0.1) < 0.003 || std::abs(q.y() - 0.4) < 0.003)
+        edge = 5;  // the gap lines
+      const std::size_t i = std::size_t(iv) * t.nu + iu;
+      t.weight[i] = 1, t.edge_sum[i] = edge;
+    }
+  TextureRectangle rectangle;
+  ASSERT_TRUE(front_rectangle(t, bar_a, bar_b, 0.01, WalkParams{}, rectangle));
+  EXPECT_TRUE(rectangle.found[0] && rectangle.found[1] && rectangle.found[2] && rectangle.found[3]);
+  EXPECT_NEAR(rectangle.low.x(), -0.3, 0.01);
+  EXPECT_NEAR(rectangle.high.x(), 0.3, 0.01);
+  EXPECT_NEAR(rectangle.low.y(), 0.1, 0.01);
+}
+
+// The fixtures' bodies hide what stands behind them: a bar every 5 mm along its line, a knob
+// over its face.
+TEST(FrontTexture, TheFixturesBodiesCoverTheirBarsAndKnobs) {
+  planes::PlaneSet set;
+  set.planes.resize(1);
+  set.planes[0].coefficients = Eigen::Vector4d(0, 1, 0, 0);
+  fixtures::FixtureSet found;
+  fixtures::Handle bar;
+  bar.a = Eigen::Vector3d(-0.1, 0.03, 0.5), bar.b = Eigen::Vector3d(0.1, 0.03, 0.5), bar.front = 0;
+  found.handles.push_back(bar);
+  fixtures::Knob knob;
+  knob.centre = Eigen::Vector3d(0.4, 0.02, 0.3), knob.radius = 0.02, knob.front = 0;
+  found.knobs.push_back(knob);
+  const auto bodies = fixture_bodies(found, set);
+  auto nearest = [&](const Eigen::Vector3d& p) {
+    double best = 1e9;
+    for (const auto& b : bodies) best = std::min(best, (b.cast<double>() - p).norm());
+    return best;
+  };
+  for (double x = -0.1; x <= 0.1; x += 0.01) EXPECT_LE(nearest({x, 0.03, 0.5}), 0.003) << x;
+  EXPECT_LE(nearest({0.4 + 0.015, 0.02, 0.3}), 0.004);
+  EXPECT_LE(nearest({0.4, 0.02, 0.3 - 0.015}), 0.004);
+  for (const auto& b : bodies) EXPECT_FALSE(b.x() > -0.11 && b.x() < 0.11 && std::abs(b.z() - 0.5) > 0.001);
+}
+
 // The one-colour room's front plane as the camera's texture would show it: grey everywhere, edge
 // strength 20 over the gap lines at room x = 0.5, 1.5, 2.5 and z = 0.1, 0.86, and no view of the
 // cells of x in `unseen_x` (0.1 m below the line at 1.5 m, or none).

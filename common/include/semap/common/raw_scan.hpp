@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <vector>
 
 namespace semap {
@@ -58,6 +59,12 @@ struct ScanPoses {
   std::vector<Eigen::Isometry3d> map_from_scan;
   std::vector<bool> registered;
   std::vector<Eigen::Isometry3d> odometry;  // the guess each scan started from (empty when the file has none)
+  // Per scan, the registration's correction of each sweep it aligned (scan from corrected
+  // sweep); empty for a scan without them (one sweep, no local step, SLAM's poses).
+  std::vector<std::map<int, Eigen::Isometry3d>> scan_from_sweep;
+  // The correction of `sweep` of scan `scan` (identity where the scan has none); false for a
+  // sweep the registration left out of the map (its turn unchecked).
+  bool sweep_correction(std::size_t scan, int sweep, Eigen::Isometry3d& out) const;
 };
 ScanPoses read_scan_poses(const std::filesystem::path& path);  // InputError naming the file
 
