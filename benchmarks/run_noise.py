@@ -78,6 +78,8 @@ def main():
     parser.add_argument("--out", default=str(ROOT / "runs/noise"))
     parser.add_argument("--interpretation-only", action="store_true", help="stop each run after evaluate_interpretation")
     parser.add_argument("--fresh", type=int, nargs="+", metavar="SEED", help="only the preset, on these generated seeds")
+    parser.add_argument("--report-only", action="store_true",
+                        help="write the table from the runs already in --out (the same flags as the run), running nothing")
     args = parser.parse_args()
     if args.fresh and args.out == str(ROOT / "runs/noise"):
         args.out = str(ROOT / "runs/fresh")
@@ -97,6 +99,10 @@ def main():
     for kitchen, pipeline, extra in kitchens:
         for sensor, sets in sensors.items():
             run = out / f"{kitchen}-{sensor}".replace(" ", "_").replace(",", "")
+            if args.report_only:
+                done = (run / "interpretation/evaluation.json").exists()
+                rows.append((kitchen, sensor, figures(run), 0) if done else (kitchen, sensor, None, "not run"))
+                continue
             shutil.rmtree(run, ignore_errors=True)
             argv = [str(ROOT / "build/bin/semap-run"), str(pipeline), "--out", str(run), "--threads", str(args.threads), *extra]
             for s in sets:
@@ -122,7 +128,8 @@ def main():
         " --fresh " + " ".join(map(str, args.fresh)) if args.fresh else "")
     lines = [title, "",
              f"- date: {datetime.date.today().isoformat()}", f"- machine: {machine()}",
-             f"- command: `/usr/bin/python3 benchmarks/run_noise.py --threads {args.threads}{flags}`",
+             f"- command: `/usr/bin/python3 benchmarks/run_noise.py --threads {args.threads}{flags}`"
+             + (" (the table re-read with --report-only from the runs that command made)" if args.report_only else ""),
              "- sensors: `ideal`; `utm30lx` (docs/simulator.md, \"The laser's artifacts\"); `utm30lx` with laser_range_sigma 2 cm "
              "and 0.1 cm/m; the preset's scans read with preprocess.veiling_min_angle_deg = 10 (as pipelines/blodow2011.toml), "
              "the ideal laser's with 0", "",
