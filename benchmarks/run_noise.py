@@ -8,11 +8,13 @@ blodow2011 with its simulate seed changed). Each run starts from a fresh folder.
 Writes benchmarks/results/noise.md.
 
 Usage: /usr/bin/python3 benchmarks/run_noise.py [--threads 2] [--out runs/noise] [--interpretation-only]
-       /usr/bin/python3 benchmarks/run_noise.py --fresh 10 11 12 13 [--out runs/fresh]
+       /usr/bin/python3 benchmarks/run_noise.py --fresh 11 12 13 14 15 16 17 [--out runs/fresh]
 With --fresh the main job (the UTM-30LX preset) runs on generated kitchens of those seeds, the test part
 that no rule was chosen on (datasets/splits.toml), and the table goes to benchmarks/results/fresh_kitchens.md.
 With --interpretation-only each run stops after evaluate_interpretation (registration, handles, knobs and
 fronts before opening; about a minute a run) and the table goes to benchmarks/results/noise_interpretation.md.
+With --out elsewhere than runs/noise or runs/fresh (a tuning set: --fresh 2 3 4 5 --out /tmp/tune) the table is
+written into that folder, not benchmarks/results. --report-only re-reads the table from the runs already there.
 Needs: make -f Makefile.data real-ias-kitchen-model.
 """
 import argparse
@@ -142,7 +144,9 @@ def main():
         cells = [f[c] for c in columns] if f else [f"exit {code}"] * len(columns)
         lines.append(f"| {kitchen} | {sensor} | " + " | ".join(cells) + " |")
     name = "fresh_kitchens.md" if args.fresh else "noise_interpretation.md" if args.interpretation_only else "noise.md"
-    (ROOT / "benchmarks/results" / name).write_text("\n".join(lines) + "\n")
+    # Runs elsewhere than the benchmark's own folders (a tuning set, a try) keep their table beside them.
+    own = out.resolve() in ((ROOT / "runs/noise").resolve(), (ROOT / "runs/fresh").resolve())
+    (ROOT / "benchmarks/results" / name if own else out / name).write_text("\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":
