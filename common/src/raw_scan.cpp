@@ -142,17 +142,20 @@ ScanPoses read_scan_poses(const std::filesystem::path& path) {
   poses.names = split(file.string_attribute("/map_from_scan", "scans"), ',');
   if (poses.names.size() * 16 != transforms.size() || registered.size() != poses.names.size())
     throw InputError(path.string(), "its scan names and poses disagree in number");
+  // The k-th 4 x 4 row-major transform of a dataset's data.
+  const auto transform_at = [&](const std::vector<double>& data, std::size_t k, const std::string& what) {
+    const std::vector<double> rows(data.begin() + long(16 * k), data.begin() + long(16 * k + 16));
+    return rigid_from_row_major(rows, path.string() + " " + what);
+  };
   for (std::size_t i = 0; i < poses.names.size(); ++i) {
-    const std::vector<double> rows(transforms.begin() + long(16 * i), transforms.begin() + long(16 * i + 16));
-    poses.map_from_scan.push_back(rigid_from_row_major(rows, path.string() + " " + poses.names[i]));
+    poses.map_from_scan.push_back(transform_at(transforms, i, poses.names[i]));
     poses.registered.push_back(registered[i] != 0);
   }
   if (file.exists("/odometry")) {
     const auto guesses = file.read<double>("/odometry").data;
     if (guesses.size() != transforms.size()) throw InputError(path.string(), "/odometry and /map_from_scan disagree in number");
     for (std::size_t i = 0; i < poses.names.size(); ++i)
-      poses.odometry.push_back(rigid_from_row_major(std::vector<double>(guesses.begin() + long(16 * i), guesses.begin() + long(16 * i + 16)),
-                                                    path.string() + " /odometry " + poses.names[i]));
+      poses.odometry.push_back(transform_at(guesses, i, "/odometry " + poses.names[i]));
   }
   poses.scan_from_sweep.resize(poses.names.size());
   if (file.exists("/local/scan_from_sweep")) {
@@ -165,9 +168,7 @@ ScanPoses read_scan_poses(const std::filesystem::path& path) {
     for (std::size_t k = 0; k < scans.size(); ++k) {
       if (scans[k] < 0 || std::size_t(scans[k]) >= poses.names.size())
         throw InputError(path.string(), "/local/corrected_scan names a scan it does not have");
-      const std::vector<double> rows(corrections.begin() + long(16 * k), corrections.begin() + long(16 * k + 16));
-      poses.scan_from_sweep[std::size_t(scans[k])][sweeps[k]] =
-          rigid_from_row_major(rows, path.string() + " /local/scan_from_sweep");
+      poses.scan_from_sweep[std::size_t(scans[k])][sweeps[k]] = transform_at(corrections, k, "/local/scan_from_sweep");
     }
   }
   return poses;
